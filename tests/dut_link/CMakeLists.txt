@@ -1,0 +1,1 @@
+# tests for dut_link
