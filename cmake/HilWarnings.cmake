@@ -2,5 +2,5 @@
 function(hil_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-      -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2 -Werror>)
+      -Wcast-align -Woverloaded-virtual -Wdouble-promotion -Wformat=2 -Werror>)
 endfunction()

@@ -1,1 +1,9 @@
-# firmware
+# hil_fw_core: the portable controller (what runs on the microcontroller); no Linux in it.
+add_library(hil_fw_core core/src/rwp_lqr_controller.cpp)
+target_include_directories(hil_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+hil_warnings(hil_fw_core)
+
+# hil-fw: the host build, the core behind a Linux serial-link HAL.
+add_executable(hil-fw linux/hil_fw_main.cpp)
+target_link_libraries(hil-fw PRIVATE hil_fw_core hil_link hil_rt CLI11::CLI11)
+hil_warnings(hil-fw)

@@ -1,1 +1,28 @@
-# monitor
+# monitor: DDS telemetry path (library hil_monitor, executable hil-monitor).
+
+# idlc's C generator only (no cyclonedds-cxx on Debian): telemetry.c is C99 and is compiled as C.
+# idlc_generate makes an INTERFACE library whose sources land in the target linking it; linking it
+# PRIVATE to the static hil_monitor keeps the generated code (and telemetry.h) inside hil_monitor.
+idlc_generate(TARGET hil_telemetry_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/telemetry.idl)
+
+add_library(hil_monitor STATIC
+  src/dds_config.cpp
+  src/latency_histogram.cpp
+  src/rig_statistics.cpp
+  src/sequence_tracker.cpp
+  src/telemetry_codec.cpp
+  src/telemetry_dds.cpp
+  src/telemetry_monitor.cpp
+  src/telemetry_publisher.cpp
+  src/telemetry_subscriber.cpp
+)
+target_include_directories(hil_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hil_monitor
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE hil_telemetry_idl CycloneDDS::ddsc fmt::fmt)
+hil_warnings(hil_monitor)
+
+add_executable(hil-monitor app/hil_monitor_main.cpp)
+target_link_libraries(hil-monitor PRIVATE hil_monitor CLI11::CLI11 fmt::fmt)
+hil_warnings(hil-monitor)

@@ -1,1 +1,15 @@
-# rig
+# hil_rig_core: the rig's parts (loop task, DUT process, telemetry pump, report); hil-rig: the process.
+add_library(hil_rig_core
+  src/rig_event.cpp
+  src/rig_loop.cpp
+  src/dut_process.cpp
+  src/telemetry_pump.cpp
+  src/rig_report.cpp)
+target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_link hil_monitor
+  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
+hil_warnings(hil_rig_core)
+
+add_executable(hil-rig src/hil_rig_main.cpp)
+target_link_libraries(hil-rig PRIVATE hil_rig_core CLI11::CLI11)
+hil_warnings(hil-rig)

@@ -1,1 +1,5 @@
-# rt
+# hil_rt: the real-time runtime (periodic loop, thread configuration, lock-free queues, statistics).
+add_library(hil_rt src/thread_config.cpp src/periodic_loop.cpp)
+target_include_directories(hil_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hil_rt PUBLIC Threads::Threads)
+hil_warnings(hil_rt)

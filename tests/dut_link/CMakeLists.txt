@@ -1,1 +1,23 @@
-# tests for dut_link
+# tests for dut_link (hil_link)
+add_executable(test_dut_link
+  test_cobs.cpp
+  test_crc16.cpp
+  test_decoder_property.cpp
+  test_frame_codec.cpp
+  test_frame_decoder.cpp
+  test_framed_link.cpp
+  test_serial_port.cpp
+)
+target_link_libraries(test_dut_link PRIVATE hil_link GTest::gtest_main)
+hil_warnings(test_dut_link)
+gtest_discover_tests(test_dut_link DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dut_link)
+
+# hil-link-bench: frames/s through encode + decode per frame type.
+find_package(benchmark REQUIRED)
+add_executable(hil-link-bench bench_frame_codec.cpp)
+target_link_libraries(hil-link-bench PRIVATE hil_link benchmark::benchmark)
+hil_warnings(hil-link-bench)
+# Smoke run so the bench cannot rot; the figures come from running it by hand.
+add_test(NAME hil_link_bench_smoke
+         COMMAND hil-link-bench --benchmark_min_time=0.01 --benchmark_filter=BM_EncodeDecode)
+set_tests_properties(hil_link_bench_smoke PROPERTIES LABELS dut_link)

@@ -1,1 +1,12 @@
-# tests for e2e
+# End-to-end tests with real processes (rig, firmware, monitor).
+add_executable(test_e2e_closed_loop test_closed_loop.cpp)
+target_link_libraries(test_e2e_closed_loop PRIVATE hil_test_process nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(test_e2e_closed_loop PRIVATE
+  HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  HIL_RIG="$<TARGET_FILE:hil-rig>"
+  HIL_FW="$<TARGET_FILE:hil-fw>"
+  HIL_MONITOR="$<TARGET_FILE:hil-monitor>")
+add_dependencies(test_e2e_closed_loop hil-rig hil-fw hil-monitor)
+hil_warnings(test_e2e_closed_loop)
+gtest_discover_tests(test_e2e_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

@@ -1,1 +1,4 @@
-# tests for firmware
+add_executable(test_firmware test_rwp_lqr_controller.cpp)
+target_link_libraries(test_firmware PRIVATE hil_fw_core hil_plant GTest::gtest_main)
+hil_warnings(test_firmware)
+gtest_discover_tests(test_firmware DISCOVERY_TIMEOUT 30)

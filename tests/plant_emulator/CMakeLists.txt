@@ -1,1 +1,17 @@
 # tests for plant_emulator
+add_executable(test_plant_emulator
+  allocation_counter.cpp
+  h_bridge_test.cpp
+  quadrature_encoder_test.cpp
+  rwp_config_test.cpp
+  rwp_conservation_test.cpp
+  rwp_integration_test.cpp
+  rwp_interface_test.cpp
+  rwp_linearisation_test.cpp
+  rwp_realtime_test.cpp
+)
+target_link_libraries(test_plant_emulator PRIVATE hil_plant GTest::gtest GTest::gtest_main)
+# Presets and docs are read from the source tree.
+target_compile_definitions(test_plant_emulator PRIVATE HIL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
+hil_warnings(test_plant_emulator)
+gtest_discover_tests(test_plant_emulator)

@@ -1,0 +1,43 @@
+#pragma once
+// A plant as a system with declared inputs (PWM duties), state and outputs (encoder counts). The
+// rig loop drives any plant through this interface: set_actuators -> step (repeatedly) ->
+// read_sensors.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace hil::plant {
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  virtual std::string_view name() const noexcept = 0;
+  // Names of the state components with units, e.g. "theta_rad"; same order as state().
+  virtual std::span<const std::string_view> state_names() const noexcept = 0;
+  virtual std::size_t actuator_count() const noexcept = 0;  // PWM duty inputs
+  virtual std::size_t sensor_count() const noexcept = 0;    // encoder channels
+
+  // RT-safe. duty in [-1, 1] per actuator (the H-bridge clamps). Extra entries are ignored, missing
+  // ones leave that actuator unchanged.
+  virtual void set_actuators(std::span<const double> duty) noexcept = 0;
+  // RT-safe. One fixed-step RK4 step of dt_s, actuator inputs held (zero-order hold). dt_s <= 0 or
+  // non-finite is ignored.
+  virtual void step(double dt_s) noexcept = 0;
+  // RT-safe. Wrapping int32 encoder counts; writes min(counts.size(), sensor_count()) entries.
+  virtual void read_sensors(std::span<int32_t> counts) const noexcept = 0;
+  // RT-safe view of the current state (valid until the next step/reset).
+  virtual std::span<const double> state() const noexcept = 0;
+  virtual double time_s() const noexcept = 0;
+  // RT-safe. The angle a balancing controller drives to 0 (RWP: theta, wrapped to [-pi, pi)).
+  virtual double balance_angle_rad() const noexcept = 0;
+  // Setup-time: sets the state, time to 0 and all duties to 0. Throws std::invalid_argument if x0
+  // has the wrong size or a non-finite entry.
+  virtual void reset(std::span<const double> x0) = 0;
+
+  // The integration step the plant's configuration asks for (1 / rate_hz); 0 = no preference.
+  virtual double nominal_step_s() const noexcept { return 0.0; }
+};
+
+}  // namespace hil::plant

@@ -1,0 +1,93 @@
+#pragma once
+// Reaction-wheel inverted pendulum of seed paper 000 (docs/models.md): a pendulum on a pivot with a
+// geared DC motor on its body spinning a wheel; the motor's reaction torque balances the pendulum.
+//
+//   J_p theta_dd = M g d sin(theta) - B_p theta_d - tau      (pendulum about the pivot)
+//   J_w omega_w_d = tau                                       (wheel, absolute speed omega_w)
+//   tau = n K_t i - B_motor omega_m,   i = (V - n K_v omega_m) / R_a   (i = 0 when open-circuit)
+//   omega_m = omega_w - theta_d (motor_speed_relative) or omega_w (the paper's simplification)
+//
+// theta = 0 is upright; positive theta is the direction in which gravity's torque M g d sin(theta)
+// is positive (the paper's eq. 1). A positive voltage accelerates the wheel positively and, by
+// reaction, the pendulum negatively.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "hil/plant/h_bridge.hpp"
+#include "hil/plant/plant.hpp"
+#include "hil/plant/plant_factory.hpp"  // make_plant, for convenience
+#include "hil/plant/quadrature_encoder.hpp"
+#include "hil/plant/rwp_config.hpp"  // load_rwp_params, for convenience
+#include "hil/plant/rwp_params.hpp"
+
+namespace hil::plant {
+
+class ReactionWheelPendulum final : public Plant {
+ public:
+  static constexpr std::size_t kStateSize = 4;
+  // State indices: x = [theta_rad, theta_dot_rad_s, wheel_angle_rad, wheel_speed_rad_s]; the wheel
+  // angle and speed are absolute (relative to the ground).
+  static constexpr std::size_t kTheta = 0, kThetaDot = 1, kWheelAngle = 2, kWheelSpeed = 3;
+  // Sensor channels.
+  static constexpr std::size_t kPendulumEncoder = 0;  // theta, 0 counts at upright
+  static constexpr std::size_t kMotorEncoder = 1;  // motor shaft vs body: n (wheel_angle - theta)
+
+  // Throws std::invalid_argument if a parameter is out of range (validate_rwp_params).
+  explicit ReactionWheelPendulum(const RwpParams& params = RwpParams{});
+
+  std::string_view name() const noexcept override { return "rwp"; }
+  std::span<const std::string_view> state_names() const noexcept override;
+  std::size_t actuator_count() const noexcept override { return 1; }
+  std::size_t sensor_count() const noexcept override { return 2; }
+  // RT-safe. duty[0] -> H-bridge.
+  void set_actuators(std::span<const double> duty) noexcept override;
+  // RT-safe, allocation-free. Classic RK4 with the H-bridge voltage held over the step.
+  void step(double dt_s) noexcept override;
+  // RT-safe. counts[0] = pendulum encoder, counts[1] = motor-shaft encoder.
+  void read_sensors(std::span<int32_t> counts) const noexcept override;
+  std::span<const double> state() const noexcept override { return {x_.data(), kStateSize}; }
+  double time_s() const noexcept override { return time_s_; }
+  // RT-safe. theta wrapped to [-pi, pi) (state()[0] keeps the unwrapped angle).
+  double balance_angle_rad() const noexcept override;
+  void reset(std::span<const double> x0) override;
+  double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
+
+  // RT-safe. dx/dt at state x with motor terminal voltage voltage_V (ignored when open_circuit).
+  Eigen::Vector4d derivative(const Eigen::Vector4d& x, double voltage_V,
+                             bool open_circuit) const noexcept;
+
+  // Observables of the current state (RT-safe).
+  double total_energy_J() const noexcept;        // 1/2 J_p th_d^2 + 1/2 J_w w_w^2 + M g d cos th
+  double angular_momentum_Nms() const noexcept;  // about the pivot: J_p th_d + J_w w_w
+  double gravity_torque_Nm() const noexcept;     // M g d sin th
+  double motor_current_A() const noexcept;       // armature current at the present voltage
+  double motor_torque_Nm() const noexcept;       // tau, on the wheel (and -tau on the body)
+  double wheel_speed_relative_rad_s() const noexcept;  // omega_w - theta_d (what the motor sees)
+  double motor_voltage_V() const noexcept { return hbridge_.voltage_V(); }
+
+  const RwpParams& params() const noexcept { return params_; }
+  const HBridge& h_bridge() const noexcept { return hbridge_; }
+  const QuadratureEncoder& pendulum_encoder() const noexcept { return pendulum_encoder_; }
+  const QuadratureEncoder& motor_encoder() const noexcept { return motor_encoder_; }
+
+ private:
+  // Speed the motor's back-emf and friction act on (wheel side of the gearbox).
+  double motor_speed_rad_s(double theta_dot, double wheel_speed) const noexcept;
+  double current_A(double voltage_V, bool open_circuit, double motor_speed) const noexcept;
+
+  RwpParams params_;
+  double gravity_torque_scale_Nm_;  // M g d
+  HBridge hbridge_;
+  QuadratureEncoder pendulum_encoder_;
+  QuadratureEncoder motor_encoder_;
+  Eigen::Vector4d x_;
+  double time_s_ = 0.0;
+  double time_compensation_s_ = 0.0;  // Kahan summation keeps time exact-ish over long runs
+};
+
+}  // namespace hil::plant

@@ -1,0 +1,100 @@
+#pragma once
+// The rig's cyclic task: each cycle it reads the DUT link, applies the newest PWM duty, steps the
+// plant, and at their own rates sends sensor frames, heartbeats and telemetry. Everything here runs
+// on the real-time thread: no allocation, no locks, no logging after on_start().
+#include <array>
+#include <atomic>
+#include <cstdint>
+
+#include "hil/link/framed_link.hpp"
+#include "hil/monitor/telemetry_sample.hpp"
+#include "hil/plant/plant.hpp"
+#include "hil/rig/rig_event.hpp"
+#include "hil/rt/latency_histogram.hpp"
+#include "hil/rt/periodic_loop.hpp"
+#include "hil/rt/spsc_queue.hpp"
+
+namespace hil::rig {
+
+using TelemetryQueue = rt::SpscQueue<monitor::TelemetrySample, 4096>;
+using EventQueue = rt::SpscQueue<RigEvent, 256>;
+
+struct RigLoopConfig {
+  double plant_step_s = 1e-4;           // one RK4 step per loop period
+  uint32_t sensor_divider = 10;         // a sensor frame every N plant steps (1 kHz at 10 kHz)
+  uint32_t telemetry_divider = 10;      // a telemetry sample every N plant steps
+  int64_t heartbeat_period_ns = 100'000'000;
+  int64_t dut_timeout_ns = 50'000'000;  // no actuator frame for this long = DUT silent
+  int64_t wait_for_dut_ns = 2'000'000'000;  // hold the plant until the DUT first answers (0 = don't)
+  bool zero_duty_when_silent = true;    // a silent DUT's PWM output drops to 0 (else: hold)
+  double balance_threshold_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  double settle_window_start_s = 5.0;   // max |angle| is taken from this plant time on
+  uint64_t max_plant_steps = 0;         // stop integrating after this many steps (0 = no limit)
+};
+
+// Results the loop accumulates; read by others only after the loop thread has been joined.
+struct RigLoopResults {
+  rt::LatencyHistogram<100000> dut_latency;  // sensor frame sent -> actuator frame answering it, 1 µs bins to 100 ms
+  uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
+  uint64_t sensor_frames = 0, telemetry_pushed = 0;
+  uint64_t plant_steps = 0;
+  double max_abs_angle_window_rad = 0;     // over sim time >= settle_window_start_s
+  double last_time_above_threshold_s = -1;  // last plant time |angle| exceeded the threshold
+  double max_abs_angle_rad = 0;
+  bool plant_started = false;
+  double plant_time_s = 0;
+};
+
+class RigLoop final : public rt::CyclicTask {
+ public:
+  RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::FramedLink& link,
+          TelemetryQueue& telemetry, EventQueue& events);
+
+  void on_start() override;
+  void on_cycle(const rt::CycleInfo& info) noexcept override;
+
+  // Loop statistics are owned by the PeriodicLoop; the task reads them for telemetry.
+  void attach_loop_stats(const rt::LoopStats* stats) noexcept { loop_stats_ = stats; }
+  const RigLoopResults& results() const noexcept { return results_; }
+  // Safe to read from any thread while the loop runs.
+  bool plant_started() const noexcept { return started_flag_.load(std::memory_order_acquire); }
+  bool finished() const noexcept { return finished_flag_.load(std::memory_order_acquire); }
+  // Builds a telemetry sample of the current state (used for the final end-of-run sample too).
+  monitor::TelemetrySample make_sample(int64_t now_ns, bool end_of_run) noexcept;
+
+ private:
+  void on_frame(const link::Frame& frame, int64_t now_ns) noexcept;
+  void emit(RigEventKind kind, int64_t now_ns, int64_t value = 0) noexcept;
+  void send_sensor_frame(int64_t now_ns) noexcept;
+
+  RigLoopConfig cfg_;
+  plant::Plant& plant_;
+  link::FramedLink& link_;
+  TelemetryQueue& telemetry_;
+  EventQueue& events_;
+  const rt::LoopStats* loop_stats_ = nullptr;
+  RigLoopResults results_;
+
+  // Send times of recent sensor frames, indexed by seq, to match the DUT's answers.
+  struct SentFrame {
+    uint32_t seq = 0;
+    int64_t sent_ns = -1;
+  };
+  std::array<SentFrame, 1024> sent_{};
+  uint32_t sensor_seq_ = 0;
+  uint32_t heartbeat_seq_ = 0;
+  uint64_t telemetry_seq_ = 0;
+  uint64_t steps_since_sensor_ = 0, steps_since_telemetry_ = 0;
+  int64_t start_ns_ = 0, next_heartbeat_ns_ = 0;
+  int64_t last_actuator_ns_ = 0;
+  int64_t last_dut_latency_ns_ = -1;
+  bool dut_alive_ = false;
+  bool link_up_ = true;
+  std::array<double, monitor::kMaxActuators> duty_{};
+  // Telemetry aggregates since the previous sample.
+  int64_t window_latency_max_ns_ = 0, window_exec_max_ns_ = 0, last_latency_ns_ = 0;
+  std::atomic<bool> started_flag_{false};
+  std::atomic<bool> finished_flag_{false};
+};
+
+}  // namespace hil::rig

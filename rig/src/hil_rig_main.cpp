@@ -1,0 +1,290 @@
+// hil-rig: the real-time process. Emulates a plant, talks to the DUT over a serial link, publishes
+// telemetry over DDS and prints what the run showed.
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <spdlog/spdlog.h>
+
+#include "hil/link/framed_link.hpp"
+#include "hil/link/serial_port.hpp"
+#include "hil/monitor/telemetry_publisher.hpp"
+#include "hil/plant/config_error.hpp"
+#include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/rig/dut_process.hpp"
+#include "hil/rig/rig_loop.hpp"
+#include "hil/rig/rig_report.hpp"
+#include "hil/rig/telemetry_pump.hpp"
+#include "hil/rt/clock.hpp"
+#include "hil/rt/periodic_loop.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+struct Options {
+  std::string rig_name = "rig";
+  std::string plant = "rwp";
+  std::string plant_config;  // default: config/plants/<plant>.toml found next to the binary
+  std::optional<double> initial_angle_deg;
+  std::string link = "pty";
+  std::string device;
+  int baud = 115200;
+  std::string dut_cmd;
+  std::string pty_link;  // symlink to the pty slave for a DUT started by someone else
+  double duration_s = 10.0;
+  double wait_for_dut_s = 2.0;
+  double wait_for_monitor_s = 0.0;
+  double sensor_rate_hz = 1000.0;
+  double telemetry_rate_hz = 1000.0;
+  double dut_timeout_ms = 50.0;
+  std::string on_dut_silent = "zero";
+  std::string dds_config;
+  bool no_telemetry = false;
+  int priority = 80;
+  int cpu = -1;
+  bool require_rt = false;
+  std::string overrun_policy = "catch-up";
+  std::string report_json;
+  bool quiet = false;
+};
+
+// Finds config/plants/<plant>.toml: in the working directory, then beside the build tree or the
+// installed binary (<prefix>/bin/../share/hil-rig/...).
+std::string find_plant_config(const std::string& plant) {
+  const fs::path rel = fs::path("config") / "plants" / (plant + ".toml");
+  std::vector<fs::path> candidates{rel};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / ".." / ".." / rel);
+    candidates.push_back(exe.parent_path() / ".." / "share" / "hil-rig" / "plants" / (plant + ".toml"));
+  }
+  for (const auto& c : candidates) {
+    if (fs::exists(c)) return fs::weakly_canonical(c).string();
+  }
+  throw std::runtime_error("no configuration for plant '" + plant + "': looked for " +
+                           rel.string() + " here and beside " + exe.string() +
+                           "; give one with --plant-config");
+}
+
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+int run(const Options& opt) {
+  const sigset_t signals = stop_signals();
+  // Threads created from here on inherit the blocked mask; only main() takes the signals.
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  const std::string plant_config = opt.plant_config.empty() ? find_plant_config(opt.plant) : opt.plant_config;
+  auto params = hil::plant::load_rwp_params(plant_config);
+  if (opt.initial_angle_deg) params.initial_state[0] = *opt.initial_angle_deg * kDegToRad;
+  hil::plant::ReactionWheelPendulum plant(params);
+
+  const double loop_rate_hz = params.rate_hz;
+  const auto divider = [&](double rate_hz, const char* name) {
+    const double d = loop_rate_hz / rate_hz;
+    if (rate_hz <= 0 || d < 1.0 || std::abs(d - std::round(d)) > 1e-9) {
+      throw std::runtime_error(fmt::format("--{} {} Hz: must divide the plant rate {} Hz (allowed: {} / N, N >= 1)",
+                                           name, rate_hz, loop_rate_hz, loop_rate_hz));
+    }
+    return static_cast<uint32_t>(std::lround(d));
+  };
+
+  // The link: a pty whose slave the DUT opens, or a real serial device.
+  std::optional<hil::link::FramedLink> link;
+  if (opt.link == "pty") {
+    link.emplace(hil::link::SerialPort::create_pty_master(opt.baud));
+    if (!opt.pty_link.empty()) {
+      fs::remove(opt.pty_link);
+      fs::create_symlink(link->port().path(), opt.pty_link);
+    }
+  } else {
+    link.emplace(hil::link::SerialPort::open_device(opt.device, opt.baud));
+  }
+  const std::string link_path = link->port().path();
+
+  hil::rig::RigLoopConfig lc;
+  lc.plant_step_s = 1.0 / loop_rate_hz;
+  lc.sensor_divider = divider(opt.sensor_rate_hz, "sensor-rate-hz");
+  lc.telemetry_divider = divider(opt.telemetry_rate_hz, "telemetry-rate-hz");
+  lc.dut_timeout_ns = static_cast<int64_t>(opt.dut_timeout_ms * 1e6);
+  lc.wait_for_dut_ns = static_cast<int64_t>(opt.wait_for_dut_s * 1e9);
+  lc.zero_duty_when_silent = opt.on_dut_silent == "zero";
+  lc.settle_window_start_s = opt.duration_s / 2.0;
+  lc.max_plant_steps = static_cast<uint64_t>(std::llround(opt.duration_s * loop_rate_hz));
+
+  // Telemetry: DDS publisher on a non-RT thread.
+  std::unique_ptr<hil::monitor::TelemetryPublisher> publisher;
+  if (!opt.no_telemetry) {
+    if (!opt.dds_config.empty()) hil::monitor::TelemetryPublisher::use_dds_config(opt.dds_config);
+    publisher = std::make_unique<hil::monitor::TelemetryPublisher>(opt.rig_name);
+    if (opt.wait_for_monitor_s > 0) {
+      const bool seen = publisher->wait_for_reader(
+          std::chrono::milliseconds(static_cast<int64_t>(opt.wait_for_monitor_s * 1000)));
+      if (seen) {
+        spdlog::info("telemetry reader matched");
+      } else {
+        spdlog::warn("no telemetry reader after {:.1f} s; running anyway", opt.wait_for_monitor_s);
+      }
+    }
+  }
+  auto telemetry_queue = std::make_unique<hil::rig::TelemetryQueue>();
+  auto event_queue = std::make_unique<hil::rig::EventQueue>();
+  hil::rig::TelemetryPump pump(*telemetry_queue, *event_queue, publisher.get());
+
+  auto task = std::make_unique<hil::rig::RigLoop>(lc, plant, *link, *telemetry_queue, *event_queue);
+  hil::rt::LoopConfig loop_config;
+  loop_config.period_ns = static_cast<int64_t>(std::llround(1e9 / loop_rate_hz));
+  loop_config.overrun_policy = opt.overrun_policy == "skip" ? hil::rt::OverrunPolicy::kSkip
+                                                            : hil::rt::OverrunPolicy::kCatchUp;
+  loop_config.thread.priority = opt.priority;
+  loop_config.thread.cpu = opt.cpu;
+  auto loop = std::make_unique<hil::rt::PeriodicLoop>(loop_config, *task);
+  task->attach_loop_stats(&loop->stats());
+
+  hil::rig::DutProcess dut;
+  pump.start();
+  loop->start();
+  for (const auto& note : loop->grant().notes) spdlog::info("rt: {}", note);
+  if (!loop->grant().fully_granted()) {
+    if (opt.require_rt) {
+      loop->stop();
+      pump.stop();
+      spdlog::error("--require-rt: real-time configuration not fully granted (see above); refusing to run");
+      return 4;
+    }
+    spdlog::warn("real-time configuration not fully granted: timing figures of this run are not real-time");
+  }
+  if (!opt.dut_cmd.empty()) {
+    dut.start(opt.dut_cmd, link_path);
+    spdlog::info("DUT started: {} (pid {})", dut.command(), dut.pid());
+  } else {
+    spdlog::info("waiting for a DUT on {}", opt.pty_link.empty() ? link_path : opt.pty_link);
+  }
+
+  // Wait for the end of the run, or a signal. A second signal kills at once (default action).
+  bool interrupted = false;
+  const timespec tick = hil::rt::to_timespec(20'000'000);
+  const int64_t hard_deadline = hil::rt::monotonic_ns() +
+                                static_cast<int64_t>((opt.duration_s * 2 + opt.wait_for_dut_s + 10) * 1e9);
+  while (!task->finished()) {
+    const int sig = sigtimedwait(&signals, nullptr, &tick);
+    if (sig == SIGINT || sig == SIGTERM) {
+      spdlog::warn("signal {} received: stopping at the next cycle boundary", sig);
+      interrupted = true;
+      signal(SIGINT, SIG_DFL);
+      signal(SIGTERM, SIG_DFL);
+      pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);
+      break;
+    }
+    if (hil::rt::monotonic_ns() > hard_deadline) {
+      spdlog::error("run did not finish in time (plant stepping far slower than real time?)");
+      break;
+    }
+  }
+  loop->stop();
+  // The loop thread is joined: this thread may now produce the final sample.
+  const int64_t end_ns = hil::rt::monotonic_ns();
+  telemetry_queue->try_push(task->make_sample(end_ns, true));
+  pump.stop();
+  if (!opt.dut_cmd.empty()) spdlog::info("DUT {}", dut.stop());
+  if (!opt.pty_link.empty()) fs::remove(opt.pty_link);
+
+  hil::rig::RunDescription run;
+  run.rig_name = opt.rig_name;
+  run.plant = opt.plant;
+  run.plant_config = plant_config;
+  run.link = opt.link;
+  run.link_path = link_path;
+  run.dut_command = dut.command();
+  run.duration_s = opt.duration_s;
+  run.loop_rate_hz = loop_rate_hz;
+  run.sensor_rate_hz = opt.sensor_rate_hz;
+  run.telemetry_rate_hz = opt.telemetry_rate_hz;
+  run.initial_angle_rad = params.initial_state[0];
+  run.rt_notes = loop->grant().notes;
+  run.rt_fully_granted = loop->grant().fully_granted();
+  hil::rig::TelemetryFigures tf;
+  tf.enabled = publisher != nullptr;
+  tf.pushed = task->results().telemetry_pushed;
+  tf.queue_drops = telemetry_queue->drops();
+  if (publisher) {
+    tf.published = publisher->published();
+    tf.publish_errors = publisher->errors();
+  }
+  auto report = hil::rig::make_report(run, task->results(), loop->stats(), link->stats(), tf,
+                                      pump.events(), lc);
+  report["interrupted"] = interrupted;
+  if (!opt.quiet) std::cout << hil::rig::report_to_text(report) << std::flush;
+  if (!opt.report_json.empty()) {
+    std::ofstream out(opt.report_json);
+    if (!out) throw std::runtime_error("cannot write --report-json " + opt.report_json);
+    out << report.dump(2) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-rig: real-time plant emulator for hardware-in-the-loop tests"};
+  Options opt;
+  app.add_option("--rig-name", opt.rig_name, "name of this rig on the DDS domain");
+  app.add_option("--plant", opt.plant, "plant model")->check(CLI::IsMember({"rwp"}));
+  app.add_option("--plant-config", opt.plant_config, "plant TOML (default config/plants/<plant>.toml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--initial-angle-deg", opt.initial_angle_deg, "override the initial angle from upright, deg")
+      ->check(CLI::Range(-180.0, 180.0));
+  app.add_option("--link", opt.link, "DUT link: pty (a pseudo-terminal the DUT opens) or serial")
+      ->check(CLI::IsMember({"pty", "serial"}));
+  app.add_option("--device", opt.device, "serial device for --link serial");
+  app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
+  app.add_option("--dut-cmd", opt.dut_cmd, "command that starts the DUT; {tty} is replaced by the link path");
+  app.add_option("--pty-link", opt.pty_link, "create this symlink to the pty slave (for a DUT started elsewhere)");
+  app.add_option("--duration", opt.duration_s, "plant time to run, s")->check(CLI::Range(0.001, 1e7));
+  app.add_option("--wait-for-dut", opt.wait_for_dut_s, "hold the plant until the DUT answers, at most this long, s (0 = start at once)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--wait-for-monitor", opt.wait_for_monitor_s, "wait up to this long for a telemetry reader before starting, s")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--sensor-rate-hz", opt.sensor_rate_hz, "sensor frame rate, Hz (divides the plant rate)");
+  app.add_option("--telemetry-rate-hz", opt.telemetry_rate_hz, "telemetry rate, Hz (divides the plant rate)");
+  app.add_option("--dut-timeout-ms", opt.dut_timeout_ms, "no actuator frame for this long = DUT silent, ms")
+      ->check(CLI::Range(1.0, 60000.0));
+  app.add_option("--on-dut-silent", opt.on_dut_silent, "PWM when the DUT is silent: zero or hold")
+      ->check(CLI::IsMember({"zero", "hold"}));
+  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML configuration (sets CYCLONEDDS_URI)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--no-telemetry", opt.no_telemetry, "do not publish telemetry over DDS");
+  app.add_option("--priority", opt.priority, "SCHED_FIFO priority of the loop thread")->check(CLI::Range(1, 99));
+  app.add_option("--cpu", opt.cpu, "pin the loop thread to this CPU (-1 = no pinning)")->check(CLI::Range(-1, 1023));
+  app.add_flag("--require-rt", opt.require_rt, "refuse to run unless SCHED_FIFO, affinity and mlockall are granted");
+  app.add_option("--overrun-policy", opt.overrun_policy, "after an overrun: catch-up (run the missed periods late) or skip (drop them)")
+      ->check(CLI::IsMember({"catch-up", "skip"}));
+  app.add_option("--report-json", opt.report_json, "also write the report as JSON to this file");
+  app.add_flag("--quiet", opt.quiet, "no text report");
+  CLI11_PARSE(app, argc, argv);
+  if (opt.link == "serial" && opt.device.empty()) {
+    std::cerr << "hil-rig: --link serial needs --device PATH\n";
+    return 2;
+  }
+  try {
+    return run(opt);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

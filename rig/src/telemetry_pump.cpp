@@ -1,0 +1,59 @@
+#include "hil/rig/telemetry_pump.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+namespace hil::rig {
+
+TelemetryPump::TelemetryPump(TelemetryQueue& telemetry, EventQueue& events,
+                             monitor::TelemetryPublisher* publisher)
+    : telemetry_(telemetry), events_(events), publisher_(publisher) {
+  events_log_.reserve(1024);
+}
+
+TelemetryPump::~TelemetryPump() { stop(); }
+
+void TelemetryPump::start() {
+  stop_.store(false);
+  thread_ = std::thread([this] { run(); });
+}
+
+void TelemetryPump::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+void TelemetryPump::drain() {
+  monitor::TelemetrySample sample;
+  while (telemetry_.try_pop(sample)) {
+    if (publisher_ != nullptr) publisher_->publish(sample);
+    drained_.fetch_add(1, std::memory_order_relaxed);
+  }
+  RigEvent ev;
+  while (events_.try_pop(ev)) {
+    events_log_.push_back(ev);
+    const auto level = ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kLinkDown ||
+                               ev.kind == RigEventKind::kDutWaitTimedOut
+                           ? spdlog::level::warn
+                           : spdlog::level::info;
+    if (ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kDutBack) {
+      spdlog::log(level, "event {} at t_sim={:.3f} s (silent for {:.1f} ms)", to_string(ev.kind),
+                  ev.sim_time_s, static_cast<double>(ev.value) / 1e6);
+    } else {
+      spdlog::log(level, "event {} at t_sim={:.3f} s", to_string(ev.kind), ev.sim_time_s);
+    }
+  }
+}
+
+void TelemetryPump::run() {
+  // Polling at 1 ms keeps at most ~10 samples in the queue at 10 kHz, far below its capacity,
+  // and keeps the loop thread free of any wake-up signalling (a futex would be a lock).
+  while (!stop_.load()) {
+    drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  drain();
+}
+
+}  // namespace hil::rig

@@ -1,0 +1,72 @@
+#include "hil/rt/periodic_loop.hpp"
+
+#include "hil/rt/clock.hpp"
+
+namespace hil::rt {
+
+PeriodicLoop::PeriodicLoop(LoopConfig config, CyclicTask& task)
+    : config_(config), task_(task) {}
+
+PeriodicLoop::~PeriodicLoop() { stop(); }
+
+void PeriodicLoop::start() {
+  stop_requested_.store(false);
+  configured_.store(false);
+  thread_ = std::thread([this] { run(); });
+  // Wait until the thread has set itself up so the caller can print what was granted.
+  while (!configured_.load(std::memory_order_acquire)) std::this_thread::yield();
+}
+
+void PeriodicLoop::stop() {
+  stop_requested_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+int64_t PeriodicLoop::schedule_next(const LoopConfig& config, int64_t deadline_ns, int64_t end_ns,
+                                    LoopStats& stats) noexcept {
+  const int64_t next = deadline_ns + config.period_ns;
+  if (end_ns <= next) return next;
+  ++stats.overruns;
+  // Releases that passed while this cycle ran: deadline + k * period for k = 1..passed.
+  const auto passed = static_cast<uint64_t>((end_ns - deadline_ns) / config.period_ns);
+  uint64_t skipped = passed;
+  if (config.overrun_policy == OverrunPolicy::kCatchUp) {
+    skipped = passed > config.max_catch_up_periods ? passed - config.max_catch_up_periods : 0;
+  }
+  stats.skipped_periods += skipped;
+  return next + static_cast<int64_t>(skipped) * config.period_ns;
+}
+
+void PeriodicLoop::run() {
+  if (config_.thread.lock_memory) {
+    lock_process_memory(grant_);
+  } else {
+    grant_.memory_locked = true;  // nothing asked, nothing missing
+    grant_.notes.emplace_back("memory: locking not asked");
+  }
+  apply_to_current_thread(config_.thread, grant_);
+  task_.on_start();
+  running_.store(true, std::memory_order_release);
+  configured_.store(true, std::memory_order_release);
+
+  int64_t deadline = monotonic_ns() + config_.period_ns;
+  deadline -= deadline % config_.period_ns;  // align to the period grid
+  for (uint64_t cycle = 0; !stop_requested_.load(std::memory_order_acquire); ++cycle) {
+    sleep_until_ns(deadline);  // returns at once for a late (catch-up) release
+    CycleInfo info;
+    info.cycle = cycle;
+    info.deadline_ns = deadline;
+    info.woke_ns = monotonic_ns();
+    info.latency_ns = info.woke_ns - deadline;
+    stats_.wakeup_latency.record(info.latency_ns);
+    task_.on_cycle(info);
+    const int64_t end = monotonic_ns();
+    stats_.exec_time.record(end - info.woke_ns);
+    ++stats_.cycles;
+    deadline = schedule_next(config_, deadline, end, stats_);
+  }
+  task_.on_stop();
+  running_.store(false, std::memory_order_release);
+}
+
+}  // namespace hil::rt

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# README command 1: the rig against the reference firmware, with the monitor.
+# hil-monitor starts first and waits; hil-rig starts hil-fw on the far side of a pty, waits for the
+# monitor to match, runs the reaction-wheel pendulum from 5 degrees for DURATION seconds (default
+# 10) and prints its report; the monitor prints its own (telemetry rate, sequence gaps, latency).
+# Reports as JSON land in out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+duration=${1:-10}
+scripts/install-deps.sh
+scripts/build.sh
+mkdir -p out
+dds=config/dds-loopback.xml
+build/bin/hil-monitor --dds-config "$dds" --rig main --exit-on-end-of-run --quiet \
+  --report-json out/monitor.json > out/monitor.txt 2>&1 &
+monitor_pid=$!
+rig_status=0
+build/bin/hil-rig --rig-name main --plant rwp --link pty \
+  --dut-cmd "build/bin/hil-fw --link {tty}" --duration "$duration" --initial-angle-deg 5 \
+  --dds-config "$dds" --wait-for-monitor 10 --report-json out/rig.json || rig_status=$?
+monitor_status=0
+wait "$monitor_pid" || monitor_status=$?
+echo
+cat out/monitor.txt
+echo
+echo "JSON reports: out/rig.json, out/monitor.json"
+exit $((rig_status != 0 ? rig_status : monitor_status))

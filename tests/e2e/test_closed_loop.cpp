@@ -1,0 +1,116 @@
+// End to end with real processes: hil-rig, hil-fw on the far side of a pty, hil-monitor over DDS.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "process.hpp"
+
+namespace {
+
+using hil::test::Process;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kDdsConfig = HIL_SOURCE_DIR "/config/dds-loopback.xml";
+
+json load_json(const std::string& path) {
+  const std::string text = hil::test::read_file(path);
+  if (text.empty()) throw std::runtime_error("missing or empty JSON report " + path);
+  return json::parse(text);
+}
+
+std::vector<json> events_of(const json& report, const std::string& kind) {
+  std::vector<json> out;
+  for (const auto& e : report["events"]) {
+    if (e["kind"] == kind) out.push_back(e);
+  }
+  return out;
+}
+
+// From 5 degrees the LQR firmware brings |theta| below 0.5 degrees within 2 s and keeps it there
+// to the end of a 10 s run; telemetry reaches the monitor at 1 kHz without a sequence gap.
+TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process monitor({HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-balance",
+                   "--exit-on-end-of-run", "--idle-timeout", "10", "--quiet", "--report-json",
+                   dir + "/monitor.json"},
+                  dir + "/monitor.log");
+  Process rig({HIL_RIG, "--rig-name", "e2e-balance", "--plant", "rwp", "--link", "pty",
+               "--dut-cmd", std::string(HIL_FW) + " --link {tty}", "--duration", "10",
+               "--initial-angle-deg", "5", "--dds-config", kDdsConfig, "--wait-for-monitor", "10",
+               "--report-json", dir + "/rig.json"},
+              dir + "/rig.log");
+  ASSERT_EQ(rig.wait(60s), 0) << hil::test::read_file(dir + "/rig.log");
+  ASSERT_EQ(monitor.wait(30s), 0) << hil::test::read_file(dir + "/monitor.log");
+  const json r = load_json(dir + "/rig.json");
+  SCOPED_TRACE(r.dump(2));
+
+  const auto& b = r["balance"];
+  EXPECT_NEAR(r["rig"]["initial_angle_deg"].get<double>(), 5.0, 1e-9);
+  EXPECT_NEAR(b["plant_time_s"].get<double>(), 10.0, 1e-3);
+  EXPECT_GT(b["max_abs_angle_deg"].get<double>(), 4.9);  // it really started at 5 degrees
+  EXPECT_GE(b["last_time_above_threshold_s"].get<double>(), 0.0);
+  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(), 2.0);  // below 0.5 deg within 2 s, for good
+  EXPECT_LT(b["max_abs_angle_window_deg"].get<double>(), 0.5);
+  EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
+  EXPECT_GT(r["dut_latency"]["count"].get<uint64_t>(), 1900u);  // ~200 Hz answers over 10 s
+  EXPECT_TRUE(events_of(r, "dut_silent").empty());
+
+  const json m = load_json(dir + "/monitor.json");
+  SCOPED_TRACE(m.dump(2));
+  const auto& rig_m = m["rigs"]["e2e-balance"];
+  EXPECT_EQ(rig_m["gap_events"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rig_m["missing_samples"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rig_m["first_seq"].get<uint64_t>(), 0u);
+  // Every sample the rig produced arrived: the 1 kHz stream plus the end-of-run sample.
+  EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(), r["telemetry"]["pushed"].get<uint64_t>() + 1);
+  EXPECT_GT(rig_m["samples_received"].get<uint64_t>(), 9'900u);
+  EXPECT_EQ(r["telemetry"]["queue_drops"].get<uint64_t>(), 0u);
+}
+
+// The firmware stops after 1 s: the pendulum falls, the rig reports the DUT silent within 100 ms,
+// nothing crashes; a new firmware process connects and frames flow again.
+TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string tty = dir + "/dut.tty";
+  Process rig({HIL_RIG, "--rig-name", "e2e-silent", "--link", "pty", "--pty-link", tty,
+               "--duration", "6", "--wait-for-dut", "10", "--no-telemetry", "--report-json",
+               dir + "/rig.json"},
+              dir + "/rig.log");
+  for (int i = 0; i < 500 && access(tty.c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(access(tty.c_str(), F_OK), 0) << hil::test::read_file(dir + "/rig.log");
+  {
+    Process fw1({HIL_FW, "--link", tty, "--exit-after", "1"}, dir + "/fw1.log");
+    ASSERT_EQ(fw1.wait(10s), 0) << hil::test::read_file(dir + "/fw1.log");
+  }
+  // Long enough for a well-balanced pendulum (|theta| ~ 0.01 deg) to fall: e^(6.45/s * 1.2 s) ~ 2000.
+  std::this_thread::sleep_for(2500ms);
+  Process fw2({HIL_FW, "--link", tty}, dir + "/fw2.log");
+  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  fw2.wait(5s);  // exits when the rig hangs up
+  const json r = load_json(dir + "/rig.json");
+  SCOPED_TRACE(r.dump(2));
+
+  const auto silent = events_of(r, "dut_silent");
+  const auto back = events_of(r, "dut_back");
+  ASSERT_EQ(silent.size(), 1u);
+  ASSERT_EQ(back.size(), 1u);
+  // Reported within 100 ms of the last actuator frame (value: silence when reported).
+  EXPECT_LT(silent[0]["value_ms"].get<double>(), 100.0);
+  EXPECT_GT(silent[0]["value_ms"].get<double>(), 40.0);
+  EXPECT_NEAR(silent[0]["sim_time_s"].get<double>(), 1.0, 0.3);
+  EXPECT_GT(back[0]["sim_time_s"].get<double>(), silent[0]["sim_time_s"].get<double>() + 1.0);
+  EXPECT_FALSE(events_of(r, "link_down").empty());
+  EXPECT_FALSE(events_of(r, "link_up").empty());
+  EXPECT_GE(r["link"]["hangups"].get<uint64_t>(), 1u);
+  EXPECT_GE(r["link"]["reconnects"].get<uint64_t>(), 1u);
+  // The pendulum fell while nobody controlled it (more than 20 degrees from upright).
+  EXPECT_GT(r["balance"]["max_abs_angle_deg"].get<double>(), 20.0);
+  // Frames flowed after the reconnect: ~200 Hz for the last ~2.5 s on top of the first second.
+  EXPECT_GT(r["dut_latency"]["actuator_frames"].get<uint64_t>(), 200u + 300u);
+  EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
+}
+
+}  // namespace

@@ -1,0 +1,130 @@
+// The loop thread must not touch the heap after start-up. This runs the rig's real loop for 2 s
+// with every feature on — RWP plant, pty link with a DUT answering on the far side (which goes
+// silent and comes back, so the event paths run too), telemetry through the queue to DDS, events to
+// spdlog, timing statistics — and counts every malloc/free/new/delete made on the loop thread.
+#include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <memory>
+#include <thread>
+#include <variant>
+
+#include "alloc_counter.hpp"
+#include "hil/link/framed_link.hpp"
+#include "hil/link/serial_port.hpp"
+#include "hil/monitor/telemetry_publisher.hpp"
+#include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/rig/rig_loop.hpp"
+#include "hil/rig/telemetry_pump.hpp"
+#include "hil/rt/clock.hpp"
+#include "hil/rt/periodic_loop.hpp"
+
+namespace {
+
+// Starts counting once the wrapped task's start-up is over: everything after is the loop proper.
+class CountingTask final : public hil::rt::CyclicTask {
+ public:
+  explicit CountingTask(hil::rt::CyclicTask& inner) : inner_(inner) {}
+  void on_start() override {
+    inner_.on_start();
+    hil::test::start_counting_this_thread();
+  }
+  void on_cycle(const hil::rt::CycleInfo& info) noexcept override { inner_.on_cycle(info); }
+  // The thread's own exit (std::thread frees its state) is not part of the loop.
+  void on_stop() override { hil::test::stop_counting_this_thread(); }
+
+ private:
+  hil::rt::CyclicTask& inner_;
+};
+
+// A DUT on the pty slave: answers sensor frames at 200 Hz; silent between 0.8 s and 1.2 s.
+void run_fake_dut(const std::string& tty, std::atomic<bool>& stop) {
+  hil::link::FramedLink link(hil::link::SerialPort::open_device(tty, 115200));
+  uint32_t last_seq = 0, dut_seq = 0;
+  bool have = false;
+  const int64_t start = hil::rt::monotonic_ns();
+  int64_t next = start;
+  while (!stop.load()) {
+    link.poll([&](const hil::link::Frame& f) {
+      if (const auto* s = std::get_if<hil::link::SensorFrame>(&f)) {
+        last_seq = s->seq;
+        have = true;
+      }
+    });
+    const double t = static_cast<double>(hil::rt::monotonic_ns() - start) * 1e-9;
+    if (have && hil::rt::monotonic_ns() >= next && (t < 0.8 || t > 1.2)) {
+      hil::link::ActuatorFrame a;
+      a.dut_seq = dut_seq++;
+      a.sensor_seq = last_seq;
+      a.channel_count = 1;
+      a.duty_q15[0] = hil::link::duty_to_q15(0.1);
+      link.send(a);
+      next += 5'000'000;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+TEST(RigLoop, NoHeapAllocationOnTheLoopThreadWithEveryFeatureOn) {
+  // The counter itself must work, or a 0 below proves nothing.
+  hil::test::reset_counted_allocations();
+  hil::test::start_counting_this_thread();
+  // Called as functions (a new-expression may be elided by the compiler).
+  void* volatile probe = ::operator new(16);
+  ::operator delete(probe);
+  hil::test::stop_counting_this_thread();
+  ASSERT_EQ(hil::test::counted_allocations(), 2u);  // one new, one delete
+  hil::test::reset_counted_allocations();
+
+  hil::plant::RwpParams params;
+  params.initial_state = {0.0872665, 0, 0, 0};
+  hil::plant::ReactionWheelPendulum plant(params);
+  hil::link::FramedLink link(hil::link::SerialPort::create_pty_master(115200));
+
+  hil::monitor::TelemetryPublisher::use_dds_config(HIL_SOURCE_DIR "/config/dds-loopback.xml");
+  auto publisher = std::make_unique<hil::monitor::TelemetryPublisher>("alloc-test");
+  auto telemetry = std::make_unique<hil::rig::TelemetryQueue>();
+  auto events = std::make_unique<hil::rig::EventQueue>();
+  hil::rig::TelemetryPump pump(*telemetry, *events, publisher.get());
+
+  hil::rig::RigLoopConfig cfg;
+  cfg.wait_for_dut_ns = 0;
+  cfg.dut_timeout_ns = 50'000'000;
+  auto task = std::make_unique<hil::rig::RigLoop>(cfg, plant, link, *telemetry, *events);
+  CountingTask counting(*task);
+  hil::rt::LoopConfig lc;
+  lc.period_ns = 100'000;
+  auto loop = std::make_unique<hil::rt::PeriodicLoop>(lc, counting);
+  task->attach_loop_stats(&loop->stats());
+
+  std::atomic<bool> stop_dut{false};
+  pump.start();
+  loop->start();
+  std::thread dut([&] { run_fake_dut(link.port().path(), stop_dut); });
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  loop->stop();
+  stop_dut.store(true);
+  dut.join();
+  pump.stop();
+
+  EXPECT_EQ(hil::test::counted_allocations(), 0u)
+      << (hil::test::counts_malloc() ? "malloc and operator new counted"
+                                     : "operator new counted (sanitizer build)");
+  // Every feature really ran.
+  const auto& r = task->results();
+  EXPECT_GT(loop->stats().cycles, 5'000u);
+  EXPECT_GT(r.sensor_frames, 1'000u);
+  EXPECT_GT(r.actuator_frames, 100u);
+  EXPECT_GT(r.telemetry_pushed, 1'000u);
+  EXPECT_GT(publisher->published(), 1'000u);
+  bool silent = false, back = false;
+  for (const auto& e : pump.events()) {
+    silent |= e.kind == hil::rig::RigEventKind::kDutSilent;
+    back |= e.kind == hil::rig::RigEventKind::kDutBack;
+  }
+  EXPECT_TRUE(silent);
+  EXPECT_TRUE(back);
+}
+
+}  // namespace

@@ -1,0 +1,8 @@
+# Test-only helpers. hil_test_alloc_counter must be linked into an executable (it replaces the global
+# allocation functions), so it is an OBJECT library.
+add_library(hil_test_alloc_counter OBJECT alloc_counter.cpp)
+target_include_directories(hil_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(hil_test_process process.cpp)
+target_include_directories(hil_test_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+hil_warnings(hil_test_process)
