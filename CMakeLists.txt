@@ -39,10 +39,14 @@ find_package(GTest REQUIRED)
 
 add_subdirectory(rt)
 add_subdirectory(plant_emulator)
+add_subdirectory(model_tools)
 add_subdirectory(dut_link)
 add_subdirectory(monitor)
 add_subdirectory(firmware)
 add_subdirectory(rig)
+add_subdirectory(soak)
 
 enable_testing()
 add_subdirectory(tests)
+
+include(HilInstall)

@@ -4,10 +4,17 @@ add_library(hil_rig_core
   src/rig_loop.cpp
   src/dut_process.cpp
   src/telemetry_pump.cpp
-  src/rig_report.cpp)
+  src/rig_report.cpp
+  src/bench_timing.cpp
+  src/cycle_counter_task.cpp
+  src/systemd_notifier.cpp)
 target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_link hil_monitor
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
+# sd_notify (READY / WATCHDOG / STOPPING) for Type=notify units: see docs/deployment.md.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_link_libraries(hil_rig_core PRIVATE PkgConfig::SYSTEMD)
 hil_warnings(hil_rig_core)
 
 add_executable(hil-rig src/hil_rig_main.cpp)

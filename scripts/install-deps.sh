@@ -8,6 +8,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   rt-tests
+  qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio
 )
 missing=()
 for p in "${packages[@]}"; do

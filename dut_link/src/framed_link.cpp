@@ -130,4 +130,19 @@ void FramedLink::on_hangup() noexcept {
   }
 }
 
+std::size_t FramedLink::receive(FrameHandler& handler) noexcept {
+  int64_t rx_time_ns = 0;
+  bool stamped = false;
+  return poll([&](const Frame& frame) {
+    // One timestamp per receive() call: the frames of one call were read together.
+    if (!stamped) {
+      timespec ts{};
+      clock_gettime(CLOCK_MONOTONIC, &ts);
+      rx_time_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+      stamped = true;
+    }
+    handler.on_frame(frame, rx_time_ns);
+  });
+}
+
 }  // namespace hil::link

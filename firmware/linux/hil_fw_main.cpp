@@ -8,30 +8,82 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <variant>
 
 #include "hil/fw/rwp_lqr_controller.hpp"
+#include "hil/link/can_link.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/thread_config.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
+// Calls a callable for every frame a DutLink delivers.
+template <class OnFrame>
+class CallbackHandler final : public hil::link::FrameHandler {
+ public:
+  explicit CallbackHandler(OnFrame& f) : f_(f) {}
+  void on_frame(const hil::link::Frame& frame, int64_t) noexcept override { f_(frame); }
+
+ private:
+  OnFrame& f_;
+};
+
 struct Options {
   std::string link_path;
-  int baud = 115200;
+  // --link can:IFACE: SocketCAN (docs/can.md) with these settings.
+  uint32_t can_id_base = hil::link::kCanIdBaseDefault;
+  bool can_fd = false;
+  int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
   double rate_hz = 200.0;
-  double exit_after_s = 0.0;  // fault: stop answering (exit) after this time; 0 = never
+  double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
   double rig_timeout_s = 2.0;  // exit when the rig has been silent this long after it spoke
+  // timer: control runs on the DUT's own 200 Hz clock, on the newest sensor frame (as an MCU timer
+  // interrupt would); sensor: control runs when every Nth sensor frame arrives (N = divider).
+  std::string trigger = "timer";
+  uint32_t sensor_divider = 5;
   bool quiet = false;
+  int priority = 70;  // SCHED_FIFO: an MCU's control loop is deterministic, so is its stand-in
 };
 
 int run(const Options& opt) {
   using hil::rt::monotonic_ns;
-  hil::link::FramedLink link(hil::link::SerialPort::open_device(opt.link_path, opt.baud));
+  if (opt.priority > 0) {
+    hil::rt::RtGrant grant;
+    hil::rt::ThreadConfig tc;
+    tc.priority = opt.priority;
+    hil::rt::lock_process_memory(grant);
+    hil::rt::apply_to_current_thread(tc, grant);
+    if (!grant.fully_granted()) {
+      for (const auto& n : grant.notes) std::fprintf(stderr, "hil-fw: rt: %s\n", n.c_str());
+    }
+  }
+  // The link: a serial device / pty slave, or a SocketCAN interface ("can:IFACE").
+  std::unique_ptr<hil::link::DutLink> link_owner;
+  hil::link::FramedLink* serial = nullptr;
+  hil::link::CanLink* can = nullptr;
+  if (opt.link_path.rfind("can:", 0) == 0) {
+    hil::link::CanLinkConfig cc;
+    cc.iface = opt.link_path.substr(4);
+    cc.id_base = opt.can_id_base;
+    cc.fd = opt.can_fd;
+    auto c = std::make_unique<hil::link::CanLink>(cc);
+    can = c.get();
+    link_owner = std::move(c);
+  } else {
+    auto f = std::make_unique<hil::link::FramedLink>(
+        hil::link::SerialPort::open_device(opt.link_path, opt.baud));
+    serial = f.get();
+    link_owner = std::move(f);
+  }
+  hil::link::DutLink& link = *link_owner;
+  // The fd to wait on; a serial device's fd changes when it is reopened after a hang-up.
+  const auto wait_fd = [&] { return can != nullptr ? can->fd() : serial->port().fd(); };
 
   hil::fw::RwpControllerConfig cfg;
   cfg.control_period_s = 1.0 / opt.rate_hz;
@@ -45,29 +97,37 @@ int run(const Options& opt) {
   int64_t last_rig_frame_ns = 0;
   uint32_t dut_seq = 0, hb_seq = 0;
   bool rig_lost_reported = false;
+  int64_t first_output_ns = 0;  // the --exit-after clock starts with the first output
 
+  const bool sensor_trigger = opt.trigger == "sensor";
+  auto send_output = [&] {
+    hil::link::ActuatorFrame a;
+    a.dut_seq = dut_seq++;
+    a.sensor_seq = controller.sensor_seq_used();
+    a.channel_count = 1;
+    a.duty_q15[0] = hil::link::duty_to_q15(controller.update());
+    link.send(a);
+    if (first_output_ns == 0) first_output_ns = monotonic_ns();
+  };
   auto on_frame = [&](const hil::link::Frame& frame) {
     if (const auto* s = std::get_if<hil::link::SensorFrame>(&frame)) {
-      if (s->channel_count >= 2) controller.on_sensor(s->seq, s->counts[0], s->counts[1]);
+      if (s->channel_count >= 2) {
+        controller.on_sensor(s->seq, s->counts[0], s->counts[1]);
+        if (sensor_trigger && s->seq % opt.sensor_divider == 0) send_output();
+      }
     }
     last_rig_frame_ns = monotonic_ns();
   };
 
   while (!g_stop) {
     const int64_t now = monotonic_ns();
-    if (opt.exit_after_s > 0 && now - start_ns >= static_cast<int64_t>(opt.exit_after_s * 1e9)) {
+    if (opt.exit_after_s > 0 && first_output_ns != 0 &&
+        now - first_output_ns >= static_cast<int64_t>(opt.exit_after_s * 1e9)) {
       if (!opt.quiet) std::fprintf(stderr, "hil-fw: --exit-after %.3f s reached, exiting\n", opt.exit_after_s);
       return 0;
     }
     if (now >= next_tick) {
-      if (controller.has_sensor()) {
-        hil::link::ActuatorFrame a;
-        a.dut_seq = dut_seq++;
-        a.sensor_seq = controller.sensor_seq_used();
-        a.channel_count = 1;
-        a.duty_q15[0] = hil::link::duty_to_q15(controller.update());
-        link.send(a);
-      }
+      if (!sensor_trigger && controller.has_sensor()) send_output();
       // Keep the phase of the 200 Hz timer, like a hardware timer interrupt would.
       do next_tick += period_ns; while (next_tick <= now);
     }
@@ -93,11 +153,12 @@ int run(const Options& opt) {
     if (link.state() == hil::link::LinkState::kDown) {
       hil::rt::sleep_until_ns(monotonic_ns() + 10'000'000);
     } else if (wait_ns > 0) {
-      pollfd pfd{link.port().fd(), POLLIN, 0};
+      pollfd pfd{wait_fd(), POLLIN, 0};
       const timespec timeout = hil::rt::to_timespec(wait_ns);
       ::ppoll(&pfd, 1, &timeout, nullptr);
     }
-    link.poll(on_frame);
+    CallbackHandler handler(on_frame);
+    link.receive(handler);
   }
   return 0;
 }
@@ -107,13 +168,21 @@ int run(const Options& opt) {
 int main(int argc, char** argv) {
   CLI::App app{"hil-fw: reference DUT firmware (reaction-wheel pendulum LQR), host build"};
   Options opt;
-  app.add_option("--link", opt.link_path, "serial device or pty slave path")->required();
+  app.add_option("--link", opt.link_path, "serial device or pty slave path, or can:IFACE for SocketCAN")->required();
+  app.add_option("--can-id-base", opt.can_id_base, "with --link can:IFACE: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
+      ->check(CLI::Range(0u, 0x7F0u));
+  app.add_flag("--can-fd", opt.can_fd, "with --link can:IFACE: send CAN FD frames (interface MTU 72)");
   app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
   app.add_option("--rate-hz", opt.rate_hz, "control rate in Hz")->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--exit-after", opt.exit_after_s, "fault injection: exit after this many seconds (0 = never)")
+  app.add_option("--exit-after", opt.exit_after_s, "fault injection: exit this many seconds after the first control output (0 = never)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--rig-timeout", opt.rig_timeout_s, "exit when no frame from the rig for this long, s")
       ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--trigger", opt.trigger, "what starts a control period: timer (own 200 Hz clock) or sensor (every Nth sensor frame)")
+      ->check(CLI::IsMember({"timer", "sensor"}));
+  app.add_option("--sensor-divider", opt.sensor_divider, "with --trigger sensor: run on every Nth sensor frame")
+      ->check(CLI::Range(1u, 1000u));
+  app.add_option("--priority", opt.priority, "SCHED_FIFO priority (0 = stay SCHED_OTHER)")->check(CLI::Range(0, 99));
   app.add_flag("--quiet", opt.quiet, "no informational messages");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);

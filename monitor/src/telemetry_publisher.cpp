@@ -83,8 +83,23 @@ bool TelemetryPublisher::wait_for_reader(std::chrono::milliseconds timeout,
     }
     return false;
   };
-  return detail::wait_for_match(participant_, writer_, detail::MatchSide::kWriter, timeout,
-                                watches_this_rig);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!detail::wait_for_match(participant_, writer_, detail::MatchSide::kWriter, timeout,
+                              watches_this_rig)) {
+    return false;
+  }
+  // Handshake: the writer can match a reader before that reader has discovered the writer, and
+  // the first samples then got lost now and then (1 run in 25 under ctest -j2). An ACK can only
+  // come from a reader that knows the writer, so acknowledging a key-only dispose (readers see an
+  // instance-state change, no data; TelemetrySubscriber::take skips it) proves that the samples
+  // published from now on reach every matched reader.
+  hil_Telemetry key{};
+  to_dds(rig_name_, TelemetrySample{}, key);
+  const dds_return_t rc = dds_dispose(writer_, &key);
+  if (rc < 0) detail::throw_dds_error("cannot write the DDS reader handshake (dispose)", rc);
+  const auto remaining = std::max(std::chrono::steady_clock::duration::zero(),
+                                  deadline - std::chrono::steady_clock::now());
+  return dds_wait_for_acks(writer_, detail::to_dds_duration(remaining)) == DDS_RETCODE_OK;
 }
 
 bool TelemetryPublisher::wait_for_acks(std::chrono::milliseconds timeout) {

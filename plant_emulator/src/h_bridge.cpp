@@ -7,7 +7,10 @@
 
 namespace hil::plant {
 
-HBridge::HBridge(const HBridgeParams& params) : params_(params) {
+HBridge::HBridge(const HBridgeParams& params)
+    : params_(params),
+      supply_V_(params.supply_V),
+      dead_time_duty_(params.dead_time_s * params.pwm_frequency_hz) {
   // Negated comparisons so that NaN is rejected too.
   if (!(params.supply_V > 0.0 && params.supply_V <= 1000.0)) {
     throw std::invalid_argument("HBridgeParams: supply_V = " + std::to_string(params.supply_V) +
@@ -17,12 +20,41 @@ HBridge::HBridge(const HBridgeParams& params) : params_(params) {
     throw std::invalid_argument("HBridgeParams: max_duty = " + std::to_string(params.max_duty) +
                                 ": out of range; allowed (0, 1]");
   }
+  if (!(params.dead_zone_duty >= 0.0 && params.dead_zone_duty < 1.0)) {
+    throw std::invalid_argument(
+        "HBridgeParams: dead_zone_duty = " + std::to_string(params.dead_zone_duty) +
+        ": out of range; allowed [0, 1)");
+  }
+  if (!(params.pwm_frequency_hz > 0.0 && params.pwm_frequency_hz <= 1e7)) {
+    throw std::invalid_argument(
+        "HBridgeParams: pwm_frequency_hz = " + std::to_string(params.pwm_frequency_hz) +
+        ": out of range; allowed (0, 1e7]");
+  }
+  if (!(params.dead_time_s >= 0.0 && params.dead_time_s <= 1e-3 &&
+        params.dead_time_s * params.pwm_frequency_hz < 1.0)) {
+    throw std::invalid_argument(
+        "HBridgeParams: dead_time_s = " + std::to_string(params.dead_time_s) +
+        ": out of range; allowed [0, 1e-3] and below one PWM period");
+  }
+}
+
+double HBridge::effective_duty_for(double duty) const noexcept {
+  // A NaN from a broken controller must not reach the integrator: treat it as "off".
+  const double saturated =
+      std::isnan(duty) ? 0.0 : std::clamp(duty, -params_.max_duty, params_.max_duty);
+  const double magnitude = std::abs(saturated);
+  if (magnitude <= params_.dead_zone_duty) return 0.0;
+  return std::copysign(std::max(0.0, magnitude - dead_time_duty_), saturated);
 }
 
 double HBridge::set_duty(double duty) noexcept {
-  // A NaN from a broken controller must not reach the integrator: treat it as "off".
   duty_ = std::isnan(duty) ? 0.0 : std::clamp(duty, -params_.max_duty, params_.max_duty);
+  effective_duty_ = effective_duty_for(duty_);
   return duty_;
+}
+
+void HBridge::set_supply_V(double supply_V) noexcept {
+  if (std::isfinite(supply_V) && supply_V >= 0.0) supply_V_ = supply_V;
 }
 
 }  // namespace hil::plant

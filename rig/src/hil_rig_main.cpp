@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,14 +13,20 @@
 #include <optional>
 #include <spdlog/spdlog.h>
 
+#include "hil/link/can_bus_load.hpp"
+#include "hil/link/can_frame_log.hpp"
+#include "hil/link/can_link.hpp"
+#include "hil/link/frame_codec.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/rig/cycle_counter_task.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/rig_report.hpp"
+#include "hil/rig/systemd_notifier.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/periodic_loop.hpp"
@@ -37,7 +44,15 @@ struct Options {
   std::optional<double> initial_angle_deg;
   std::string link = "pty";
   std::string device;
-  int baud = 115200;
+  // --link can (docs/can.md)
+  std::string can_iface = "vcan0";
+  uint32_t can_id_base = hil::link::kCanIdBaseDefault;
+  bool can_fd = false;
+  uint32_t can_bitrate = 500000;      // for the bus-load estimate (the interface is set with ip)
+  uint32_t can_data_bitrate = 0;      // CAN FD data phase; 0 = no bit-rate switch
+  double can_dut_rate_hz = 200.0;     // expected actuator frame rate of the DUT, for the estimate
+  std::string can_log;
+  int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
   std::string dut_cmd;
   std::string pty_link;  // symlink to the pty slave for a DUT started by someone else
   double duration_s = 10.0;
@@ -55,6 +70,7 @@ struct Options {
   std::string overrun_policy = "catch-up";
   std::string report_json;
   bool quiet = false;
+  double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)
 };
 
 // Finds config/plants/<plant>.toml: in the working directory, then beside the build tree or the
@@ -105,17 +121,67 @@ int run(const Options& opt) {
   };
 
   // The link: a pty whose slave the DUT opens, or a real serial device.
-  std::optional<hil::link::FramedLink> link;
-  if (opt.link == "pty") {
-    link.emplace(hil::link::SerialPort::create_pty_master(opt.baud));
+  std::unique_ptr<hil::link::DutLink> link;
+  std::unique_ptr<hil::link::CanFrameLog> can_log;
+  hil::link::CanLink* can_link = nullptr;
+  if (opt.link == "can") {
+    if (!opt.can_log.empty()) can_log = std::make_unique<hil::link::CanFrameLog>(opt.can_log, opt.can_iface);
+    hil::link::CanLinkConfig cc;
+    cc.iface = opt.can_iface;
+    cc.id_base = opt.can_id_base;
+    cc.fd = opt.can_fd;
+    cc.bitrate_switch = opt.can_fd && opt.can_data_bitrate > 0;
+    cc.log = can_log.get();
+    auto c = std::make_unique<hil::link::CanLink>(cc);
+    can_link = c.get();
+    link = std::move(c);
+    // What the configured frame rates need on the bus, worst-case bit stuffing included.
+    hil::link::CanTrafficConfig tc;
+    tc.format = opt.can_fd ? hil::link::CanFormat::kFd : hil::link::CanFormat::kClassic;
+    tc.sensor_channels = std::min(plant.sensor_count(), hil::link::kMaxChannels);
+    tc.sensor_rate_hz = opt.sensor_rate_hz;
+    tc.actuator_channels = std::min(plant.actuator_count(), hil::link::kMaxChannels);
+    tc.actuator_rate_hz = opt.can_dut_rate_hz;
+    tc.bitrate = opt.can_bitrate;
+    tc.data_bitrate = opt.can_data_bitrate;
+    const auto load = hil::link::estimate_can_bus_load(tc);
+    for (const auto& st : load.streams) {
+      spdlog::info("CAN {}: {:.0f} msg/s x {} bits{} = {:.1f} % of the bus", st.name, st.messages_per_s,
+                   st.bits.nominal_bits, st.bits.data_bits > 0 ? fmt::format(" + {} data-phase bits", st.bits.data_bits) : "",
+                   st.bus_time_per_s * 100);
+    }
+    if (load.load > 0.7) {
+      spdlog::warn("CAN bus load {:.1f} % at {} bit/s{} (worst-case stuffing): above 70 %, frames will queue and drop on a real bus",
+                   load.load * 100, opt.can_bitrate, opt.can_fd ? fmt::format(", data {} bit/s", tc.data_bitrate ? tc.data_bitrate : opt.can_bitrate) : "");
+    } else {
+      spdlog::info("CAN bus load {:.1f} % at {} bit/s{} (worst-case stuffing)", load.load * 100, opt.can_bitrate,
+                   opt.can_fd ? fmt::format(", data {} bit/s", tc.data_bitrate ? tc.data_bitrate : opt.can_bitrate) : "");
+    }
+  } else if (opt.link == "pty") {
+    link = std::make_unique<hil::link::FramedLink>(hil::link::SerialPort::create_pty_master(opt.baud));
     if (!opt.pty_link.empty()) {
       fs::remove(opt.pty_link);
-      fs::create_symlink(link->port().path(), opt.pty_link);
+      fs::create_symlink(std::string(link->name()), opt.pty_link);
     }
   } else {
-    link.emplace(hil::link::SerialPort::open_device(opt.device, opt.baud));
+    link = std::make_unique<hil::link::FramedLink>(hil::link::SerialPort::open_device(opt.device, opt.baud));
   }
-  const std::string link_path = link->port().path();
+  const std::string link_path(link->name());
+  if (opt.link != "can") {
+    // A UART moves baud/10 bytes per second (8N1). A pty has no line rate, so this only matters on
+    // a real board, but say it either way: a link too slow for the frame rate queues and drops.
+    hil::link::SensorFrame probe;
+    probe.channel_count = static_cast<uint8_t>(plant.sensor_count());
+    std::array<uint8_t, hil::link::kMaxEncodedFrameSize> buf{};
+    const double bytes_per_s = opt.sensor_rate_hz * static_cast<double>(hil::link::encode_frame(probe, buf)) + 10.0 * 20.0;
+    const double load = bytes_per_s / (opt.baud / 10.0);
+    if (load > 0.7) {
+      spdlog::warn("link load {:.0f} % of {} baud for {:.0f} sensor frames/s{}", load * 100, opt.baud,
+                   opt.sensor_rate_hz, opt.link == "pty" ? " (a pty has no line rate: harmless here, not on a real UART)" : "");
+    } else {
+      spdlog::info("link load {:.0f} % of {} baud", load * 100, opt.baud);
+    }
+  }
 
   hil::rig::RigLoopConfig lc;
   lc.plant_step_s = 1.0 / loop_rate_hz;
@@ -125,6 +191,7 @@ int run(const Options& opt) {
   lc.wait_for_dut_ns = static_cast<int64_t>(opt.wait_for_dut_s * 1e9);
   lc.zero_duty_when_silent = opt.on_dut_silent == "zero";
   lc.settle_window_start_s = opt.duration_s / 2.0;
+  // --duration 0: run until SIGINT/SIGTERM (the systemd service).
   lc.max_plant_steps = static_cast<uint64_t>(std::llround(opt.duration_s * loop_rate_hz));
 
   // Telemetry: DDS publisher on a non-RT thread.
@@ -153,7 +220,11 @@ int run(const Options& opt) {
                                                             : hil::rt::OverrunPolicy::kCatchUp;
   loop_config.thread.priority = opt.priority;
   loop_config.thread.cpu = opt.cpu;
-  auto loop = std::make_unique<hil::rt::PeriodicLoop>(loop_config, *task);
+  // The loop runs the task through a cycle counter that the systemd watchdog thread reads.
+  hil::rig::CycleCounterTask counted(
+      *task, opt.debug_stall_after_s < 0 ? -1 : static_cast<int64_t>(opt.debug_stall_after_s * 1e9));
+  hil::rig::SystemdNotifier notifier([&counted] { return counted.cycles(); });
+  auto loop = std::make_unique<hil::rt::PeriodicLoop>(loop_config, counted);
   task->attach_loop_stats(&loop->stats());
 
   hil::rig::DutProcess dut;
@@ -175,11 +246,23 @@ int run(const Options& opt) {
   } else {
     spdlog::info("waiting for a DUT on {}", opt.pty_link.empty() ? link_path : opt.pty_link);
   }
+  if (notifier.enabled()) {
+    const std::string status = fmt::format("rig '{}' cycling at {:.0f} Hz, link {}", opt.rig_name,
+                                           loop_rate_hz, link_path);
+    if (notifier.notify_ready_when_cycling(std::chrono::seconds(5), status)) {
+      spdlog::info("systemd: READY=1 sent; watchdog ping every {} us",
+                   notifier.watchdog_ping_period().count());
+    } else {
+      spdlog::error("systemd: the loop did not cycle within 5 s; READY=1 not sent");
+    }
+  }
 
   // Wait for the end of the run, or a signal. A second signal kills at once (default action).
   bool interrupted = false;
   const timespec tick = hil::rt::to_timespec(20'000'000);
-  const int64_t hard_deadline = hil::rt::monotonic_ns() +
+  const int64_t hard_deadline =
+      opt.duration_s == 0 ? INT64_MAX
+                          : hil::rt::monotonic_ns() +
                                 static_cast<int64_t>((opt.duration_s * 2 + opt.wait_for_dut_s + 10) * 1e9);
   while (!task->finished()) {
     const int sig = sigtimedwait(&signals, nullptr, &tick);
@@ -196,6 +279,8 @@ int run(const Options& opt) {
       break;
     }
   }
+  notifier.notify_stopping(interrupted ? "stopping on signal" : "run finished");
+  counted.release_stall();
   loop->stop();
   // The loop thread is joined: this thread may now produce the final sample.
   const int64_t end_ns = hil::rt::monotonic_ns();
@@ -229,6 +314,38 @@ int run(const Options& opt) {
   auto report = hil::rig::make_report(run, task->results(), loop->stats(), link->stats(), tf,
                                       pump.events(), lc);
   report["interrupted"] = interrupted;
+  if (can_link != nullptr) {
+    if (can_log) can_log->close();
+    const auto& c = can_link->can_stats();
+    report["can"] = {{"iface", opt.can_iface}, {"id_base", opt.can_id_base}, {"fd", opt.can_fd},
+                     {"bitrate", opt.can_bitrate},
+                     {"messages_sent", c.messages_sent}, {"messages_received", c.messages_received},
+                     {"enobufs", c.enobufs}, {"tx_retries", c.tx_retries}, {"tx_queue_full", c.tx_queue_full},
+                     {"kernel_rx_drops", c.kernel_rx_drops}, {"timestamp_fallbacks", c.timestamp_fallbacks},
+                     {"implausible_seq", c.implausible_seq}, {"error_frames", c.error_frames},
+                     {"bus_off", c.bus_off}, {"error_passive", c.error_passive}, {"error_warning", c.error_warning},
+                     {"back_to_error_active", c.back_to_error_active}, {"arbitration_lost", c.arbitration_lost},
+                     {"controller_problems", c.controller_problems}, {"rx_overflow", c.rx_overflow},
+                     {"tx_overflow", c.tx_overflow}, {"protocol_violations", c.protocol_violations},
+                     {"ack_errors", c.ack_errors}, {"transceiver_errors", c.transceiver_errors},
+                     {"tx_timeouts", c.tx_timeouts}, {"bus_errors", c.bus_errors}, {"restarts", c.restarts},
+                     {"netdown", c.netdown}, {"rebinds", c.rebinds}, {"log_drops", c.log_drops},
+                     {"log_written", can_log ? can_log->written() : 0},
+                     {"log_queue_drops", can_log ? can_log->drops() : 0},
+                     {"decode", {{"messages_in", c.decode.messages_in}, {"frames_ok", c.decode.frames_ok},
+                                 {"unknown_id", c.decode.unknown_id}, {"length_errors", c.decode.length_errors},
+                                 {"version_errors", c.decode.version_errors}, {"value_errors", c.decode.value_errors},
+                                 {"incomplete", c.decode.incomplete}}}};
+    if (!opt.quiet) {
+      std::cout << fmt::format("CAN {}: {} messages sent, {} received, {} error frames (bus-off {}, error-passive {}, "
+                               "arbitration lost {}, ACK {}), unknown IDs {}, length {}, value {}, implausible seq {}, "
+                               "incomplete {}, ENOBUFS {}\n",
+                               opt.can_iface, c.messages_sent, c.messages_received, c.error_frames, c.bus_off,
+                               c.error_passive, c.arbitration_lost, c.ack_errors, c.decode.unknown_id,
+                               c.decode.length_errors, c.decode.value_errors, c.implausible_seq, c.decode.incomplete,
+                               c.enobufs);
+    }
+  }
   if (!opt.quiet) std::cout << hil::rig::report_to_text(report) << std::flush;
   if (!opt.report_json.empty()) {
     std::ofstream out(opt.report_json);
@@ -249,13 +366,25 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--initial-angle-deg", opt.initial_angle_deg, "override the initial angle from upright, deg")
       ->check(CLI::Range(-180.0, 180.0));
-  app.add_option("--link", opt.link, "DUT link: pty (a pseudo-terminal the DUT opens) or serial")
-      ->check(CLI::IsMember({"pty", "serial"}));
+  app.add_option("--link", opt.link, "DUT link: pty (a pseudo-terminal the DUT opens), serial or can (SocketCAN)")
+      ->check(CLI::IsMember({"pty", "serial", "can"}));
+  app.add_option("--can-iface", opt.can_iface, "--link can: SocketCAN interface ({tty} in --dut-cmd becomes this name)");
+  app.add_option("--can-id-base", opt.can_id_base, "--link can: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
+      ->check(CLI::Range(0u, 0x7F0u));
+  app.add_flag("--can-fd", opt.can_fd, "--link can: send CAN FD frames (interface MTU 72)");
+  app.add_option("--can-bitrate", opt.can_bitrate, "--link can: the bus's bitrate, bit/s, for the bus-load estimate")
+      ->check(CLI::Range(10000u, 1000000u));
+  app.add_option("--can-data-bitrate", opt.can_data_bitrate, "--link can --can-fd: data-phase bitrate, bit/s (0 = no bit-rate switch)")
+      ->check(CLI::Range(0u, 12000000u));
+  app.add_option("--can-dut-rate-hz", opt.can_dut_rate_hz, "--link can: the DUT's actuator frame rate, Hz, for the bus-load estimate")
+      ->check(CLI::Range(0.0, 100000.0));
+  app.add_option("--can-log", opt.can_log, "--link can: write every CAN message sent and received to this file (candump -l format)");
   app.add_option("--device", opt.device, "serial device for --link serial");
   app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
   app.add_option("--dut-cmd", opt.dut_cmd, "command that starts the DUT; {tty} is replaced by the link path");
   app.add_option("--pty-link", opt.pty_link, "create this symlink to the pty slave (for a DUT started elsewhere)");
-  app.add_option("--duration", opt.duration_s, "plant time to run, s")->check(CLI::Range(0.001, 1e7));
+  app.add_option("--duration", opt.duration_s, "plant time to run, s (0 = until SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 1e7));
   app.add_option("--wait-for-dut", opt.wait_for_dut_s, "hold the plant until the DUT answers, at most this long, s (0 = start at once)")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--wait-for-monitor", opt.wait_for_monitor_s, "wait up to this long for a telemetry reader before starting, s")
@@ -276,7 +405,22 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"catch-up", "skip"}));
   app.add_option("--report-json", opt.report_json, "also write the report as JSON to this file");
   app.add_flag("--quiet", opt.quiet, "no text report");
-  CLI11_PARSE(app, argc, argv);
+  // Test hook (hidden): the loop thread stalls S seconds after its first cycle, until shutdown, so
+  // that tests can check that the systemd watchdog pings stop. Never set this in a service.
+  app.add_option("--debug-stall-after", opt.debug_stall_after_s)->group("")->check(CLI::Range(0.0, 1e7));
+  // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
+  // keys are the long option names above, e.g. dut-cmd = "hil-fw --link {tty}". See config/rig-example.toml.
+  app.set_config("--config", "", "read options from this TOML file (keys: the long option names)");
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const CLI::Option* config = app.get_config_ptr();
+    if (config != nullptr && config->count() > 0 && e.get_exit_code() != 0) {
+      std::cerr << "hil-rig: in --config " << config->as<std::string>() << ": ";
+    }
+    return app.exit(e);
+  }
   if (opt.link == "serial" && opt.device.empty()) {
     std::cerr << "hil-rig: --link serial needs --device PATH\n";
     return 2;

@@ -8,13 +8,30 @@
 
 namespace hil::rig {
 
-RigLoop::RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::FramedLink& link,
+RigLoop::RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::DutLink& link,
                  TelemetryQueue& telemetry, EventQueue& events)
-    : cfg_(config), plant_(plant), link_(link), telemetry_(telemetry), events_(events) {}
+    : rt::CyclicExecutor(static_cast<int64_t>(std::llround(config.plant_step_s * 1e9))),
+      cfg_(config),
+      plant_(plant),
+      link_(link),
+      telemetry_(telemetry),
+      events_(events) {
+  const auto every = [&](int64_t period_ns) {
+    return static_cast<uint32_t>(std::max<int64_t>(1, period_ns / base_period_ns()));
+  };
+  // Phases spread the slower tasks over different cycles so no cycle carries them all.
+  add({"plant", 1, 0}, rt::TaskFn::bind<&RigLoop::plant_task>(this));
+  add({"sensor", cfg_.sensor_divider, 0}, rt::TaskFn::bind<&RigLoop::sensor_task>(this));
+  add({"telemetry", cfg_.telemetry_divider, cfg_.telemetry_divider > 1 ? 1u : 0u},
+      rt::TaskFn::bind<&RigLoop::telemetry_task>(this));
+  const uint32_t hb = every(cfg_.heartbeat_period_ns);
+  add({"heartbeat", hb, hb > 2 ? 2u : 0u}, rt::TaskFn::bind<&RigLoop::heartbeat_task>(this));
+  const uint32_t st = every(cfg_.stats_period_ns);
+  add({"stats", st, st > 3 ? 3u : 0u}, rt::TaskFn::bind<&RigLoop::stats_task>(this));
+}
 
 void RigLoop::on_start() {
   start_ns_ = rt::monotonic_ns();
-  next_heartbeat_ns_ = start_ns_;
   results_.plant_started = cfg_.wait_for_dut_ns <= 0;
   if (results_.plant_started) {
     emit(RigEventKind::kPlantStarted, start_ns_);
@@ -26,7 +43,8 @@ void RigLoop::emit(RigEventKind kind, int64_t now_ns, int64_t value) noexcept {
   events_.try_push(RigEvent{kind, now_ns, plant_.time_s(), value});
 }
 
-void RigLoop::on_frame(const link::Frame& frame, int64_t now_ns) noexcept {
+void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
+  const int64_t now_ns = rx_time_ns;
   if (const auto* a = std::get_if<link::ActuatorFrame>(&frame)) {
     ++results_.actuator_frames;
     const std::size_t n = std::min<std::size_t>(a->channel_count, plant_.actuator_count());
@@ -55,23 +73,15 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t now_ns) noexcept {
   // Sensor frames from the DUT side make no sense; the codec counts them as received frames.
 }
 
-void RigLoop::send_sensor_frame(int64_t now_ns) noexcept {
-  link::SensorFrame s;
-  s.seq = sensor_seq_++;
-  s.rig_time_ns = now_ns;
-  s.channel_count = static_cast<uint8_t>(std::min(plant_.sensor_count(), link::kMaxChannels));
-  plant_.read_sensors(std::span<int32_t>(s.counts.data(), s.channel_count));
-  sent_[s.seq % sent_.size()] = SentFrame{s.seq, now_ns};
-  link_.send(s);
-  ++results_.sensor_frames;
-}
 
-void RigLoop::on_cycle(const rt::CycleInfo& info) noexcept {
+void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   const int64_t now = info.woke_ns;
+  cycle_woke_ns_ = now;
   window_latency_max_ns_ = std::max(window_latency_max_ns_, info.latency_ns);
   last_latency_ns_ = info.latency_ns;
+  wakeup_interval_.record(info.latency_ns);
 
-  link_.poll([&](const link::Frame& f) { on_frame(f, rt::monotonic_ns()); });
+  link_.receive(*this);
 
   const bool up = link_.state() == link::LinkState::kUp;
   if (up != link_up_) {
@@ -91,16 +101,16 @@ void RigLoop::on_cycle(const rt::CycleInfo& info) noexcept {
   }
 
   // Before the plant starts, the rig still sends sensor frames (the DUT sees a frozen plant).
-  uint64_t steps = results_.plant_started ? 1 : 0;
-  if (cfg_.max_plant_steps > 0) {
-    steps = std::min(steps, cfg_.max_plant_steps - results_.plant_steps);
-    if (results_.plant_steps + steps >= cfg_.max_plant_steps) {
+  bool step = results_.plant_started;
+  if (cfg_.max_plant_steps > 0 && results_.plant_steps >= cfg_.max_plant_steps) step = false;
+  plant_.set_actuators(std::span<const double>(duty_.data(), plant_.actuator_count()));
+  if (step) {
+    plant_.step(cfg_.plant_step_s);
+    ++results_.plant_steps;
+    if (cfg_.max_plant_steps > 0 && results_.plant_steps >= cfg_.max_plant_steps) {
       finished_flag_.store(true, std::memory_order_release);
     }
   }
-  plant_.set_actuators(std::span<const double>(duty_.data(), plant_.actuator_count()));
-  for (uint64_t i = 0; i < steps; ++i) plant_.step(cfg_.plant_step_s);
-  results_.plant_steps += steps;
   results_.plant_time_s = plant_.time_s();
 
   if (results_.plant_started) {
@@ -111,32 +121,71 @@ void RigLoop::on_cycle(const rt::CycleInfo& info) noexcept {
       results_.max_abs_angle_window_rad = std::max(results_.max_abs_angle_window_rad, angle);
     }
   }
+  window_exec_max_ns_ = std::max(window_exec_max_ns_, rt::monotonic_ns() - now);
+}
 
-  // Rates count loop cycles (one per period, late ones included under catch-up), so a frozen
-  // plant still gets its sensor frames.
-  ++steps_since_sensor_;
-  if (steps_since_sensor_ >= cfg_.sensor_divider) {
-    steps_since_sensor_ = 0;
-    send_sensor_frame(now);
+void RigLoop::sensor_task(const rt::CycleInfo&) noexcept {
+  const int64_t now = rt::monotonic_ns();
+  link::SensorFrame s;
+  s.seq = sensor_seq_++;
+  s.rig_time_ns = now;
+  s.channel_count = static_cast<uint8_t>(std::min(plant_.sensor_count(), link::kMaxChannels));
+  plant_.read_sensors(std::span<int32_t>(s.counts.data(), s.channel_count));
+  sent_[s.seq % sent_.size()] = SentFrame{s.seq, now};
+  link_.send(s);
+  ++results_.sensor_frames;
+}
+
+void RigLoop::telemetry_task(const rt::CycleInfo&) noexcept {
+  window_exec_max_ns_ = std::max(window_exec_max_ns_, rt::monotonic_ns() - cycle_woke_ns_);
+  if (telemetry_.try_push(make_sample(cycle_woke_ns_, false))) ++results_.telemetry_pushed;
+  window_latency_max_ns_ = 0;
+  window_exec_max_ns_ = 0;
+}
+
+void RigLoop::heartbeat_task(const rt::CycleInfo& info) noexcept {
+  link::Heartbeat hb;
+  hb.role = link::Role::kRig;
+  hb.seq = heartbeat_seq_++;
+  hb.uptime_ms = static_cast<uint32_t>((info.woke_ns - start_ns_) / 1'000'000);
+  link_.send(hb);
+}
+
+void RigLoop::stats_task(const rt::CycleInfo& info) noexcept {
+  if (loop_stats_ != nullptr) {
+    if (log_ != nullptr && loop_stats_->overruns > last_overruns_) {
+      log_->log(rt::LogLevel::kWarn, "loop: {} overruns in the last second (wake-up max {} us)",
+                loop_stats_->overruns - last_overruns_,
+                static_cast<double>(wakeup_interval_.max_ns()) / 1e3);
+    }
+    last_overruns_ = loop_stats_->overruns;
   }
-  if (now >= next_heartbeat_ns_) {
-    link::Heartbeat hb;
-    hb.role = link::Role::kRig;
-    hb.seq = heartbeat_seq_++;
-    hb.uptime_ms = static_cast<uint32_t>((now - start_ns_) / 1'000'000);
-    link_.send(hb);
-    next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
+  if (timing_ != nullptr) {
+    rt::TimingSnapshot t;
+    t.seq = timing_seq_++;
+    t.time_ns = info.woke_ns;
+    t.wakeup_interval = rt::summarize(wakeup_interval_);
+    if (loop_stats_ != nullptr) {
+      t.wakeup_total = rt::summarize(loop_stats_->wakeup_latency);
+      t.cycles = loop_stats_->cycles;
+      t.overruns = loop_stats_->overruns;
+      t.skipped_periods = loop_stats_->skipped_periods;
+    }
+    t.task_count = static_cast<uint8_t>(task_count());
+    for (std::size_t i = 0; i < task_count(); ++i) {
+      auto& d = t.tasks[i];
+      const auto& ts = task_stats(i);
+      const char* name = task_info(i).name;
+      for (std::size_t c = 0; c + 1 < d.name.size() && name[c] != '\0'; ++c) d.name[c] = name[c];
+      d.exec = rt::summarize(ts.exec_time);
+      d.runs = ts.runs;
+      d.overruns = ts.overruns;
+      d.period_min_ns = ts.period_min_ns;
+      d.period_max_ns = ts.period_max_ns;
+    }
+    timing_->try_push(t);
   }
-  ++steps_since_telemetry_;
-  if (steps_since_telemetry_ >= cfg_.telemetry_divider) {
-    steps_since_telemetry_ = 0;
-    window_exec_max_ns_ = std::max(window_exec_max_ns_, rt::monotonic_ns() - now);
-    if (telemetry_.try_push(make_sample(now, false))) ++results_.telemetry_pushed;
-    window_latency_max_ns_ = 0;
-    window_exec_max_ns_ = 0;
-  } else {
-    window_exec_max_ns_ = std::max(window_exec_max_ns_, rt::monotonic_ns() - now);
-  }
+  wakeup_interval_.reset();
 }
 
 monitor::TelemetrySample RigLoop::make_sample(int64_t now_ns, bool end_of_run) noexcept {

@@ -51,10 +51,12 @@ void PeriodicLoop::run() {
 
   int64_t deadline = monotonic_ns() + config_.period_ns;
   deadline -= deadline % config_.period_ns;  // align to the period grid
+  const int64_t first_deadline = deadline;
   for (uint64_t cycle = 0; !stop_requested_.load(std::memory_order_acquire); ++cycle) {
     sleep_until_ns(deadline);  // returns at once for a late (catch-up) release
     CycleInfo info;
     info.cycle = cycle;
+    info.period_index = static_cast<uint64_t>((deadline - first_deadline) / config_.period_ns);
     info.deadline_ns = deadline;
     info.woke_ns = monotonic_ns();
     info.latency_ns = info.woke_ns - deadline;

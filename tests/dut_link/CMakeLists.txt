@@ -1,5 +1,8 @@
 # tests for dut_link (hil_link)
 add_executable(test_dut_link
+  test_can_bus_load.cpp
+  test_can_codec.cpp
+  test_can_dbc.cpp
   test_cobs.cpp
   test_crc16.cpp
   test_decoder_property.cpp
@@ -9,6 +12,7 @@ add_executable(test_dut_link
   test_serial_port.cpp
 )
 target_link_libraries(test_dut_link PRIVATE hil_link GTest::gtest_main)
+target_compile_definitions(test_dut_link PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 hil_warnings(test_dut_link)
 gtest_discover_tests(test_dut_link DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dut_link)
 

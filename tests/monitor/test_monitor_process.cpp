@@ -22,7 +22,7 @@ using std::chrono::seconds;
 
 const std::string kMonitor = HIL_MONITOR_EXE;
 const std::string kBurst = HIL_TELEMETRY_BURST_EXE;
-const std::string kConfig = std::getenv("XX_TRACE_CFG") ? std::getenv("XX_TRACE_CFG") : HIL_DDS_LOOPBACK_CONFIG;  // TEMP
+const std::string kConfig = HIL_DDS_LOOPBACK_CONFIG;
 
 // Rig names are unique per test process: other tests may publish on the same host and domain.
 std::string unique_rig(const char* tag) {

@@ -20,31 +20,16 @@
 #include <cstdint>
 #include <span>
 
+#include "hil/link/dut_link.hpp"
 #include "hil/link/frame_codec.hpp"
 #include "hil/link/frames.hpp"
 #include "hil/link/serial_port.hpp"
 
 namespace hil::link {
 
-struct LinkStats {
-  uint64_t frames_sent = 0;      // frames completely written to the fd
-  uint64_t frames_received = 0;  // frames delivered by poll()
-  uint64_t tx_dropped = 0;       // frames not sent: TX buffer full, link down, or queued at hang-up
-  uint64_t tx_invalid = 0;       // frames encode_frame rejected (channel_count out of range)
-  uint64_t hangups = 0;          // kUp -> kDown transitions
-  uint64_t reconnects = 0;       // kDown -> kUp transitions
-  uint64_t reopen_attempts = 0;  // SerialPort::reopen() calls (device ports only)
-  uint64_t io_errors = 0;        // read/write results with IoStatus::kError
-  uint64_t read_calls = 0;       // read(2) syscalls made
-  uint64_t write_calls = 0;      // write(2) syscalls made
-  uint64_t bytes_sent = 0;
-  uint64_t bytes_received = 0;
-  DecodeStats decode{};
-};
 
-enum class LinkState { kUp, kDown };
 
-class FramedLink {
+class FramedLink final : public DutLink {
  public:
   static constexpr std::size_t kTxBufferBytes = 4096;
   static constexpr std::size_t kReadChunkBytes = 512;
@@ -56,7 +41,7 @@ class FramedLink {
 
   // Encodes into the TX ring (whole frames only) and writes what the fd takes. Returns false if
   // the frame was dropped: link down, ring full, invalid frame (all counted). RT-safe.
-  bool send(const Frame& f) noexcept;
+  bool send(const Frame& f) noexcept override;
 
   // Writes queued TX bytes the fd takes now. RT-safe.
   void flush() noexcept;
@@ -84,8 +69,12 @@ class FramedLink {
     return delivered;
   }
 
-  LinkState state() const noexcept { return state_; }
-  const LinkStats& stats() const noexcept { return stats_; }
+  // DutLink: poll() with the read time as the receive timestamp. RT-safe.
+  std::size_t receive(FrameHandler& handler) noexcept override;
+
+  LinkState state() const noexcept override { return state_; }
+  const LinkStats& stats() const noexcept override { return stats_; }
+  std::string_view name() const noexcept override { return port_.path(); }
   // TX bytes queued but not yet written to the fd.
   std::size_t tx_pending_bytes() const noexcept {
     return static_cast<std::size_t>(tx_head_ - tx_tail_);

@@ -48,9 +48,12 @@ class TelemetryPublisher {
   // dds_strretcode text of the most recent publish error ("" if none).
   const char* last_error() const;
 
-  // True once a matching reader is seen (publication matched status) that watches this rig per
-  // interest, false on timeout. Samples published after that reach the reader even if its side of
-  // discovery completes later; a reader matched only afterwards misses the samples before.
+  // True once a matching reader that watches this rig per interest is seen (publication matched
+  // status) and every matched reader has acknowledged a handshake (a key-only dispose: readers see
+  // an instance-state change, no sample), false on timeout. From then on published samples reach
+  // those readers; a reader that matches later misses the samples before. Call it before the first
+  // publish(). An unresponsive unrelated reader can make it time out (DDS drops such readers when
+  // their lease expires).
   bool wait_for_reader(std::chrono::milliseconds timeout,
                        ReaderInterest interest = ReaderInterest::kThisRigOrAllRigs);
   // True once all matched reliable readers acknowledged every sample written so far.

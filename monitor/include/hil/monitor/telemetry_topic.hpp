@@ -14,11 +14,15 @@ inline constexpr const char* kTelemetryTopicName = "hil_telemetry";
 inline constexpr std::size_t kMaxRigNameLength = 31;
 
 // QoS on both sides: reliable, volatile, history keep-last kTelemetryHistoryDepth.
-// Keep-last 1 or 10 loses samples at 10 kHz: the writer/reader cache overwrites them before the
-// reader takes them, and DDS reports nothing (sample_lost stays 0) - measured on the build VMs.
-// 1000 samples cover a 100 ms stall of the monitor at 10 kHz; losses beyond that show up in the
-// sequence numbers, never silently.
-inline constexpr int kTelemetryHistoryDepth = 1000;
+// - Keep-last 1 or 10 loses samples at 10 kHz: the cache overwrites them before the reader takes
+//   them, and DDS reports nothing (sample_lost stays 0) - measured on the build VMs. Every sample
+//   carries seq, so losses show up as gaps, never silently.
+// - 10000, not 1000: the writer's keep-last history also bounds how long an unacknowledged sample
+//   can wait for a retransmission. With 1000 (100 ms at 10 kHz) the 10 kHz test lost 187..5257 of
+//   30000 samples in the ASan build on a loaded 2-core VM (load average 6); with 10000 (1 s) none.
+//   The depth costs nothing while readers keep up (acknowledged samples leave the writer history,
+//   taken ones the reader's); it caps memory at a few MB per endpoint when one lags.
+inline constexpr int kTelemetryHistoryDepth = 10000;
 
 // Readers announce the rig they watch in their USER_DATA QoS: "hil.rig=<name>", or "hil.rig=*"
 // for all rigs. TelemetryPublisher::wait_for_reader uses it to wait for a reader that wants its

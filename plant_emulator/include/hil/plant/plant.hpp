@@ -4,6 +4,7 @@
 // read_sensors.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -38,6 +39,21 @@ class Plant {
 
   // The integration step the plant's configuration asks for (1 / rate_hz); 0 = no preference.
   virtual double nominal_step_s() const noexcept { return 0.0; }
+
+  // Continuous dynamics, for offline tools (linearisation). Inputs are the actuator duties before
+  // the H-bridge's saturation and dead zone (which are applied). x has state().size() entries,
+  // duty input_count(), dx state().size(). Returns false if the plant does not expose its
+  // dynamics or the sizes are wrong.
+  virtual std::size_t input_count() const noexcept { return 0; }
+  virtual bool evaluate_derivative(std::span<const double> /*x*/, std::span<const double> /*duty*/,
+                                   std::span<double> /*dx*/) const noexcept {
+    return false;
+  }
+  // Total mechanical (plus stored elastic/magnetic) energy of the present state, J; NaN if the
+  // plant does not define it.
+  virtual double energy_J() const noexcept { return std::numeric_limits<double>::quiet_NaN(); }
+  // Names of the sensor channels, in read_sensors order (empty if not described).
+  virtual std::span<const std::string_view> sensor_names() const noexcept { return {}; }
 };
 
 }  // namespace hil::plant

@@ -10,7 +10,7 @@
 
 namespace hil::plant {
 
-// Names make_plant accepts ("rwp").
+// Names make_plant accepts ("rwp", "cart_pendulum", "two_wheeled_robot").
 std::span<const std::string_view> plant_names() noexcept;
 
 // Throws ConfigError for an unknown plant name (listing the allowed names) or a bad preset.

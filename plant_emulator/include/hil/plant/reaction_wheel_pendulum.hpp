@@ -7,6 +7,12 @@
 //   tau = n K_t i - B_motor omega_m,   i = (V - n K_v omega_m) / R_a   (i = 0 when open-circuit)
 //   omega_m = omega_w - theta_d (motor_speed_relative) or omega_w (the paper's simplification)
 //
+// With backlash (params.backlash.dead_band_rad > 0) the gearbox output is a body of its own
+// (inertia J_m, angle s and speed w_s relative to the pendulum) coupled to the wheel through the
+// backlash contact tau_c(delta), delta = s - (wheel_angle - theta):
+//   J_p theta_dd = M g d sin(theta) - B_p theta_d - tau_m,   tau_m = n K_t i - B_motor omega_m
+//   J_m (w_s_d + theta_dd) = tau_m - tau_c,   J_w omega_w_d = tau_c,   omega_m = w_s (+ theta_d)
+//
 // theta = 0 is upright; positive theta is the direction in which gravity's torque M g d sin(theta)
 // is positive (the paper's eq. 1). A positive voltage accelerates the wheel positively and, by
 // reaction, the pendulum negatively.
@@ -18,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include "hil/plant/dc_motor.hpp"
 #include "hil/plant/h_bridge.hpp"
 #include "hil/plant/plant.hpp"
 #include "hil/plant/plant_factory.hpp"  // make_plant, for convenience
@@ -29,10 +36,14 @@ namespace hil::plant {
 
 class ReactionWheelPendulum final : public Plant {
  public:
-  static constexpr std::size_t kStateSize = 4;
+  static constexpr std::size_t kStateSize = 4;  // rigid gearbox (no backlash)
+  static constexpr std::size_t kBacklashStateSize = 6;
   // State indices: x = [theta_rad, theta_dot_rad_s, wheel_angle_rad, wheel_speed_rad_s]; the wheel
-  // angle and speed are absolute (relative to the ground).
+  // angle and speed are absolute (relative to the ground). With backlash two more follow: the
+  // gearbox output's angle and speed relative to the pendulum body.
   static constexpr std::size_t kTheta = 0, kThetaDot = 1, kWheelAngle = 2, kWheelSpeed = 3;
+  static constexpr std::size_t kMotorSideAngle = 4, kMotorSideSpeed = 5;
+  using BacklashState = Eigen::Matrix<double, 6, 1>;
   // Sensor channels.
   static constexpr std::size_t kPendulumEncoder = 0;  // theta, 0 counts at upright
   static constexpr std::size_t kMotorEncoder = 1;  // motor shaft vs body: n (wheel_angle - theta)
@@ -44,29 +55,43 @@ class ReactionWheelPendulum final : public Plant {
   std::span<const std::string_view> state_names() const noexcept override;
   std::size_t actuator_count() const noexcept override { return 1; }
   std::size_t sensor_count() const noexcept override { return 2; }
+  std::span<const std::string_view> sensor_names() const noexcept override;
   // RT-safe. duty[0] -> H-bridge.
   void set_actuators(std::span<const double> duty) noexcept override;
   // RT-safe, allocation-free. Classic RK4 with the H-bridge voltage held over the step.
   void step(double dt_s) noexcept override;
   // RT-safe. counts[0] = pendulum encoder, counts[1] = motor-shaft encoder.
   void read_sensors(std::span<int32_t> counts) const noexcept override;
-  std::span<const double> state() const noexcept override { return {x_.data(), kStateSize}; }
+  std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
   double time_s() const noexcept override { return time_s_; }
   // RT-safe. theta wrapped to [-pi, pi) (state()[0] keeps the unwrapped angle).
   double balance_angle_rad() const noexcept override;
+  // Accepts state_names().size() entries; with backlash also 4 (the gearbox output then starts
+  // engaged at the centre of the play, moving with the wheel).
   void reset(std::span<const double> x0) override;
   double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
+  std::size_t input_count() const noexcept override { return 1; }
+  bool evaluate_derivative(std::span<const double> x, std::span<const double> duty,
+                           std::span<double> dx) const noexcept override;
+  double energy_J() const noexcept override { return total_energy_J(); }
+  bool has_backlash() const noexcept { return backlash_; }
 
-  // RT-safe. dx/dt at state x with motor terminal voltage voltage_V (ignored when open_circuit).
+  // RT-safe. dx/dt of the rigid model at state x with motor terminal voltage voltage_V (ignored
+  // when open_circuit).
   Eigen::Vector4d derivative(const Eigen::Vector4d& x, double voltage_V,
                              bool open_circuit) const noexcept;
+  // RT-safe. dx/dt of the model with backlash (6 states).
+  BacklashState derivative_with_backlash(const BacklashState& x, double voltage_V,
+                                         bool open_circuit) const noexcept;
 
   // Observables of the current state (RT-safe).
-  double total_energy_J() const noexcept;        // 1/2 J_p th_d^2 + 1/2 J_w w_w^2 + M g d cos th
-  double angular_momentum_Nms() const noexcept;  // about the pivot: J_p th_d + J_w w_w
-  double gravity_torque_Nm() const noexcept;     // M g d sin th
-  double motor_current_A() const noexcept;       // armature current at the present voltage
-  double motor_torque_Nm() const noexcept;       // tau, on the wheel (and -tau on the body)
+  // 1/2 J_p th_d^2 + 1/2 J_w w_w^2 + M g d cos th (+ 1/2 J_m (w_s + th_d)^2 + contact energy)
+  double total_energy_J() const noexcept;
+  // About the pivot: J_p th_d + J_w w_w (+ J_m (w_s + th_d) with backlash).
+  double angular_momentum_Nms() const noexcept;
+  double gravity_torque_Nm() const noexcept;           // M g d sin th
+  double motor_current_A() const noexcept;             // armature current at the present voltage
+  double motor_torque_Nm() const noexcept;             // tau, on the wheel (and -tau on the body)
   double wheel_speed_relative_rad_s() const noexcept;  // omega_w - theta_d (what the motor sees)
   double motor_voltage_V() const noexcept { return hbridge_.voltage_V(); }
 
@@ -82,10 +107,13 @@ class ReactionWheelPendulum final : public Plant {
 
   RwpParams params_;
   double gravity_torque_scale_Nm_;  // M g d
+  DcMotor motor_;
+  bool backlash_;
+  std::size_t state_size_;
   HBridge hbridge_;
   QuadratureEncoder pendulum_encoder_;
   QuadratureEncoder motor_encoder_;
-  Eigen::Vector4d x_;
+  BacklashState x_;  // the first state_size_ entries are the state
   double time_s_ = 0.0;
   double time_compensation_s_ = 0.0;  // Kahan summation keeps time exact-ish over long runs
 };

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hil/plant/config_error.hpp"
+#include "hil/plant/config_keys.hpp"
 #include "hil/plant/rwp_params.hpp"
 
 namespace hil::plant {
@@ -19,13 +20,7 @@ RwpParams load_rwp_params(const std::filesystem::path& toml_file);
 // any parameter is outside the range the TOML loader enforces. Keys use the TOML names.
 void validate_rwp_params(const RwpParams& params);
 
-// One accepted TOML key, for documentation and tooling.
-struct ConfigKeyInfo {
-  std::string path;           // "motor.gear_ratio"
-  std::string allowed;        // "(0, 1000]", "true | false", "\"brake\" | \"coast\""
-  std::string default_value;  // "" when required
-  bool required = false;
-};
+// Every accepted TOML key, for documentation and tooling.
 std::vector<ConfigKeyInfo> rwp_config_keys();
 
 }  // namespace hil::plant

@@ -3,6 +3,7 @@
 // the paper's Tables 1-2. Ranges are checked by validate_rwp_params (rwp_config.hpp).
 #include <array>
 
+#include "hil/plant/backlash.hpp"
 #include "hil/plant/h_bridge.hpp"
 #include "hil/plant/quadrature_encoder.hpp"
 
@@ -26,6 +27,12 @@ struct RwpParams {
   // physical model; the motor is mounted on the body). false: the paper's simplification, which
   // uses the absolute wheel speed.
   bool motor_speed_relative = true;
+  // Backlash between the gearbox output and the wheel (the paper blames it for its 4 deg
+  // oscillation). Off by default (dead_band_rad = 0: rigid). When on, the gearbox output becomes a
+  // body of its own with the rotor inertia reflected through the gear (n^2 J_rotor), which then
+  // must be > 0, and the state grows by its angle and speed.
+  BacklashParams backlash;
+  double motor_side_inertia_kgm2 = 0.0;  // J_m, wheel side of the gearbox, [0, 100]
   HBridgeParams hbridge;
   EncoderParams pendulum_encoder{8192};
   EncoderParams motor_encoder{2048};

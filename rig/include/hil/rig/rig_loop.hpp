@@ -6,18 +6,22 @@
 #include <atomic>
 #include <cstdint>
 
-#include "hil/link/framed_link.hpp"
+#include "hil/link/dut_link.hpp"
 #include "hil/monitor/telemetry_sample.hpp"
 #include "hil/plant/plant.hpp"
 #include "hil/rig/rig_event.hpp"
+#include "hil/rt/cyclic_executor.hpp"
 #include "hil/rt/latency_histogram.hpp"
 #include "hil/rt/periodic_loop.hpp"
+#include "hil/rt/rt_log.hpp"
 #include "hil/rt/spsc_queue.hpp"
+#include "hil/rt/timing_summary.hpp"
 
 namespace hil::rig {
 
 using TelemetryQueue = rt::SpscQueue<monitor::TelemetrySample, 4096>;
 using EventQueue = rt::SpscQueue<RigEvent, 256>;
+using TimingQueue = rt::SpscQueue<rt::TimingSnapshot, 16>;
 
 struct RigLoopConfig {
   double plant_step_s = 1e-4;           // one RK4 step per loop period
@@ -30,6 +34,7 @@ struct RigLoopConfig {
   double balance_threshold_rad = 0.5 * 3.14159265358979323846 / 180.0;
   double settle_window_start_s = 5.0;   // max |angle| is taken from this plant time on
   uint64_t max_plant_steps = 0;         // stop integrating after this many steps (0 = no limit)
+  int64_t stats_period_ns = 1'000'000'000;  // timing snapshot export interval
 };
 
 // Results the loop accumulates; read by others only after the loop thread has been joined.
@@ -45,13 +50,21 @@ struct RigLoopResults {
   double plant_time_s = 0;
 };
 
-class RigLoop final : public rt::CyclicTask {
+// The rig's tasks on one cyclic executor, each at its own rate:
+//   plant      every period : read the link, apply the newest duty, one RK4 step, DUT watchdog
+//   sensor     sensor rate  : sample the encoders, send a sensor frame
+//   telemetry  telemetry rate: push a telemetry sample
+//   heartbeat  10 Hz        : send a heartbeat
+//   stats      1 Hz         : export a timing snapshot (wake-up latency, per-task execution)
+class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
  public:
-  RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::FramedLink& link,
+  RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::DutLink& link,
           TelemetryQueue& telemetry, EventQueue& events);
 
   void on_start() override;
-  void on_cycle(const rt::CycleInfo& info) noexcept override;
+  // Optional outputs (set before the loop starts).
+  void attach_rt_log(rt::RtLog* log) noexcept { log_ = log; }
+  void attach_timing_queue(TimingQueue* queue) noexcept { timing_ = queue; }
 
   // Loop statistics are owned by the PeriodicLoop; the task reads them for telemetry.
   void attach_loop_stats(const rt::LoopStats* stats) noexcept { loop_stats_ = stats; }
@@ -63,16 +76,26 @@ class RigLoop final : public rt::CyclicTask {
   monitor::TelemetrySample make_sample(int64_t now_ns, bool end_of_run) noexcept;
 
  private:
-  void on_frame(const link::Frame& frame, int64_t now_ns) noexcept;
+  void on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept override;
   void emit(RigEventKind kind, int64_t now_ns, int64_t value = 0) noexcept;
-  void send_sensor_frame(int64_t now_ns) noexcept;
+  // The tasks (RT-safe).
+  void plant_task(const rt::CycleInfo& info) noexcept;
+  void sensor_task(const rt::CycleInfo& info) noexcept;
+  void telemetry_task(const rt::CycleInfo& info) noexcept;
+  void heartbeat_task(const rt::CycleInfo& info) noexcept;
+  void stats_task(const rt::CycleInfo& info) noexcept;
 
   RigLoopConfig cfg_;
   plant::Plant& plant_;
-  link::FramedLink& link_;
+  link::DutLink& link_;
   TelemetryQueue& telemetry_;
   EventQueue& events_;
   const rt::LoopStats* loop_stats_ = nullptr;
+  rt::RtLog* log_ = nullptr;
+  TimingQueue* timing_ = nullptr;
+  rt::LatencyHistogram<10000> wakeup_interval_;  // reset at every timing snapshot
+  uint64_t timing_seq_ = 0;
+  uint64_t last_overruns_ = 0;
   RigLoopResults results_;
 
   // Send times of recent sensor frames, indexed by seq, to match the DUT's answers.
@@ -84,8 +107,7 @@ class RigLoop final : public rt::CyclicTask {
   uint32_t sensor_seq_ = 0;
   uint32_t heartbeat_seq_ = 0;
   uint64_t telemetry_seq_ = 0;
-  uint64_t steps_since_sensor_ = 0, steps_since_telemetry_ = 0;
-  int64_t start_ns_ = 0, next_heartbeat_ns_ = 0;
+  int64_t start_ns_ = 0;
   int64_t last_actuator_ns_ = 0;
   int64_t last_dut_latency_ns_ = -1;
   bool dut_alive_ = false;
@@ -93,6 +115,7 @@ class RigLoop final : public rt::CyclicTask {
   std::array<double, monitor::kMaxActuators> duty_{};
   // Telemetry aggregates since the previous sample.
   int64_t window_latency_max_ns_ = 0, window_exec_max_ns_ = 0, last_latency_ns_ = 0;
+  int64_t cycle_woke_ns_ = 0;
   std::atomic<bool> started_flag_{false};
   std::atomic<bool> finished_flag_{false};
 };

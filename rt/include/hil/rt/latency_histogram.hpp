@@ -28,7 +28,15 @@ class LatencyHistogram {
     max_ns_ = std::max(max_ns_, value_ns);
   }
 
-  void reset() noexcept { *this = LatencyHistogram{}; }
+  // RT-safe (no large temporary on the stack).
+  void reset() noexcept {
+    bins_.fill(0);
+    overflow_ = 0;
+    count_ = 0;
+    sum_ns_ = 0;
+    min_ns_ = std::numeric_limits<int64_t>::max();
+    max_ns_ = std::numeric_limits<int64_t>::min();
+  }
 
   uint64_t count() const noexcept { return count_; }
   uint64_t overflow() const noexcept { return overflow_; }

@@ -19,7 +19,8 @@ enum class OverrunPolicy {
 // Both keep the phase: deadlines always stay on the grid start + k * period.
 
 struct CycleInfo {
-  uint64_t cycle = 0;          // index of this cycle
+  uint64_t cycle = 0;          // index of this cycle (cycles actually run)
+  uint64_t period_index = 0;   // index of its release on the grid (jumps over skipped periods)
   int64_t deadline_ns = 0;     // when this cycle was due (its release time)
   int64_t woke_ns = 0;         // when the thread actually started it
   int64_t latency_ns = 0;      // woke - deadline

@@ -1,0 +1,49 @@
+#pragma once
+// Reference controller for the Bytronics cart-pendulum (seed 001): reads the x and theta
+// potentiometers as ADC codes, estimates the velocities by filtered differences, and applies a
+// discrete state feedback u = -K [x, x_dot, theta, theta_dot] designed by LQR on the linearised
+// servo-driven model (hil-model lqr, docs/models.md). u is the servo reference in [-1, 1].
+//
+// Portable: no Linux, no heap, no exceptions, no I/O.
+#include <array>
+#include <cstdint>
+
+namespace hil::fw {
+
+struct CartPendulumControllerConfig {
+  int32_t adc_max_code = 4095;       // 12-bit converters
+  double position_at_zero_m = -0.3;  // potentiometer calibration: code 0 ...
+  double position_at_full_m = 0.3;   // ... and full code
+  double angle_at_zero_rad = -0.6;
+  double angle_at_full_rad = 0.6;
+  double control_period_s = 0.01;  // 100 Hz, the paper's sample rate
+  // LQR at 100 Hz, Q = diag(100, 1, 100, 1), R = 1, on the linearised servo model.
+  std::array<double, 4> gain_K{-9.1487, -3.7346, 29.6232, 3.1458};
+  double velocity_filter_hz = 20.0;
+  double max_output = 1.0;
+};
+
+struct CartPendulumEstimate {
+  double x_m = 0, x_dot_m_s = 0, theta_rad = 0, theta_dot_rad_s = 0;
+};
+
+class CartPendulumController {
+ public:
+  explicit CartPendulumController(const CartPendulumControllerConfig& config) noexcept;
+  void on_sensor(int32_t position_code, int32_t angle_code) noexcept;
+  bool has_sensor() const noexcept { return has_sensor_; }
+  // One control period: the saturated servo reference.
+  double update() noexcept;
+  const CartPendulumEstimate& estimate() const noexcept { return est_; }
+  void reset() noexcept;
+
+ private:
+  CartPendulumControllerConfig cfg_;
+  double alpha_;
+  bool has_sensor_ = false, has_previous_ = false;
+  int32_t position_code_ = 0, angle_code_ = 0;
+  double prev_x_ = 0, prev_theta_ = 0;
+  CartPendulumEstimate est_;
+};
+
+}  // namespace hil::fw

@@ -1,0 +1,43 @@
+#pragma once
+// Reference controller for the two-wheeled robot (seed 002): complementary filter (eq. 60) on the
+// raw IMU registers, the paper's Tustin PID (eq. 68, 71) on psi with reference 0, output a motor
+// voltage U clamped to the motors' nominal voltage, then the PWM duty U / V_battery from the
+// battery ADC ("the PWM is adjusted to the voltage read by the A/D converter").
+// Portable: no heap, no exceptions.
+#include <cstdint>
+
+#include "hil/fw/complementary_filter.hpp"
+#include "hil/fw/tustin_pid.hpp"
+
+namespace hil::fw {
+
+struct RobotBalanceControllerConfig {
+  ComplementaryFilterConfig filter;
+  TustinPidConfig pid;
+  double max_voltage_V = 6.0;           // V_n of the motor (Table 3)
+  int32_t battery_adc_max_code = 1023;  // 10-bit PIC ADC
+  double battery_V_at_full = 10.0;      // divider calibration
+};
+
+class RobotBalanceController {
+ public:
+  explicit RobotBalanceController(const RobotBalanceControllerConfig& config) noexcept;
+  void on_sensor(int16_t accel_x, int16_t accel_z, int16_t gyro_y, int32_t battery_code) noexcept;
+  bool has_sensor() const noexcept { return has_sensor_; }
+  // One control period (= filter dt = PID T): returns the duty in [-1, 1].
+  double update() noexcept;
+  double angle_rad() const noexcept { return filter_.angle_rad(); }
+  double voltage_command_V() const noexcept { return voltage_V_; }
+  void reset() noexcept;
+
+ private:
+  RobotBalanceControllerConfig cfg_;
+  ComplementaryFilter filter_;
+  TustinPid pid_;
+  bool has_sensor_ = false;
+  int16_t ax_ = 0, az_ = 0, gy_ = 0;
+  int32_t battery_code_ = 0;
+  double voltage_V_ = 0;
+};
+
+}  // namespace hil::fw

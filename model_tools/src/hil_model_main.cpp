@@ -1,0 +1,435 @@
+// hil-model: offline model tools over the emulator's plants or over matrices given on the command
+// line: linearize, c2d, lqr, tf, sim. --json prints one JSON object on stdout.
+#include <CLI/CLI.hpp>
+#include <complex>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "hil/model/c2d.hpp"
+#include "hil/model/closed_loop_sim.hpp"
+#include "hil/model/dlqr.hpp"
+#include "hil/model/linearize.hpp"
+#include "hil/model/state_space.hpp"
+#include "hil/model/transfer_function.hpp"
+#include "hil/plant/plant_factory.hpp"
+
+namespace {
+
+using hil::model::StateSpace;
+using nlohmann::json;
+
+struct PlantSource {
+  std::string plant;
+  std::string preset;
+  std::string x0, u0;
+  std::string states;  // keep only these state indices or names ("0,1,3")
+  double input_scale = 1.0;
+};
+
+struct MatrixSource {
+  std::string A, B, C, D, num, den;
+};
+
+json to_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json to_json(const std::vector<std::complex<double>>& v) {
+  json out = json::array();
+  for (const auto& c : v) out.push_back({{"re", c.real()}, {"im", c.imag()}});
+  return out;
+}
+
+std::string text(const Eigen::MatrixXd& m) {
+  std::ostringstream out;
+  const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");
+  out << m.format(fmt);
+  return out.str();
+}
+
+std::string poly_text(const std::vector<double>& c, const char* var) {
+  std::ostringstream out;
+  out.precision(6);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::size_t power = c.size() - 1 - i;
+    out << (i == 0 ? "" : (c[i] < 0 ? " - " : " + ")) << (i == 0 ? c[i] : std::abs(c[i]));
+    if (power >= 1) out << " " << var;
+    if (power >= 2) out << "^" << power;
+  }
+  return out.str();
+}
+
+void add_plant_options(CLI::App* app, PlantSource& p) {
+  app->add_option("--plant", p.plant, "plant name: rwp | cart_pendulum | two_wheeled_robot");
+  app->add_option("--preset", p.preset, "TOML preset of the plant");
+  app->add_option("--x0", p.x0, "operating point state, comma separated (default: zeros)");
+  app->add_option("--u0", p.u0, "operating point duty (default: 0)");
+  app->add_option("--states", p.states,
+                  "keep only these states (indices or names, comma separated), e.g. 0,1,3");
+  app->add_option("--input-scale", p.input_scale,
+                  "divide B by this (e.g. the supply voltage: B per volt instead of per duty)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+void add_matrix_options(CLI::App* app, MatrixSource& m, bool with_cd, bool with_tf) {
+  app->add_option("--A", m.A, "A matrix: rows ';', entries ','");
+  app->add_option("--B", m.B, "B matrix");
+  if (with_cd) {
+    app->add_option("--C", m.C, "C matrix (1 x n)");
+    app->add_option("--D", m.D, "D matrix (1 x 1, default 0)");
+  }
+  if (with_tf) {
+    app->add_option("--num", m.num, "numerator coefficients, descending powers");
+    app->add_option("--den", m.den, "denominator coefficients, descending powers");
+  }
+}
+
+struct Linearised {
+  StateSpace sys;
+  std::vector<std::string> state_names;
+  double max_error = 0.0;
+  double relative_step = 0.0;
+  std::string plant;
+};
+
+std::vector<double> to_std(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+
+Linearised linearise_plant(const PlantSource& src) {
+  if (src.preset.empty()) throw std::invalid_argument("--plant needs --preset FILE");
+  const auto plant = hil::plant::make_plant(src.plant, src.preset);
+  const std::size_t n = plant->state().size();
+  std::vector<double> x0(n, 0.0), u0(plant->input_count(), 0.0);
+  if (!src.x0.empty()) x0 = to_std(hil::model::parse_vector(src.x0, "--x0"));
+  if (!src.u0.empty()) u0 = to_std(hil::model::parse_vector(src.u0, "--u0"));
+  const auto lin = hil::model::linearize(*plant, x0, u0);
+  Linearised out;
+  out.plant = src.plant;
+  out.max_error = lin.max_error_estimate;
+  out.relative_step = lin.relative_step;
+  std::vector<Eigen::Index> keep;
+  const auto names = plant->state_names();
+  if (src.states.empty()) {
+    for (std::size_t i = 0; i < n; ++i) keep.push_back(static_cast<Eigen::Index>(i));
+  } else {
+    std::stringstream ss(src.states);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      bool found = false;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        if (item == names[i] || item == std::to_string(i)) {
+          keep.push_back(static_cast<Eigen::Index>(i));
+          found = true;
+        }
+      }
+      if (!found) {
+        std::string allowed;
+        for (std::size_t i = 0; i < names.size(); ++i) {
+          allowed += (i ? ", " : "") + std::to_string(i) + "|" + std::string(names[i]);
+        }
+        throw std::invalid_argument("--states: \"" + item + "\" is not a state; allowed " +
+                                    allowed);
+      }
+    }
+  }
+  const auto k = static_cast<Eigen::Index>(keep.size());
+  out.sys.A = Eigen::MatrixXd(k, k);
+  out.sys.B = Eigen::MatrixXd(k, lin.B.cols());
+  for (Eigen::Index i = 0; i < k; ++i) {
+    out.state_names.emplace_back(
+        names[static_cast<std::size_t>(keep[static_cast<std::size_t>(i)])]);
+    for (Eigen::Index j = 0; j < k; ++j) {
+      out.sys.A(i, j) = lin.A(keep[static_cast<std::size_t>(i)], keep[static_cast<std::size_t>(j)]);
+    }
+    out.sys.B.row(i) = lin.B.row(keep[static_cast<std::size_t>(i)]) / src.input_scale;
+  }
+  out.sys.C = Eigen::MatrixXd::Zero(0, k);
+  out.sys.D = Eigen::MatrixXd::Zero(0, lin.B.cols());
+  return out;
+}
+
+// A, B (and C, D) from the command line, from num/den, or from a plant.
+StateSpace system_from(const MatrixSource& m, const PlantSource& p, const std::string& output,
+                       std::vector<std::string>* names, json* info) {
+  if (!p.plant.empty()) {
+    auto lin = linearise_plant(p);
+    if (info != nullptr) {
+      (*info)["plant"] = p.plant;
+      (*info)["preset"] = p.preset;
+      (*info)["states"] = lin.state_names;
+      (*info)["jacobian_error_estimate"] = lin.max_error;
+    }
+    if (names != nullptr) *names = lin.state_names;
+    if (!output.empty()) {
+      lin.sys.C = Eigen::MatrixXd::Zero(1, lin.sys.A.rows());
+      bool found = false;
+      for (std::size_t i = 0; i < lin.state_names.size(); ++i) {
+        if (lin.state_names[i] == output || std::to_string(i) == output) {
+          lin.sys.C(0, static_cast<Eigen::Index>(i)) = 1.0;
+          found = true;
+        }
+      }
+      if (!found) throw std::invalid_argument("--output: \"" + output + "\" is not a kept state");
+      lin.sys.D = Eigen::MatrixXd::Zero(1, 1);
+    }
+    return lin.sys;
+  }
+  if (!m.num.empty() || !m.den.empty()) {
+    if (m.num.empty() || m.den.empty()) throw std::invalid_argument("--num and --den go together");
+    return hil::model::tf_to_ss(to_std(hil::model::parse_vector(m.num, "--num")),
+                                to_std(hil::model::parse_vector(m.den, "--den")));
+  }
+  if (m.A.empty() || m.B.empty()) {
+    throw std::invalid_argument("give --A and --B, --num and --den, or --plant and --preset");
+  }
+  StateSpace sys;
+  sys.A = hil::model::parse_matrix(m.A, "--A");
+  sys.B = hil::model::parse_matrix(m.B, "--B");
+  if (sys.A.rows() != sys.A.cols() || sys.B.rows() != sys.A.rows()) {
+    throw std::invalid_argument("--A must be square and --B have as many rows (A " +
+                                std::to_string(sys.A.rows()) + "x" + std::to_string(sys.A.cols()) +
+                                ", B " + std::to_string(sys.B.rows()) + "x" +
+                                std::to_string(sys.B.cols()) + ")");
+  }
+  if (!m.C.empty()) {
+    sys.C = hil::model::parse_matrix(m.C, "--C");
+    sys.D = m.D.empty() ? Eigen::MatrixXd::Zero(sys.C.rows(), sys.B.cols())
+                        : hil::model::parse_matrix(m.D, "--D");
+  } else {
+    sys.C = Eigen::MatrixXd::Zero(0, sys.A.rows());
+    sys.D = Eigen::MatrixXd::Zero(0, sys.B.cols());
+  }
+  return sys;
+}
+
+json tf_json(const hil::model::TransferFunction& tf) {
+  return {{"num", tf.num},
+          {"den", tf.den},
+          {"zeros", to_json(tf.zeros)},
+          {"poles", to_json(tf.poles)},
+          {"sample_time_s", tf.sample_time_s},
+          {"cancelled_pairs", tf.cancelled_pairs}};
+}
+
+std::string tf_text(const hil::model::TransferFunction& tf) {
+  const char* var = tf.sample_time_s > 0.0 ? "z" : "s";
+  return "  (" + poly_text(tf.num, var) + ") / (" + poly_text(tf.den, var) + ")" +
+         (tf.cancelled_pairs > 0
+              ? "   [" + std::to_string(tf.cancelled_pairs) + " pole-zero pair(s) cancelled]"
+              : "");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-model: linearize, c2d, lqr, tf and closed-loop sim over the HIL plants"};
+  app.require_subcommand(1);
+  bool as_json = false;
+  app.add_flag("--json", as_json, "print JSON");
+
+  PlantSource lin_plant;
+  auto* lin = app.add_subcommand("linearize", "A, B at an operating point (numerical Jacobian)");
+  add_plant_options(lin, lin_plant);
+  lin->add_flag("--json", as_json, "print JSON");
+
+  PlantSource c2d_plant;
+  MatrixSource c2d_m;
+  double c2d_ts = 0.0;
+  std::string c2d_output;
+  auto* c2d = app.add_subcommand("c2d", "zero-order-hold discretisation");
+  add_plant_options(c2d, c2d_plant);
+  add_matrix_options(c2d, c2d_m, true, true);
+  c2d->add_option("--ts", c2d_ts, "sample time, s")->required()->check(CLI::PositiveNumber);
+  c2d->add_option("--output", c2d_output, "with --plant: the state that is the output (for tf)");
+  c2d->add_flag("--json", as_json, "print JSON");
+
+  PlantSource lqr_plant;
+  MatrixSource lqr_m;
+  double lqr_ts = 0.0;
+  std::string q_text, r_text = "1";
+  bool already_discrete = false;
+  auto* lqr = app.add_subcommand("lqr", "discrete LQR (ZOH of A, B at --ts, then the DARE)");
+  add_plant_options(lqr, lqr_plant);
+  add_matrix_options(lqr, lqr_m, false, false);
+  lqr->add_option("--ts", lqr_ts, "sample time, s")->required()->check(CLI::PositiveNumber);
+  lqr->add_option("--q", q_text, "diagonal of Q, comma separated (default: ones)");
+  lqr->add_option("--r", r_text, "diagonal of R (default 1)");
+  lqr->add_flag("--discrete", already_discrete, "--A/--B are already Phi/Gamma");
+  lqr->add_flag("--json", as_json, "print JSON");
+
+  PlantSource tf_plant;
+  MatrixSource tf_m;
+  double tf_ts = 0.0;
+  std::string tf_output;
+  bool no_minimal = false;
+  auto* tf = app.add_subcommand("tf", "SISO transfer function, minimal after exact cancellations");
+  add_plant_options(tf, tf_plant);
+  add_matrix_options(tf, tf_m, true, true);
+  tf->add_option("--ts", tf_ts, "sample time if the matrices are discrete (z domain)");
+  tf->add_option("--output", tf_output, "with --plant: the state that is the output");
+  tf->add_flag("--no-minimal", no_minimal, "keep cancelled pole-zero pairs");
+  tf->add_flag("--json", as_json, "print JSON");
+
+  PlantSource sim_plant;
+  hil::model::SimOptions sim_options;
+  double control_period_s = 0.0;
+  std::string csv_path;
+  auto* sim = app.add_subcommand("sim", "closed loop with the firmware controller, CSV out");
+  add_plant_options(sim, sim_plant);
+  sim->add_option("--duration", sim_options.duration_s, "simulated time, s")
+      ->check(CLI::PositiveNumber);
+  sim->add_option("--step", sim_options.step_s, "plant step, s (default: the preset's rate)")
+      ->check(CLI::NonNegativeNumber);
+  sim->add_option("--control-period", control_period_s, "controller period, s (default: its own)")
+      ->check(CLI::NonNegativeNumber);
+  sim->add_option("--csv", csv_path, "write the trajectory here");
+  sim->add_option("--csv-every", sim_options.csv_decimation, "one row every N plant steps")
+      ->check(CLI::PositiveNumber);
+  sim->add_flag("--json", as_json, "print JSON");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    json out;
+    std::ostringstream txt;
+    if (*lin) {
+      if (lin_plant.plant.empty())
+        throw std::invalid_argument("linearize needs --plant and --preset");
+      const auto l = linearise_plant(lin_plant);
+      out = {{"command", "linearize"},          {"plant", lin_plant.plant},
+             {"states", l.state_names},         {"A", to_json(l.sys.A)},
+             {"B", to_json(l.sys.B)},           {"jacobian_error_estimate", l.max_error},
+             {"relative_step", l.relative_step}};
+      txt << "A =\n" << text(l.sys.A) << "\nB =\n" << text(l.sys.B) << "\nstates:";
+      for (const auto& n : l.state_names) txt << ' ' << n;
+      txt << "\nJacobian error estimate " << l.max_error << "\n";
+    } else if (*c2d) {
+      json info;
+      const StateSpace sys = system_from(c2d_m, c2d_plant, c2d_output, nullptr, &info);
+      const auto d = hil::model::c2d_zoh(sys.A, sys.B, c2d_ts);
+      out = info;
+      out["command"] = "c2d";
+      out["ts"] = c2d_ts;
+      out["Phi"] = to_json(d.Phi);
+      out["Gamma"] = to_json(d.Gamma);
+      txt << "Phi =\n" << text(d.Phi) << "\nGamma =\n" << text(d.Gamma) << "\n";
+      if (sys.C.rows() == 1 && sys.B.cols() == 1) {
+        StateSpace ds{d.Phi, d.Gamma, sys.C, sys.D, c2d_ts};
+        const auto t = hil::model::minimal(hil::model::ss_to_tf(ds));
+        out["tf"] = tf_json(t);
+        txt << "G(z) =\n" << tf_text(t) << "\n";
+      }
+    } else if (*lqr) {
+      json info;
+      const StateSpace sys = system_from(lqr_m, lqr_plant, "", nullptr, &info);
+      hil::model::DiscreteModel d{sys.A, sys.B};
+      if (!already_discrete) d = hil::model::c2d_zoh(sys.A, sys.B, lqr_ts);
+      const Eigen::Index n = sys.A.rows(), m = sys.B.cols();
+      Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(n, n);
+      if (!q_text.empty()) {
+        const auto q = hil::model::parse_vector(q_text, "--q");
+        if (q.size() != n) {
+          throw std::invalid_argument("--q has " + std::to_string(q.size()) +
+                                      " entries; allowed exactly " + std::to_string(n));
+        }
+        Q = q.asDiagonal();
+      }
+      const auto r = hil::model::parse_vector(r_text, "--r");
+      if (r.size() != m) {
+        throw std::invalid_argument("--r has " + std::to_string(r.size()) +
+                                    " entries; allowed exactly " + std::to_string(m));
+      }
+      const Eigen::MatrixXd R = r.asDiagonal();
+      const auto res = hil::model::dlqr(d.Phi, d.Gamma, Q, R);
+      std::vector<std::complex<double>> poles(
+          res.closed_loop_poles.data(),
+          res.closed_loop_poles.data() + res.closed_loop_poles.size());
+      out = info;
+      out["command"] = "lqr";
+      out["ts"] = lqr_ts;
+      out["Phi"] = to_json(d.Phi);
+      out["Gamma"] = to_json(d.Gamma);
+      out["Q"] = to_json(Q);
+      out["R"] = to_json(R);
+      out["K"] = to_json(res.K);
+      out["P"] = to_json(res.P);
+      out["closed_loop_poles"] = to_json(poles);
+      out["riccati_residual"] = res.riccati_residual;
+      out["iterations"] = res.iterations;
+      txt << "Phi =\n"
+          << text(d.Phi) << "\nGamma =\n"
+          << text(d.Gamma) << "\nK (u = -K x) =\n"
+          << text(res.K) << "\nclosed-loop poles:";
+      for (const auto& p : poles) txt << ' ' << p;
+      txt << "\nRiccati residual " << res.riccati_residual << "\n";
+    } else if (*tf) {
+      json info;
+      StateSpace sys = system_from(tf_m, tf_plant, tf_output, nullptr, &info);
+      sys.sample_time_s = tf_ts;
+      if (sys.C.rows() == 0) {
+        throw std::invalid_argument("tf needs an output: --C (or --output with --plant)");
+      }
+      auto t = hil::model::ss_to_tf(sys);
+      if (!no_minimal) t = hil::model::minimal(t);
+      out = info;
+      out["command"] = "tf";
+      out["tf"] = tf_json(t);
+      txt << "G(" << (tf_ts > 0 ? "z" : "s") << ") =\n" << tf_text(t) << "\n";
+    } else if (*sim) {
+      if (sim_plant.plant.empty() || sim_plant.preset.empty()) {
+        throw std::invalid_argument("sim needs --plant and --preset");
+      }
+      auto plant = hil::plant::make_plant(sim_plant.plant, sim_plant.preset);
+      if (!sim_plant.x0.empty())
+        plant->reset(to_std(hil::model::parse_vector(sim_plant.x0, "--x0")));
+      auto controller = hil::model::make_reference_controller(*plant, control_period_s);
+      std::ofstream csv;
+      if (!csv_path.empty()) {
+        csv.open(csv_path);
+        if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open for writing");
+      }
+      const auto r = hil::model::run_closed_loop(*plant, *controller, sim_options,
+                                                 csv_path.empty() ? nullptr : &csv);
+      out = {{"command", "sim"},
+             {"plant", sim_plant.plant},
+             {"controller", std::string(controller->name())},
+             {"control_period_s", controller->control_period_s()},
+             {"steps", r.steps},
+             {"simulated_s", r.simulated_s},
+             {"wall_s", r.wall_s},
+             {"sim_seconds_per_wall_second", r.sim_seconds_per_wall_second},
+             {"max_abs_balance_angle_rad", r.max_abs_balance_angle_rad},
+             {"final_balance_angle_rad", r.final_balance_angle_rad},
+             {"final_state", r.final_state}};
+      txt << controller->name() << " on " << sim_plant.plant << ": " << r.simulated_s
+          << " s simulated in " << r.wall_s << " s wall = " << r.sim_seconds_per_wall_second
+          << " simulated seconds per wall second\nmax |balance angle| "
+          << r.max_abs_balance_angle_rad << " rad, final " << r.final_balance_angle_rad << " rad\n";
+    }
+    if (as_json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << txt.str();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "hil-model: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

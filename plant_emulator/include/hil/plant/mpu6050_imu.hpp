@@ -1,0 +1,76 @@
+#pragma once
+// MPU6050-style 6-axis IMU as the DUT reads it over I2C: raw signed 16-bit accelerometer and gyro
+// registers. The sensor samples at sample_rate_hz and holds the registers in between.
+//
+//   raw = sat_int16(round((true + bias + noise) * sensitivity))
+//   sensitivity: accel 16384 / 8192 / 4096 / 2048 LSB/g at +-2 / 4 / 8 / 16 g,
+//                gyro 131 / 65.5 / 32.8 / 16.4 LSB/(deg/s) at +-250 / 500 / 1000 / 2000 deg/s
+//   noise: white, std = noise density * sqrt(noise bandwidth) per sample
+//
+// The accelerometer measures specific force (acceleration minus gravity) in the sensor frame,
+// m/s^2; the gyro the angular rate in the sensor frame, rad/s. Defaults are ideal (no noise, no
+// bias); the datasheet figures are 400 ug/sqrt(Hz) and 0.005 (deg/s)/sqrt(Hz).
+#include <array>
+#include <cstdint>
+
+#include "hil/plant/gaussian_noise.hpp"
+
+namespace hil::plant {
+
+struct Mpu6050Params {
+  double accel_full_scale_g = 2.0;           // 2 | 4 | 8 | 16
+  double gyro_full_scale_dps = 250.0;        // 250 | 500 | 1000 | 2000
+  double accel_noise_density_g_rtHz = 0.0;   // [0, 1]
+  double gyro_noise_density_dps_rtHz = 0.0;  // [0, 10]
+  std::array<double, 3> accel_bias_g{};      // each [-16, 16]
+  std::array<double, 3> gyro_bias_dps{};     // each [-2000, 2000]
+  double sample_rate_hz = 1000.0;            // (0, 1e5]
+  double noise_bandwidth_hz = 0.0;           // [0, 1e5]; 0 = sample_rate_hz / 2 (Nyquist)
+  double gravity_m_s2 = 9.80665;             // what 1 g means to the sensor
+  std::uint64_t noise_seed = 1;
+};
+
+class Mpu6050Imu {
+ public:
+  static constexpr double kAccelLsbPerGAt2g = 16384.0;
+  static constexpr double kGyroLsbPerDpsAt250 = 131.0;
+
+  // Throws std::invalid_argument naming the field and the allowed values.
+  explicit Mpu6050Imu(const Mpu6050Params& params = Mpu6050Params{});
+
+  // RT-safe. Offers the true signals at time_s; the registers change only when a sample instant
+  // (k / sample_rate_hz) has been reached since the last sample.
+  void update(double time_s, const std::array<double, 3>& specific_force_m_s2,
+              const std::array<double, 3>& angular_rate_rad_s) noexcept;
+  // RT-safe. Samples now regardless of the sample clock.
+  void sample(const std::array<double, 3>& specific_force_m_s2,
+              const std::array<double, 3>& angular_rate_rad_s) noexcept;
+  // Setup-time: registers to 0, sample clock to t = 0, noise generator re-seeded.
+  void reset() noexcept;
+
+  const std::array<std::int16_t, 3>& accel_raw() const noexcept { return accel_raw_; }
+  const std::array<std::int16_t, 3>& gyro_raw() const noexcept { return gyro_raw_; }
+
+  double accel_lsb_per_m_s2() const noexcept { return accel_lsb_per_m_s2_; }
+  double gyro_lsb_per_rad_s() const noexcept { return gyro_lsb_per_rad_s_; }
+  double accel_noise_std_m_s2() const noexcept { return accel_noise_std_m_s2_; }
+  double gyro_noise_std_rad_s() const noexcept { return gyro_noise_std_rad_s_; }
+  const Mpu6050Params& params() const noexcept { return params_; }
+
+  // RT-safe. round(value * lsb) saturated to [-32768, 32767]; 0 for NaN.
+  static std::int16_t to_register(double value, double lsb_per_unit) noexcept;
+
+ private:
+  Mpu6050Params params_;
+  double accel_lsb_per_m_s2_;
+  double gyro_lsb_per_rad_s_;
+  double accel_noise_std_m_s2_;
+  double gyro_noise_std_rad_s_;
+  double sample_period_s_;
+  double next_sample_s_ = 0.0;
+  GaussianNoise noise_;
+  std::array<std::int16_t, 3> accel_raw_{};
+  std::array<std::int16_t, 3> gyro_raw_{};
+};
+
+}  // namespace hil::plant

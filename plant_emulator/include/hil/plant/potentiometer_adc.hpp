@@ -1,0 +1,46 @@
+#pragma once
+// A potentiometer read by an ADC: a physical quantity (cart position, angle, battery voltage behind
+// a divider) mapped linearly onto the converter's codes.
+//
+//   code = clamp(round((value + noise - value_at_zero) / (value_at_full - value_at_zero)
+//                      * (2^bits - 1)), 0, 2^bits - 1)
+//
+// value_at_full may be below value_at_zero (a potentiometer wired the other way). Defaults are
+// ideal (no noise): a 12-bit converter over [-1, 1].
+#include <cstdint>
+
+#include "hil/plant/gaussian_noise.hpp"
+
+namespace hil::plant {
+
+struct PotentiometerAdcParams {
+  std::int32_t bits = 12;       // [1, 24]
+  double value_at_zero = -1.0;  // quantity that gives code 0 (SI unit of the quantity)
+  double value_at_full = 1.0;   // quantity that gives code 2^bits - 1; != value_at_zero
+  double noise_std = 0.0;       // white noise on the quantity, same unit, >= 0
+  std::uint64_t noise_seed = 1;
+};
+
+class PotentiometerAdc {
+ public:
+  // Throws std::invalid_argument naming the field and the allowed range.
+  explicit PotentiometerAdc(const PotentiometerAdcParams& params = PotentiometerAdcParams{});
+
+  // RT-safe. Converts (draws one noise sample when noise_std > 0).
+  std::int32_t convert(double value) noexcept;
+  // RT-safe. The quantity a code stands for (no noise).
+  double value(std::int32_t code) const noexcept;
+  double quantum() const noexcept { return quantum_; }  // quantity per code (signed)
+  std::int32_t max_code() const noexcept { return max_code_; }
+  void reseed() noexcept { noise_.reseed(params_.noise_seed); }
+  const PotentiometerAdcParams& params() const noexcept { return params_; }
+
+ private:
+  PotentiometerAdcParams params_;
+  std::int32_t max_code_;
+  double quantum_;
+  double codes_per_unit_;
+  GaussianNoise noise_;
+};
+
+}  // namespace hil::plant

@@ -1,0 +1,110 @@
+#pragma once
+// Two-wheeled self-balancing robot of seed paper 002 (docs/models.md), planar: both wheels turn
+// together, two motors on the body drive them through a TB6612-style bridge fed by the battery.
+//
+// Lagrange, q = [theta, psi] (theta wheel angle, psi body pitch in the paper's sign: positive
+// leaning towards -x), a = (m_p + w m_r) r^2 + w J_r (w = 2 wheels, or 1 as in the paper),
+// b = m_p r L, c = J_p (about the axle):
+//   a th_dd - b cos(psi) psi_dd = tau - b sin(psi) psi_d^2
+//   -b cos(psi) th_dd + c psi_dd = m_p g L sin(psi) + tau
+//   tau = 2 (n K_t i - B w_m),  i = (V - n K_e w_m) / R_a,  w_m = th_d + psi_d (or th_d, paper)
+// The motor torque acts on the wheels and its reaction on the body: it enters both rows because
+// it works on the relative angle theta + psi. Rolling without slip; the body may pass through the
+// floor (no ground contact).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "hil/plant/dc_motor.hpp"
+#include "hil/plant/h_bridge.hpp"
+#include "hil/plant/mpu6050_imu.hpp"
+#include "hil/plant/plant.hpp"
+#include "hil/plant/potentiometer_adc.hpp"
+#include "hil/plant/quadrature_encoder.hpp"
+#include "hil/plant/two_wheeled_robot_params.hpp"
+
+namespace hil::plant {
+
+class TwoWheeledRobot final : public Plant {
+ public:
+  // State [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s] (+ motor_current_A, each motor,
+  // when the motor inductance is > 0).
+  static constexpr std::size_t kTheta = 0, kPsi = 1, kThetaDot = 2, kPsiDot = 3, kCurrent = 4;
+  static constexpr std::size_t kMaxStateSize = 5;
+  // Sensor channels: wheel encoders, IMU raw registers (int16 as int32), battery ADC code.
+  static constexpr std::size_t kLeftEncoder = 0, kRightEncoder = 1, kAccelX = 2, kAccelY = 3,
+                               kAccelZ = 4, kGyroX = 5, kGyroY = 6, kGyroZ = 7, kBatteryAdc = 8;
+  static constexpr std::size_t kSensorCount = 9;
+  using State = Eigen::Matrix<double, 5, 1>;
+
+  explicit TwoWheeledRobot(const TwoWheeledRobotParams& params = TwoWheeledRobotParams{});
+
+  std::string_view name() const noexcept override { return "two_wheeled_robot"; }
+  std::span<const std::string_view> state_names() const noexcept override;
+  std::span<const std::string_view> sensor_names() const noexcept override;
+  std::size_t actuator_count() const noexcept override { return 1; }  // both motors, one duty
+  std::size_t sensor_count() const noexcept override { return kSensorCount; }
+  void set_actuators(std::span<const double> duty) noexcept override;
+  // RT-safe, allocation-free. RK4, then encoders, IMU (at its sample rate) and battery ADC.
+  void step(double dt_s) noexcept override;
+  void read_sensors(std::span<int32_t> counts) const noexcept override;
+  std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
+  double time_s() const noexcept override { return time_s_; }
+  double balance_angle_rad() const noexcept override { return x_[kPsi]; }
+  void reset(std::span<const double> x0) override;
+  double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
+  std::size_t input_count() const noexcept override { return 1; }
+  bool evaluate_derivative(std::span<const double> x, std::span<const double> duty,
+                           std::span<double> dx) const noexcept override;
+  double energy_J() const noexcept override { return total_energy_J(); }
+
+  // RT-safe. dx/dt at motor terminal voltage voltage_V.
+  State derivative(const State& x, double voltage_V, bool open_circuit) const noexcept;
+  // RT-safe. Battery voltage (the bridge supply), e.g. as it sags.
+  void set_battery_V(double battery_V) noexcept { hbridge_.set_supply_V(battery_V); }
+
+  double total_energy_J() const noexcept;      // 1/2 q_d' M q_d + m_p g L cos(psi) (+ L i^2)
+  double wheel_momentum_Nms() const noexcept;  // dT/d(theta_d) = a th_d - b cos(psi) psi_d
+  // Specific force (m/s^2) and angular rate (rad/s) at the IMU, sensor frame (x forward, z up
+  // along the body).
+  void imu_truth(std::array<double, 3>& specific_force_m_s2,
+                 std::array<double, 3>& angular_rate_rad_s) const noexcept;
+  const TwoWheeledRobotParams& params() const noexcept { return params_; }
+  const Mpu6050Imu& imu() const noexcept { return imu_; }
+  const QuadratureEncoder& wheel_encoder() const noexcept { return encoder_; }
+  const PotentiometerAdc& battery_adc() const noexcept { return battery_adc_; }
+
+ private:
+  double wheel_drive_torque_Nm(const State& x, double voltage_V, bool open_circuit) const noexcept;
+  void update_sensors() noexcept;
+
+  TwoWheeledRobotParams params_;
+  double a_, b_, c_, mgl_;
+  DcMotor motor_;
+  bool current_state_;
+  std::size_t state_size_;
+  HBridge hbridge_;
+  QuadratureEncoder encoder_;
+  Mpu6050Imu imu_;
+  PotentiometerAdc battery_adc_;
+  std::array<std::int32_t, kSensorCount> sensors_{};
+  State x_;
+  double time_s_ = 0.0;
+  double time_compensation_s_ = 0.0;
+};
+
+// Seed 002 eq. 57-58 exactly as printed, with the parameters (input U in volts, state
+// [theta, psi, theta_d, psi_d]). Ignores both_wheels_inertia / motor_speed_relative.
+struct RobotLinearModel {
+  Eigen::Matrix4d A;
+  Eigen::Vector4d B;
+};
+RobotLinearModel two_wheeled_robot_paper_linear_model(const TwoWheeledRobotParams& p) noexcept;
+// Analytic Jacobian at upright of this model (honours both options), input U in volts.
+RobotLinearModel two_wheeled_robot_linear_model(const TwoWheeledRobotParams& p) noexcept;
+
+}  // namespace hil::plant

@@ -1,0 +1,27 @@
+#pragma once
+// `hil-rig bench-timing`: the rig's own loop (plant, pty link, reference firmware) and cyclictest
+// with the same priority, interval and CPU, alternating in one run, so both see the same machine.
+// Prints both latency tables and the ratios rig / cyclictest.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace hil::rig {
+
+struct BenchTimingOptions {
+  double rate_hz = 10000;
+  int cpu = -1;          // -1: no pinning (then cyclictest is not pinned either)
+  double seconds = 20;   // total measuring time, split evenly between rig and cyclictest
+  int rounds = 5;        // alternations
+  int priority = 80;
+  std::string plant_config;  // RWP preset
+  std::string fw_path;       // hil-fw executable for the DUT side
+  std::string cyclictest = "cyclictest";
+  std::string report_json;
+};
+
+// Runs the benchmark and returns the report; throws std::runtime_error (e.g. cyclictest missing).
+nlohmann::json run_bench_timing(const BenchTimingOptions& options);
+std::string bench_timing_to_text(const nlohmann::json& report);
+
+}  // namespace hil::rig

@@ -1,0 +1,169 @@
+#include "hil/rig/bench_timing.hpp"
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "hil/link/framed_link.hpp"
+#include "hil/link/serial_port.hpp"
+#include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/rig/dut_process.hpp"
+#include "hil/rig/rig_loop.hpp"
+#include "hil/rt/clock.hpp"
+#include "hil/rt/periodic_loop.hpp"
+
+namespace hil::rig {
+namespace {
+
+using Histogram = rt::LatencyHistogram<10000>;
+
+// One segment of the rig's loop with every feature on; adds its wake-up latencies to `into`.
+void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& into,
+                     uint64_t& overruns) {
+  auto params = plant::load_rwp_params(o.plant_config);
+  params.rate_hz = o.rate_hz;
+  plant::ReactionWheelPendulum plant(params);
+  link::FramedLink link(link::SerialPort::create_pty_master(921600));
+  auto telemetry = std::make_unique<TelemetryQueue>();
+  auto events = std::make_unique<EventQueue>();
+  RigLoopConfig lc;
+  lc.plant_step_s = 1.0 / o.rate_hz;
+  lc.sensor_divider = static_cast<uint32_t>(std::max(1.0, std::round(o.rate_hz / 1000.0)));
+  lc.telemetry_divider = lc.sensor_divider;
+  auto task = std::make_unique<RigLoop>(lc, plant, link, *telemetry, *events);
+  rt::LoopConfig cfg;
+  cfg.period_ns = static_cast<int64_t>(std::llround(1e9 / o.rate_hz));
+  cfg.thread.priority = o.priority;
+  cfg.thread.cpu = o.cpu;
+  auto loop = std::make_unique<rt::PeriodicLoop>(cfg, *task);
+  task->attach_loop_stats(&loop->stats());
+  DutProcess dut;
+  std::atomic<bool> stop{false};
+  // Drain the queues as the rig's telemetry thread would (no DDS here: the loop is what is measured).
+  std::thread drain([&] {
+    monitor::TelemetrySample s;
+    RigEvent e;
+    while (!stop.load()) {
+      while (telemetry->try_pop(s)) {
+      }
+      while (events->try_pop(e)) {
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  loop->start();
+  dut.start(o.fw_path + " --link {tty} --quiet", std::string(link.name()));
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  loop->stop();
+  stop.store(true);
+  drain.join();
+  dut.stop(500);
+  const auto& h = loop->stats().wakeup_latency;
+  for (std::size_t i = 0; i < Histogram::bin_count(); ++i) {
+    for (uint64_t k = 0; k < h.bin(i); ++k) into.record(static_cast<int64_t>(i) * 1000 + 500);
+  }
+  // Overflowed samples keep their true value only as the max; record the max once more exactly.
+  for (uint64_t k = 0; k < h.overflow(); ++k) into.record(h.max_ns());
+  overruns += loop->stats().overruns;
+}
+
+// cyclictest with the same priority, interval and CPU; parses its --histfile (1 µs bins).
+void run_cyclictest_segment(const BenchTimingOptions& o, double seconds, Histogram& into) {
+  const std::string hist = fmt::format("/tmp/hil-bench-cyclictest-{}.hist", getpid());
+  const int interval_us = static_cast<int>(std::lround(1e6 / o.rate_hz));
+  std::string cmd = fmt::format("{} -m -q -t 1 -p {} -i {} -D {}s -h {} --histfile={}",
+                                o.cyclictest, o.priority, interval_us,
+                                static_cast<int>(std::ceil(seconds)), Histogram::bin_count() - 1,
+                                hist);
+  if (o.cpu >= 0) cmd += fmt::format(" -a {}", o.cpu);
+  cmd += " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    throw std::runtime_error("cyclictest failed (" + cmd +
+                             "); install rt-tests and run as root (SCHED_FIFO, mlockall)");
+  }
+  std::ifstream in(hist);
+  std::string line;
+  int64_t max_us = -1;
+  while (std::getline(in, line)) {
+    if (line.rfind("# Max Latencies:", 0) == 0) max_us = std::stoll(line.substr(16));
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    int64_t bin = 0;
+    uint64_t count = 0;
+    if (ls >> bin >> count) {
+      for (uint64_t k = 0; k < count; ++k) into.record(bin * 1000 + 500);
+    }
+  }
+  std::remove(hist.c_str());
+  if (max_us >= 0) into.record(max_us * 1000);  // one sample at the reported maximum
+}
+
+nlohmann::json table(const Histogram& h) {
+  return {{"samples", h.count()},
+          {"min_us", static_cast<double>(h.min_ns()) / 1e3},
+          {"avg_us", h.mean_ns() / 1e3},
+          {"p50_us", static_cast<double>(h.percentile_ns(0.5)) / 1e3},
+          {"p99_us", static_cast<double>(h.percentile_ns(0.99)) / 1e3},
+          {"p999_us", static_cast<double>(h.percentile_ns(0.999)) / 1e3},
+          {"max_us", static_cast<double>(h.max_ns()) / 1e3}};
+}
+
+}  // namespace
+
+nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
+  if (o.rounds < 1 || o.seconds <= 0 || o.rate_hz <= 0) {
+    throw std::runtime_error("bench-timing: --rounds >= 1, --seconds > 0, --rate-hz > 0");
+  }
+  auto rig = std::make_unique<Histogram>();
+  auto cyc = std::make_unique<Histogram>();
+  uint64_t overruns = 0;
+  const double segment = o.seconds / (2.0 * o.rounds);
+  for (int r = 0; r < o.rounds; ++r) {
+    run_rig_segment(o, segment, *rig, overruns);
+    run_cyclictest_segment(o, segment, *cyc);
+  }
+  nlohmann::json j;
+  j["config"] = {{"rate_hz", o.rate_hz}, {"cpu", o.cpu},         {"seconds", o.seconds},
+                 {"rounds", o.rounds},   {"priority", o.priority}};
+  j["rig"] = table(*rig);
+  j["rig"]["overruns"] = overruns;
+  j["cyclictest"] = table(*cyc);
+  for (const char* k : {"p50_us", "p99_us", "p999_us", "max_us"}) {
+    const double c = j["cyclictest"][k].get<double>();
+    j["ratio"][k] = c > 0 ? j["rig"][k].get<double>() / c : 0.0;
+  }
+  return j;
+}
+
+std::string bench_timing_to_text(const nlohmann::json& j) {
+  std::string s = fmt::format(
+      "bench-timing: {:.0f} Hz, priority {}, cpu {}, {} rounds, {:.1f} s in all (rig and cyclictest "
+      "alternating)\n",
+      j["config"]["rate_hz"].get<double>(), j["config"]["priority"].get<int>(),
+      j["config"]["cpu"].get<int>(), j["config"]["rounds"].get<int>(),
+      j["config"]["seconds"].get<double>());
+  s += fmt::format("  {:<12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n", "wake-up [us]",
+                   "samples", "min", "avg", "p50", "p99", "p99.9", "max");
+  for (const char* who : {"rig", "cyclictest"}) {
+    const auto& t = j[who];
+    s += fmt::format("  {:<12} {:>10} {:>8.1f} {:>8.1f} {:>8.0f} {:>8.0f} {:>8.0f} {:>8.0f}\n", who,
+                     t["samples"].get<uint64_t>(), t["min_us"].get<double>(),
+                     t["avg_us"].get<double>(), t["p50_us"].get<double>(),
+                     t["p99_us"].get<double>(), t["p999_us"].get<double>(),
+                     t["max_us"].get<double>());
+  }
+  s += fmt::format("  ratio rig/cyclictest: p50 {:.2f}, p99 {:.2f}, p99.9 {:.2f}, max {:.2f}\n",
+                   j["ratio"]["p50_us"].get<double>(), j["ratio"]["p99_us"].get<double>(),
+                   j["ratio"]["p999_us"].get<double>(), j["ratio"]["max_us"].get<double>());
+  return s;
+}
+
+}  // namespace hil::rig

@@ -1,0 +1,118 @@
+// hil-soak: long runs of rig + firmware + monitor that show whether anything leaks or drifts.
+//   hil-soak run    --config soak.toml --out DIR      run, record, report (exit 0 = pass, 1 = fail)
+//   hil-soak report --from DIR --out DIR              report from a recorded run directory
+// See docs/soak.md.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "hil/soak/soak_analysis.hpp"
+#include "hil/soak/soak_config.hpp"
+#include "hil/soak/soak_record.hpp"
+#include "hil/soak/soak_runner.hpp"
+#include "hil/soak/trend_plot.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string own_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+std::string utc_stamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+// Analyses `from`, writes soak-report.{md,json} and trends.svg into `out`; returns the exit code.
+int write_report(const std::string& from, const std::string& out, const hil::soak::SoakConfig& cfg,
+                 const std::string& rig_name) {
+  const auto record = hil::soak::load_soak_record(from, rig_name);
+  auto analysis = hil::soak::analyse_soak(record, cfg);
+  fs::create_directories(out);
+  const auto plot = hil::soak::write_trend_plot(record, analysis, out);
+  analysis["plot"] = plot.drawn ? nlohmann::json("trends.svg") : nlohmann::json(nullptr);
+  if (!plot.drawn) std::cerr << "hil-soak: no plot: " << plot.message << "\n";
+  std::ofstream(fs::path(out) / "soak-report.json") << analysis.dump(2) << '\n';
+  const std::string md = hil::soak::report_markdown(analysis, plot.drawn ? "trends.svg" : "");
+  std::ofstream(fs::path(out) / "soak-report.md") << md;
+  const bool pass = hil::soak::soak_passed(analysis);
+  std::cout << "hil-soak: " << (pass ? "PASS" : "FAIL") << ", report in "
+            << (fs::path(out) / "soak-report.md").string() << "\n";
+  for (const auto& c : analysis["checks"]) {
+    if (c["result"] == "fail") std::cout << "  failed: " << c["name"].get<std::string>() << " = " << c["measured"] << " (limit " << c["limit"] << ")\n";
+  }
+  return pass ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-soak: soak runs of the HIL rig (RSS / fd trends, timing, errors, logs)"};
+  app.require_subcommand(1);
+  std::string config_path, out_dir, out_root, from_dir, bin_dir = own_dir(), rig_name = "soak";
+  std::string title, note;
+  double duration_s = 0;
+
+  CLI::App* run = app.add_subcommand("run", "run rig + firmware + monitor, then write the report");
+  run->add_option("--config", config_path, "soak configuration (TOML)")->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "run directory (record and report)");
+  run->add_option("--out-root", out_root, "create the run directory as ROOT/<UTC start time>");
+  run->add_option("--duration", duration_s, "override run.duration_s, s")->check(CLI::Range(10.0, 1e7));
+  run->add_option("--bin-dir", bin_dir, "where hil-rig, hil-fw and hil-monitor are (default: beside hil-soak)")
+      ->check(CLI::ExistingDirectory);
+  run->add_option("--rig-name", rig_name, "rig name on the DDS domain");
+
+  CLI::App* report = app.add_subcommand("report", "write the report of a recorded run directory");
+  report->add_option("--from", from_dir, "recorded run directory")->required()->check(CLI::ExistingDirectory);
+  report->add_option("--out", out_dir, "report directory (default: the run directory)");
+  report->add_option("--config", config_path, "soak configuration with the thresholds (TOML)")
+      ->check(CLI::ExistingFile);
+  report->add_option("--rig-name", rig_name, "rig whose monitor lines to read (default: the first seen)");
+  for (CLI::App* sub : {run, report}) {
+    sub->add_option("--title", title, "report title (overrides analysis.title)");
+    sub->add_option("--note", note, "note printed at the top of the report (overrides analysis.note)");
+  }
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    hil::soak::SoakConfig cfg;
+    if (!config_path.empty()) cfg = hil::soak::load_soak_config(config_path);
+    if (!title.empty()) cfg.analysis.title = title;
+    if (!note.empty()) cfg.analysis.note = note;
+    if (*run) {
+      if (out_dir.empty() == out_root.empty()) {
+        std::cerr << "hil-soak run: give exactly one of --out DIR and --out-root ROOT\n";
+        return 2;
+      }
+      if (out_dir.empty()) out_dir = (fs::path(out_root) / utc_stamp()).string();
+      hil::soak::SoakRunOptions o;
+      o.out_dir = out_dir;
+      o.bin_dir = bin_dir;
+      o.rig_name = rig_name;
+      if (duration_s > 0) o.duration_s = duration_s;
+      std::cout << "hil-soak: running " << o.duration_s.value_or(cfg.run.duration_s) << " s into "
+                << out_dir << std::endl;
+      const auto r = hil::soak::run_soak(cfg, o);
+      std::cout << "hil-soak: rig exit " << r.rig_exit << ", monitor exit " << r.monitor_exit
+                << (r.interrupted ? " (interrupted)" : "") << std::endl;
+      return write_report(out_dir, out_dir, cfg, rig_name);
+    }
+    return write_report(from_dir, out_dir.empty() ? from_dir : out_dir, cfg,
+                        rig_name == "soak" && report->count("--rig-name") == 0 ? "" : rig_name);
+  } catch (const std::exception& e) {
+    std::cerr << "hil-soak: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,61 @@
+#pragma once
+// What a soak run leaves in its directory, read back for the report. The layout is the one
+// `hil-soak run` writes (and /work/soak-2h/run.sh wrote before it existed):
+//   resources.csv  t_s,rig_rss_kib,rig_fds,mon_rss_kib,mon_fds,fw_rss_kib,fw_fds[,load1]
+//   monitor.txt    hil-monitor's output: one line per second per rig, then its final report
+//   rig.txt        hil-rig's log and final text report ("rig exit N" appended by the runner)
+//   rig.json, monitor.json   the final reports (absent or empty while a run is still going)
+//   run.json       written by `hil-soak run`: start time, commands, exit codes (optional)
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hil::soak {
+
+// One process's resource use over time (only the samples where the process existed).
+struct ResourceSeries {
+  std::string name;  // rig, monitor, firmware
+  std::vector<double> t_s, rss_kib, fds;
+};
+
+// One of hil-monitor's per-second lines; absent values (printed "-") are negative.
+struct MonitorSecond {
+  double t_s = 0;  // index + 1 (the monitor prints once per second)
+  double rate_hz = 0;
+  double gap_events_total = 0, missing_total = 0;
+  double wakeup_max_us = -1;
+  double overruns_total = 0;
+  double frames_sent = 0, frames_received = 0, frames_bad = 0;
+  double dut_latency_us = -1;
+  bool dut_alive = false;
+};
+
+struct LogVolume {
+  std::string file;
+  double bytes = 0;
+  double lines = 0;
+};
+
+struct SoakRecord {
+  std::string dir;
+  std::vector<ResourceSeries> processes;  // rig, monitor, firmware
+  std::vector<double> load1_t_s, load1;   // load average samples, if recorded
+  std::vector<MonitorSecond> seconds;
+  std::vector<LogVolume> logs;
+  double dut_silent_events = 0;  // "event dut_silent" lines in rig.txt
+  std::optional<int> rig_exit, monitor_exit;
+  nlohmann::json rig_report;      // null when rig.json is missing or empty (run not finished)
+  nlohmann::json monitor_report;  // null likewise
+  nlohmann::json run_info;        // run.json or null
+  double duration_s = 0;          // longest time axis seen (resources or monitor lines)
+};
+
+// Reads a run directory; throws std::runtime_error naming the file when one is malformed.
+// `rig_name` selects the monitor lines ("" = the first rig seen).
+SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name = "");
+
+// Parses one per-second line of hil-monitor; false if the line is not one.
+bool parse_monitor_line(const std::string& line, std::string& rig, MonitorSecond& out);
+
+}  // namespace hil::soak

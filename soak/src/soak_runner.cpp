@@ -1,0 +1,268 @@
+#include "hil/soak/soak_runner.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace hil::soak {
+namespace fs = std::filesystem;
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Starts argv with stdout and stderr to `log`, signals unblocked (the parent blocks them).
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot create " + log.string());
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  close(fd);
+  return pid;
+}
+
+int status_to_code(int status) {
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Waits up to timeout_s for pid; returns its exit code or nullopt.
+std::optional<int> wait_for(pid_t pid, double timeout_s) {
+  const double end = now_s() + timeout_s;
+  for (;;) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status_to_code(status);
+    if (r < 0) return std::nullopt;
+    if (now_s() >= end) return std::nullopt;
+    usleep(50'000);
+  }
+}
+
+int stop_process(pid_t pid, double grace_s) {
+  kill(pid, SIGTERM);
+  if (auto c = wait_for(pid, grace_s)) return *c;
+  kill(pid, SIGKILL);
+  return wait_for(pid, 5).value_or(-1);
+}
+
+void append_line(const fs::path& p, const std::string& line) {
+  std::ofstream out(p, std::ios::app);
+  out << line << '\n';
+}
+
+double load1() {
+  std::ifstream in("/proc/loadavg");
+  double l = 0;
+  in >> l;
+  return l;
+}
+
+std::string csv_pair(const std::optional<ProcessResources>& r) {
+  return r ? fmt::format(",{:.0f},{:.0f}", r->rss_kib, r->fds) : std::string(",0,0");
+}
+
+}  // namespace
+
+std::optional<ProcessResources> read_process_resources(pid_t pid) {
+  std::ifstream status(fmt::format("/proc/{}/status", pid));
+  if (!status) return std::nullopt;
+  ProcessResources r;
+  std::string line;
+  bool found = false;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) {
+      r.rss_kib = std::stod(line.substr(6));
+      found = true;
+    }
+  }
+  if (!found) return std::nullopt;  // a zombie has no VmRSS
+  std::error_code ec;
+  for (fs::directory_iterator it(fmt::format("/proc/{}/fd", pid), ec), end; !ec && it != end;
+       it.increment(ec)) {
+    r.fds += 1;
+  }
+  return r;
+}
+
+std::optional<pid_t> find_descendant(pid_t ancestor, const std::string& comm) {
+  std::map<pid_t, std::vector<pid_t>> children;
+  std::map<pid_t, std::string> names;
+  std::error_code ec;
+  for (fs::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(it->path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    // pid (comm) state ppid ...: comm may hold spaces and parentheses, so use the last ')'.
+    const auto open_paren = stat.find('(');
+    const auto close_paren = stat.rfind(')');
+    if (open_paren == std::string::npos || close_paren == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close_paren + 1));
+    std::string state;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    const pid_t pid = static_cast<pid_t>(std::stol(name));
+    names[pid] = stat.substr(open_paren + 1, close_paren - open_paren - 1);
+    children[ppid].push_back(pid);
+  }
+  std::vector<pid_t> todo{ancestor};
+  while (!todo.empty()) {
+    const pid_t p = todo.back();
+    todo.pop_back();
+    for (pid_t c : children[p]) {
+      if (names[c] == comm) return c;
+      todo.push_back(c);
+    }
+  }
+  return std::nullopt;
+}
+
+std::string find_shipped_file(const std::string& bin_dir, const std::string& name) {
+  const fs::path b(bin_dir);
+  for (const fs::path& c : {b / ".." / "share" / "hil-rig" / name, b / ".." / ".." / "config" / name}) {
+    if (fs::exists(c)) return fs::weakly_canonical(c).string();
+  }
+  throw std::runtime_error(fmt::format("cannot find {} beside {} (looked in ../share/hil-rig and "
+                                       "../../config); set run.dds_config in the soak config",
+                                       name, bin_dir));
+}
+
+SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
+  const fs::path out(opt.out_dir);
+  fs::create_directories(out);
+  const fs::path bin(opt.bin_dir);
+  for (const char* p : {"hil-rig", "hil-fw", "hil-monitor"}) {
+    if (!fs::exists(bin / p)) throw std::runtime_error(fmt::format("no {} in {}", p, opt.bin_dir));
+  }
+  const double duration_s = opt.duration_s.value_or(cfg.run.duration_s);
+  const std::string dds = cfg.run.dds_config.empty() ? find_shipped_file(opt.bin_dir, "dds-loopback.xml")
+                                                     : cfg.run.dds_config;
+  std::string dut_cmd = cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --link {tty}" : cfg.run.dut_cmd;
+  if (const auto at = dut_cmd.find("{bindir}"); at != std::string::npos) dut_cmd.replace(at, 8, opt.bin_dir);
+
+  std::vector<std::string> mon_argv{(bin / "hil-monitor").string(), "--dds-config", dds, "--rig",
+                                    opt.rig_name, "--exit-on-end-of-run", "--idle-timeout", "30",
+                                    "--report-json", (out / "monitor.json").string()};
+  mon_argv.insert(mon_argv.end(), cfg.run.monitor_args.begin(), cfg.run.monitor_args.end());
+  std::vector<std::string> rig_argv{(bin / "hil-rig").string(), "--rig-name", opt.rig_name,
+                                    "--link", "pty", "--dut-cmd", dut_cmd,
+                                    "--duration", fmt::format("{}", duration_s),
+                                    "--dds-config", dds, "--wait-for-monitor", "20",
+                                    "--report-json", (out / "rig.json").string()};
+  rig_argv.insert(rig_argv.end(), cfg.run.rig_args.begin(), cfg.run.rig_args.end());
+
+  // The reports exist only once the processes finish: empty files mean "still running".
+  std::ofstream(out / "rig.json").close();
+  std::ofstream(out / "monitor.json").close();
+
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stop, nullptr);
+
+  nlohmann::json info{{"started_utc", utc_now()},
+                      {"duration_s", duration_s},
+                      {"sample_interval_s", cfg.run.sample_interval_s},
+                      {"rig_name", opt.rig_name},
+                      {"config", cfg.path},
+                      {"rig_command", rig_argv},
+                      {"monitor_command", mon_argv}};
+  utsname u{};
+  if (uname(&u) == 0) info["host"] = {{"kernel", std::string(u.release)}, {"machine", std::string(u.machine)}};
+  info["cpus"] = sysconf(_SC_NPROCESSORS_ONLN);
+
+  SoakRunResult result;
+  const pid_t mon = spawn(mon_argv, out / "monitor.txt");
+  const pid_t rig = spawn(rig_argv, out / "rig.txt");
+  const double start = now_s();
+  // Waiting for the monitor and the DUT comes before the plant runs; allow for it and for
+  // a plant that runs slower than real time, then stop the rig.
+  const double deadline = start + duration_s * 1.1 + 120;
+  std::ofstream csv(out / "resources.csv");
+  csv << "t_s,rig_rss_kib,rig_fds,mon_rss_kib,mon_fds,fw_rss_kib,fw_fds,load1\n";
+  std::optional<pid_t> fw;
+  bool term_sent = false;
+  std::optional<int> rig_code;
+  double next_sample = start;
+  while (!rig_code) {
+    const double t = now_s();
+    if (t >= next_sample) {
+      if (!fw || !read_process_resources(*fw)) fw = find_descendant(rig, "hil-fw");
+      const auto r = read_process_resources(rig);
+      const auto m = read_process_resources(mon);
+      const auto f = fw ? read_process_resources(*fw) : std::nullopt;
+      csv << fmt::format("{:.1f}", t - start) << csv_pair(r) << csv_pair(m) << csv_pair(f)
+          << fmt::format(",{:.2f}", load1()) << '\n';
+      csv.flush();
+      next_sample += cfg.run.sample_interval_s;
+    }
+    int status = 0;
+    if (waitpid(rig, &status, WNOHANG) == rig) {
+      rig_code = status_to_code(status);
+      break;
+    }
+    const double wait_s = std::min(0.2, std::max(0.0, next_sample - now_s()));
+    const timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
+    const int sig = sigtimedwait(&stop, nullptr, &ts);
+    if ((sig == SIGINT || sig == SIGTERM || now_s() > deadline) && !term_sent) {
+      result.interrupted = sig == SIGINT || sig == SIGTERM;
+      kill(rig, SIGTERM);  // the rig stops at a cycle boundary and writes its report
+      term_sent = true;
+    }
+  }
+  result.rig_exit = *rig_code;
+  append_line(out / "rig.txt", fmt::format("rig exit {}", result.rig_exit));
+  // The monitor ends by itself on the rig's end_of_run sample (or after its idle timeout).
+  result.monitor_exit = wait_for(mon, 45).value_or(-1);
+  if (result.monitor_exit < 0) result.monitor_exit = stop_process(mon, 10);
+  append_line(out / "monitor.txt", fmt::format("monitor exit {}", result.monitor_exit));
+  sigprocmask(SIG_UNBLOCK, &stop, nullptr);
+
+  info["ended_utc"] = utc_now();
+  info["wall_time_s"] = now_s() - start;
+  info["rig_exit"] = result.rig_exit;
+  info["monitor_exit"] = result.monitor_exit;
+  info["interrupted"] = result.interrupted;
+  std::ofstream(out / "run.json") << info.dump(2) << '\n';
+  return result;
+}
+
+}  // namespace hil::soak

@@ -1,0 +1,14 @@
+# The CAN tests on real SocketCAN inside qemu guests (Debian generic + PREEMPT_RT kernels).
+# hil-can-check: the guest-side verdicts, static (the guest has only busybox and the rig's libs).
+add_executable(hil-can-check hil_can_check.cpp)
+target_link_libraries(hil-can-check PRIVATE nlohmann_json::nlohmann_json)
+target_link_options(hil-can-check PRIVATE -static)
+hil_warnings(hil-can-check)
+
+# Boots both kernels and runs rig + firmware over vcan, over two emulated SJA1000 boards, under
+# injected errors and a flood, and compares candump -l with the rig's --can-log. Needs root for
+# apt-get on a fresh machine (CI); fails, never skips, when qemu cannot boot.
+add_test(NAME can_qemu
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_can_qemu.sh
+                 --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} --work ${CMAKE_BINARY_DIR}/can_qemu)
+set_tests_properties(can_qemu PROPERTIES LABELS "can;qemu" TIMEOUT 900 RUN_SERIAL TRUE)

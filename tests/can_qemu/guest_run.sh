@@ -1,0 +1,81 @@
+#!/bin/sh
+# The CAN scenarios inside the guest (docs/can.md). Prints "=== name: PASS|FAIL" per scenario and
+# exits non-zero if any failed. Output files go to /share/out-<flavour>/.
+flavour=$1
+out=/share/out-$flavour
+S=/share
+failed=0
+cd /tmp
+cfg="--plant-config $S/rwp_2khz.toml --initial-angle-deg 5 --wait-for-dut 10 --no-telemetry --quiet"
+balanced="balance.last_time_above_threshold_s<2 balance.max_abs_angle_window_deg<0.5 balance.plant_time_s>=5.99 interrupted==0"
+result() {  # name rc
+  if [ "$2" -eq 0 ]; then echo "=== $1: PASS"; else echo "=== $1: FAIL"; failed=1; fi
+}
+
+# 1. vcan0, classic CAN: rig + firmware close the loop; candump -l records the bus meanwhile.
+ip link add dev vcan0 type vcan && ip link set vcan0 up
+mkdir -p $out/s1_candump
+(cd $out/s1_candump && exec candump -l vcan0) &
+dump_pid=$!
+sleep 1
+$S/hil-rig --link can --can-iface vcan0 --can-bitrate 1000000 --duration 6 $cfg --can-log $out/s1_rig_can.log \
+  --dut-cmd "$S/hil-fw --link can:{tty}" --report-json $out/s1.json > $out/s1_rig.log 2>&1
+rc=$?
+sleep 1
+kill -INT $dump_pid; wait $dump_pid
+grep -E "CAN bus load|warn" $out/s1_rig.log
+[ $rc -eq 0 ] && $S/hil-can-check json $out/s1.json $balanced link.frames_bad==0 dut_latency.count\>900 \
+  can.log_queue_drops==0 can.timestamp_fallbacks==0 can.error_frames==0
+r1=$?
+[ $rc -eq 0 ] || cat $out/s1_rig.log
+result "vcan0 closed loop (classic CAN)" $r1
+# 4. the candump -l capture agrees frame by frame with the rig's own --can-log.
+$S/hil-can-check logs $out/s1_candump/candump-*.log $out/s1_rig_can.log 0x100
+result "candump -l == rig --can-log" $?
+
+# 2. two emulated SJA1000 controllers (kvaser_pci) on one qemu CAN bus: rig on can0, DUT on can1.
+ok=1
+for i in can0 can1; do
+  ip link set $i type can bitrate 500000 restart-ms 100 && ip link set $i txqueuelen 100 && ip link set $i up || ok=0
+done
+ip -details link show can0 | grep -E "bitrate|state" | head -2
+if [ $ok -eq 1 ]; then
+  $S/hil-rig --link can --can-iface can0 --can-bitrate 500000 --duration 6 $cfg \
+    --dut-cmd "$S/hil-fw --link can:can1" --report-json $out/s2.json > $out/s2_rig.log 2>&1
+  rc=$?
+  grep -E "CAN bus load|warn" $out/s2_rig.log
+  [ $rc -eq 0 ] && $S/hil-can-check json $out/s2.json $balanced link.frames_bad==0 dut_latency.count\>900 can.bus_off==0
+  r2=$?
+  [ $rc -eq 0 ] || cat $out/s2_rig.log
+else
+  echo "HIL guest: cannot configure can0/can1 (kvaser_pci missing?)"; r2=1
+fi
+result "can0 <-> can1 SJA1000 at 500 kbit/s" $r2
+
+# 3. error handling on vcan1 in CAN FD mode: unknown IDs, wrong lengths, garbage payloads and a
+#    cangen flood from a third sender while the loop runs.
+ip link add dev vcan1 type vcan && ip link set vcan1 mtu 72 && ip link set vcan1 up
+(
+  sleep 2
+  i=0; while [ $i -lt 10 ]; do cansend vcan1 10A#0102030405060708; i=$((i+1)); done   # reserved ID
+  i=0; while [ $i -lt 10 ]; do cansend vcan1 104#0102; i=$((i+1)); done               # actuator, 2 bytes
+  i=0; while [ $i -lt 5 ]; do cansend vcan1 109#0201000000000000; i=$((i+1)); done   # heartbeat v2
+  i=0; while [ $i -lt 5 ]; do cansend vcan1 109#0100000000000000; i=$((i+1)); done   # DUT heartbeat, role rig
+  i=0; while [ $i -lt 10 ]; do cansend vcan1 104#FFFFFF7F00400000; i=$((i+1)); done   # actuator, seq never sent
+  cangen vcan1 -e -I r -L r -D r -g 0.2 -n 5000          # random extended IDs: the kernel filter drops them
+  cangen vcan1 -I 10F -L r -D r -g 1 -n 300              # reserved in-block ID: 300 unknown IDs
+) &
+inj=$!
+$S/hil-rig --link can --can-iface vcan1 --can-fd --can-bitrate 1000000 --can-data-bitrate 4000000 --duration 10 $cfg \
+  --dut-cmd "$S/hil-fw --link can:{tty} --can-fd" --report-json $out/s3.json > $out/s3_rig.log 2>&1
+rc=$?
+wait $inj
+grep -E "CAN bus load|warn" $out/s3_rig.log
+[ $rc -eq 0 ] && $S/hil-can-check json $out/s3.json $balanced dut_latency.count\>900 \
+  can.decode.unknown_id==310 can.decode.length_errors==10 can.decode.version_errors==5 \
+  can.decode.value_errors==5 can.implausible_seq==10 can.decode.incomplete==0 link.frames_bad==340 can.fd==1
+r3=$?
+[ $rc -eq 0 ] || cat $out/s3_rig.log
+result "errors + cangen flood (CAN FD, vcan1)" $r3
+
+exit $failed

@@ -1,0 +1,128 @@
+// hil-can-check: the verdicts inside the qemu guest (built static: the guest has only busybox).
+//   hil-can-check json FILE PATH<OP>VALUE ...   OP: < <= > >= == (PATH: a.b.c into the JSON)
+//   hil-can-check logs CANDUMP_LOG RIG_LOG ID_BASE
+//     Every data message of the 16-ID block in one log is in the other, ID by ID in the same
+//     order with the same bytes (each ID has one sender, so per-ID order is the bus order); prints
+//     the largest timestamp difference. Exit 0 = pass, 1 = fail (with a reason), 2 = usage.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+int fail(const std::string& why) {
+  std::printf("hil-can-check: FAIL %s\n", why.c_str());
+  return 1;
+}
+
+int check_json(const std::string& file, int argc, char** argv) {
+  std::ifstream in(file);
+  if (!in) return fail("cannot read " + file);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    return fail(file + ": " + e.what());
+  }
+  int bad = 0;
+  for (int i = 0; i < argc; ++i) {
+    const std::string expr = argv[i];
+    const std::size_t op_pos = expr.find_first_of("<>=");
+    if (op_pos == std::string::npos) return fail("bad expression " + expr);
+    std::size_t op_len = (op_pos + 1 < expr.size() && expr[op_pos + 1] == '=') ? 2 : 1;
+    const std::string path = expr.substr(0, op_pos), op = expr.substr(op_pos, op_len);
+    const double want = std::stod(expr.substr(op_pos + op_len));
+    const nlohmann::json* node = &j;
+    std::stringstream ss(path);
+    std::string key;
+    while (std::getline(ss, key, '.')) {
+      if (!node->is_object() || !node->contains(key)) {
+        ++bad;
+        std::printf("hil-can-check: FAIL %s: %s missing\n", file.c_str(), path.c_str());
+        node = nullptr;
+        break;
+      }
+      node = &(*node)[key];
+    }
+    if (node == nullptr) continue;
+    const double got = node->is_boolean() ? (node->get<bool>() ? 1.0 : 0.0) : node->get<double>();
+    const bool ok = op == "<" ? got < want : op == "<=" ? got <= want : op == ">" ? got > want
+                  : op == ">=" ? got >= want : std::abs(got - want) < 1e-9;
+    std::printf("hil-can-check: %s %s = %g (want %s %g)\n", ok ? "ok  " : "FAIL", path.c_str(), got,
+                op.c_str(), want);
+    if (!ok) ++bad;
+  }
+  return bad == 0 ? 0 : 1;
+}
+
+struct Entry {
+  double t = 0;
+  std::string data;  // everything after '#'
+};
+
+// (sec.usec) iface ID#DATA -> per ID, data messages only (error frames have 8-digit IDs).
+bool load_log(const std::string& file, uint32_t base, std::map<uint32_t, std::vector<Entry>>& out,
+              std::size_t& total) {
+  std::ifstream in(file);
+  if (!in) return false;
+  std::string line;
+  while (std::getline(in, line)) {
+    double t = 0;
+    char iface[32], frame[300];
+    if (std::sscanf(line.c_str(), "(%lf) %31s %299s", &t, iface, frame) != 3) continue;
+    const std::string f = frame;
+    const std::size_t hash = f.find('#');
+    if (hash != 3) continue;  // extended IDs, error frames
+    const auto id = static_cast<uint32_t>(std::stoul(f.substr(0, 3), nullptr, 16));
+    if (id < base || id >= base + 16) continue;
+    out[id].push_back(Entry{t, f.substr(hash + 1)});
+    ++total;
+  }
+  return true;
+}
+
+int check_logs(const std::string& candump, const std::string& rig, uint32_t base) {
+  std::map<uint32_t, std::vector<Entry>> a, b;
+  std::size_t na = 0, nb = 0;
+  if (!load_log(candump, base, a, na)) return fail("cannot read " + candump);
+  if (!load_log(rig, base, b, nb)) return fail("cannot read " + rig);
+  std::printf("hil-can-check: candump %zu messages, rig log %zu messages in the block 0x%03X..0x%03X\n",
+              na, nb, base, base + 15);
+  if (na == 0) return fail("no messages captured");
+  if (na != nb) return fail("message counts differ: candump " + std::to_string(na) + ", rig " + std::to_string(nb));
+  double max_dt = 0;
+  for (const auto& [id, list] : a) {
+    const auto& other = b[id];
+    if (other.size() != list.size()) {
+      return fail("ID " + std::to_string(id) + ": candump " + std::to_string(list.size()) + ", rig " +
+                  std::to_string(other.size()));
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (list[i].data != other[i].data) {
+        return fail("ID " + std::to_string(id) + " message " + std::to_string(i) + ": candump " + list[i].data +
+                    ", rig " + other[i].data);
+      }
+      max_dt = std::max(max_dt, std::abs(list[i].t - other[i].t));
+    }
+    std::printf("hil-can-check: ID 0x%03X: %zu messages agree\n", id, list.size());
+  }
+  std::printf("hil-can-check: largest timestamp difference %.6f s\n", max_dt);
+  if (max_dt > 0.5) return fail("timestamps differ by more than 0.5 s");
+  std::printf("hil-can-check: ok   logs agree frame by frame\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode == "json" && argc >= 3) return check_json(argv[2], argc - 3, argv + 3);
+  if (mode == "logs" && argc == 5) return check_logs(argv[2], argv[3], static_cast<uint32_t>(std::stoul(argv[4], nullptr, 0)));
+  std::fprintf(stderr, "usage: hil-can-check json FILE PATH<OP>VALUE... | logs CANDUMP_LOG RIG_LOG ID_BASE\n");
+  return 2;
+}

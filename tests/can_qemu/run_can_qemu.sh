@@ -1,0 +1,217 @@
+#!/usr/bin/env bash
+# The CAN tests on real Linux SocketCAN: boots Debian's kernels (generic and PREEMPT_RT) under
+# qemu-system-x86_64 (TCG) with a busybox initramfs and runs guest_run.sh inside (docs/can.md).
+#
+#   run_can_qemu.sh --bin-dir BUILD/bin --work DIR [--kernels "generic rt"] [--source DIR]
+#
+# Verdict: qemu's exit code through isa-debug-exit (guest writes 0 -> qemu exits 1 = pass) AND
+# the completion line "HIL-CAN-QEMU: ALL DONE" on the console; then python-can reads the logs on
+# the host. Anything missing (packages, kernel, boot) fails loudly: this script never skips.
+set -euo pipefail
+
+here="$(cd "$(dirname "$0")" && pwd)"
+source_dir="$(cd "$here/../.." && pwd)"
+bin_dir=""
+work=""
+kernels="generic rt"
+while (($#)); do
+  case "$1" in
+    --bin-dir) bin_dir="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --kernels) kernels="$2"; shift 2 ;;
+    --source) source_dir="$2"; shift 2 ;;
+    *) echo "run_can_qemu.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -n "$bin_dir" ] && [ -n "$work" ] || { echo "usage: run_can_qemu.sh --bin-dir DIR --work DIR" >&2; exit 2; }
+die() { echo "run_can_qemu.sh: FAIL: $*" >&2; exit 1; }
+log() { echo "run_can_qemu.sh: $*"; }
+t_start=$(date +%s)
+
+# --- host packages -----------------------------------------------------------------------------
+need_pkgs=()
+for p in qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
+done
+if ((${#need_pkgs[@]})); then
+  [ "$(id -u)" -eq 0 ] || die "missing packages ${need_pkgs[*]} (run scripts/install-deps.sh as root)"
+  log "installing ${need_pkgs[*]}"
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_pkgs[@]}" \
+    || die "apt-get install ${need_pkgs[*]} failed"
+fi
+for b in hil-rig hil-fw hil-can-check; do [ -x "$bin_dir/$b" ] || die "$bin_dir/$b not built"; done
+
+mkdir -p "$work/debs"
+work="$(cd "$work" && pwd)"
+
+# --- kernels: resolve the current package names and take them with apt-get download ------------
+kernel_pkg() {  # generic -> linux-image-amd64's dependency, rt -> linux-image-rt-amd64's
+  local meta=linux-image-amd64
+  [ "$1" = rt ] && meta=linux-image-rt-amd64
+  apt-cache depends "$meta" 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}'
+}
+
+prepare_kernel() {  # $1 flavour -> sets kdir, kver, kimage
+  local flavour=$1 pkg deb
+  pkg="$(kernel_pkg "$flavour")"
+  if [ -z "$pkg" ]; then
+    apt-get update -qq || true
+    pkg="$(kernel_pkg "$flavour")"
+  fi
+  [ -n "$pkg" ] || die "cannot resolve the $flavour kernel package (apt-cache depends linux-image-${flavour/generic/}amd64)"
+  deb="$(ls "$work/debs/${pkg}_"*.deb 2>/dev/null | head -1 || true)"
+  if [ -z "$deb" ]; then
+    log "downloading $pkg"
+    (cd "$work/debs" && apt-get download "$pkg" >/dev/null 2>&1) || die "apt-get download $pkg failed"
+    deb="$(ls "$work/debs/${pkg}_"*.deb | head -1)"
+  fi
+  kdir="$work/kernel-$flavour"
+  if [ ! -f "$kdir/.extracted-$(basename "$deb")" ]; then
+    rm -rf "$kdir" && mkdir -p "$kdir"
+    dpkg-deb -x "$deb" "$kdir" || die "dpkg-deb -x $deb failed"
+    touch "$kdir/.extracted-$(basename "$deb")"
+  fi
+  kver="$(ls "$kdir/lib/modules" | head -1)"
+  [ -n "$kver" ] || die "no modules in $deb"
+  local vmlinuz="$kdir/boot/vmlinuz-$kver"
+  [ -f "$vmlinuz" ] || die "no $vmlinuz in $deb"
+  # The uncompressed ELF vmlinux boots through PVH and saves the in-emulator decompression.
+  kimage="$kdir/vmlinux-$kver"
+  if [ ! -s "$kimage" ]; then
+    local off
+    off="$(LC_ALL=C grep -obUaP '\xfd7zXZ\x00' "$vmlinuz" | head -1 | cut -d: -f1 || true)"
+    if [ -n "$off" ]; then
+      tail -c +"$((off + 1))" "$vmlinuz" | xz -dc --single-stream > "$kimage" 2>/dev/null || true
+    fi
+    if ! head -c 4 "$kimage" 2>/dev/null | grep -q ELF; then
+      log "no xz-compressed ELF in $vmlinuz: booting the bzImage"
+      cp "$vmlinuz" "$kimage"
+    fi
+  fi
+}
+
+# --- initramfs ---------------------------------------------------------------------------------
+copy_with_libs() {  # copies binaries and every library ldd names (and the loader) into $root
+  local root=$1; shift
+  local f lib
+  for f in "$@"; do
+    install -D -m 0755 "$f" "$root/usr/bin/$(basename "$f")"
+    if ldd "$f" >/dev/null 2>&1; then
+      for lib in $(ldd "$f" | awk '/=>/ {print $3} /^\s*\/lib/ {print $1}'); do
+        [ -f "$lib" ] && install -D -m 0755 "$(readlink -f "$lib")" "$root$lib"
+      done
+    fi
+  done
+}
+
+build_initramfs() {  # $1 flavour (uses kdir, kver) -> sets initrd
+  local flavour=$1 root="$work/initramfs-$flavour"
+  initrd="$work/initramfs-$flavour.cpio"
+  rm -rf "$root" && mkdir -p "$root"/{bin,sbin,etc,proc,sys,dev,tmp,share,lib,usr/bin,run}
+  cp /bin/busybox "$root/bin/busybox"
+  for a in $("$root/bin/busybox" --list); do
+    [ -e "$root/bin/$a" ] || ln -s busybox "$root/bin/$a"
+  done
+  rm -f "$root/bin/ip"  # iproute2's ip sets CAN bitrates, busybox's cannot
+  copy_with_libs "$root" "$(command -v ip)" "$(command -v candump)" "$(command -v cangen)" \
+    "$(command -v cansend)" "$(command -v canplayer)" "$bin_dir/hil-rig" "$bin_dir/hil-fw"
+  ln -sf /usr/bin/ip "$root/bin/ip"
+  # hil-rig and hil-fw run from the shared folder; their libraries (ldd) are in the initramfs.
+  rm -f "$root/usr/bin/hil-rig" "$root/usr/bin/hil-fw"
+  # Kernel modules: the CAN stack, the SJA1000 / Kvaser PCI driver, 9p over virtio, and what
+  # they depend on (closure from the full tree's modules.dep).
+  local mods="$kdir/lib/modules/$kver"
+  [ -f "$mods/modules.dep" ] || depmod -b "$kdir" "$kver" || die "depmod on $kdir failed"
+  local want="can can-raw can-bcm can-gw can-dev vcan sja1000 kvaser_pci 9p 9pnet_virtio virtio_pci"
+  local m path list=()
+  for m in $want; do
+    path="$(modinfo -b "$kdir" -k "$kver" -n "$m" 2>/dev/null || true)"
+    if [ -z "$path" ] || [ "$path" = "(builtin)" ]; then continue; fi
+    list+=("${path#$kdir}")
+  done
+  local closure
+  closure="$( (for p in "${list[@]}"; do
+      rel="${p#/lib/modules/$kver/}"
+      echo "$rel"
+      grep "^$rel:" "$mods/modules.dep" | cut -d: -f2 | tr ' ' '\n'
+    done) | sort -u | grep . )"
+  for rel in $closure; do install -D -m 0644 "$mods/$rel" "$root/lib/modules/$kver/$rel"; done
+  cp "$mods"/modules.{order,builtin,builtin.modinfo} "$root/lib/modules/$kver/" 2>/dev/null || true
+  depmod -b "$root" "$kver" || die "depmod for the initramfs failed"
+  install -m 0755 "$here/guest_init.sh" "$root/init"
+  (cd "$root" && find . | cpio -o -H newc --quiet > "$initrd") || die "cpio failed"
+}
+
+# --- shared folder -----------------------------------------------------------------------------
+share="$work/share"
+rm -rf "$share" && mkdir -p "$share"
+install -m 0755 "$bin_dir/hil-rig" "$bin_dir/hil-fw" "$bin_dir/hil-can-check" "$here/guest_run.sh" "$share/"
+install -m 0644 "$here/rwp_2khz.toml" "$share/"
+
+python_check() {  # $1 out dir: python-can reads both logs of the vcan scenario
+  python3 - "$1" <<'EOF'
+import glob, sys
+import can
+out = sys.argv[1]
+rig = list(can.CANutilsLogReader(out + "/s1_rig_can.log"))
+dump_files = glob.glob(out + "/s1_candump/candump-*.log")
+if not dump_files:
+    sys.exit("python-can check: no candump log in " + out)
+dump = [m for m in can.CANutilsLogReader(dump_files[0]) if 0x100 <= m.arbitration_id < 0x110 and not m.is_error_frame]
+rig = [m for m in rig if not m.is_error_frame]
+if not rig or len(rig) != len(dump):
+    sys.exit(f"python-can check: rig log {len(rig)} messages, candump {len(dump)}")
+by_id = {}
+for m in dump:
+    by_id.setdefault(m.arbitration_id, []).append(bytes(m.data))
+for m in rig:
+    lst = by_id.get(m.arbitration_id)
+    if not lst or lst.pop(0) != bytes(m.data):
+        sys.exit(f"python-can check: message {m} differs from candump")
+print(f"python-can check: ok, {len(rig)} messages read by can.CANutilsLogReader agree with candump -l")
+EOF
+}
+
+# --- boot each kernel --------------------------------------------------------------------------
+overall=0
+for flavour in $kernels; do
+  prepare_kernel "$flavour"
+  build_initramfs "$flavour"
+  out="$share/out-$flavour"
+  mkdir -p "$out"
+  console="$work/console-$flavour.log"
+  log "booting $flavour kernel $kver ($(basename "$kimage")), console in $console"
+  t0=$(date +%s)
+  set +e
+  timeout 400 qemu-system-x86_64 -accel tcg -smp 2 -m 768 -nographic -no-reboot \
+    -kernel "$kimage" -initrd "$initrd" \
+    -append "console=ttyS0 panic=-1 quiet loglevel=4 hil_flavour=$flavour" \
+    -virtfs "local,path=$share,mount_tag=host0,security_model=none,id=host0" \
+    -device isa-debug-exit,iobase=0xf4,iosize=0x01 \
+    -object can-bus,id=canbus0 \
+    -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \
+    -nic none </dev/null >"$console" 2>&1
+  rc=$?
+  set -e
+  t1=$(date +%s)
+  grep -E "^(HIL|hil-can-check|=== )" "$console" | sed "s/^/[$flavour] /" || true
+  if [ "$rc" -eq 124 ]; then
+    tail -40 "$console"
+    die "$flavour: qemu timed out after 400 s"
+  fi
+  if ! grep -q "HIL-CAN-QEMU: ALL DONE" "$console"; then
+    tail -60 "$console"
+    die "$flavour: no completion line from the guest (qemu exit $rc): it did not boot or crashed"
+  fi
+  if [ "$rc" -ne 1 ]; then
+    grep -E "FAIL" "$console" | head -20 || true
+    log "$flavour: guest reported failure (qemu exit $rc) after $((t1 - t0)) s"
+    overall=1
+    continue
+  fi
+  python_check "$out" || { log "$flavour: python-can check failed"; overall=1; continue; }
+  log "$flavour: PASS in $((t1 - t0)) s"
+done
+log "total $(( $(date +%s) - t_start )) s"
+[ "$overall" -eq 0 ] || die "some guest tests failed (see above)"
+log "all kernels passed: $kernels"

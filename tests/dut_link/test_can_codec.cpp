@@ -1,0 +1,270 @@
+// CAN mapping codec (can_codec.hpp) on the host: no socket needed.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <random>
+
+#include "hil/link/can_codec.hpp"
+
+namespace {
+
+using namespace hil::link;
+
+using Messages = std::array<CanMessage, kMaxCanMessagesPerFrame>;
+
+SensorFrame sensor(uint32_t seq, uint8_t n) {
+  SensorFrame s;
+  s.seq = seq;
+  s.rig_time_ns = 1'234'567'890'123;
+  s.channel_count = n;
+  s.counts = {-1, 256, 2147483647, -2147483647 - 1};
+  for (std::size_t i = n; i < kMaxChannels; ++i) s.counts[i] = 0;
+  return s;
+}
+
+ActuatorFrame actuator(uint32_t dut_seq, uint32_t sensor_seq, uint8_t n) {
+  ActuatorFrame a;
+  a.dut_seq = dut_seq;
+  a.sensor_seq = sensor_seq;
+  a.channel_count = n;
+  a.duty_q15 = {-16384, 32767, -32767, 1};
+  for (std::size_t i = n; i < kMaxChannels; ++i) a.duty_q15[i] = 0;
+  return a;
+}
+
+// Feeds every message; returns the frames delivered.
+std::vector<Frame> feed_all(CanDecoder& d, std::span<const CanMessage> msgs) {
+  std::vector<Frame> out;
+  for (const auto& m : msgs) {
+    Frame f;
+    if (d.feed(m, f)) out.push_back(f);
+  }
+  return out;
+}
+
+Frame roundtrip(const Frame& f, CanFormat format, uint32_t base = kCanIdBaseDefault) {
+  Messages msgs;
+  const std::size_t n = encode_can(f, {base, format}, msgs);
+  EXPECT_EQ(n, can_messages_for(f, format));
+  CanDecoder d(base);
+  const auto frames = feed_all(d, std::span<const CanMessage>(msgs.data(), n));
+  EXPECT_EQ(frames.size(), 1u);
+  EXPECT_EQ(d.stats().errors(), 0u);
+  return frames.empty() ? Frame{} : frames[0];
+}
+
+TEST(CanCodec, ClassicSensorIsOneMessagePerChannelHighestFirst) {
+  Messages msgs;
+  ASSERT_EQ(encode_can(sensor(1000, 2), {0x100, CanFormat::kClassic}, msgs), 2u);
+  EXPECT_EQ(msgs[0].id, 0x101u);
+  EXPECT_EQ(msgs[1].id, 0x100u);
+  const std::array<uint8_t, 8> ch1{0xE8, 0x03, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00};
+  const std::array<uint8_t, 8> ch0{0xE8, 0x03, 0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF};
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(msgs[0].data[i], ch1[i]) << i;
+    EXPECT_EQ(msgs[1].data[i], ch0[i]) << i;
+  }
+  EXPECT_EQ(msgs[0].len, 8u);
+  EXPECT_FALSE(msgs[0].fd);
+}
+
+TEST(CanCodec, ClassicActuatorAndHeartbeatBytes) {
+  Messages msgs;
+  ASSERT_EQ(encode_can(actuator(0x12345, 1000, 1), {0x100, CanFormat::kClassic}, msgs), 1u);
+  EXPECT_EQ(msgs[0].id, 0x104u);
+  const std::array<uint8_t, 8> a{0xE8, 0x03, 0x00, 0x00, 0x00, 0xC0, 0x45, 0x23};
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(msgs[0].data[i], a[i]) << i;
+
+  Heartbeat h;
+  h.role = Role::kDut;
+  h.seq = 0x1002A;
+  h.uptime_ms = 5000;
+  ASSERT_EQ(encode_can(h, {0x100, CanFormat::kClassic}, msgs), 1u);
+  EXPECT_EQ(msgs[0].id, 0x109u);
+  const std::array<uint8_t, 8> hb{0x01, 0x01, 0x2A, 0x00, 0x88, 0x13, 0x00, 0x00};
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(msgs[0].data[i], hb[i]) << i;
+}
+
+TEST(CanCodec, FdLayoutIsTheSerialPayloadPadded) {
+  Messages msgs;
+  ASSERT_EQ(encode_can(sensor(1000, 2), {0x100, CanFormat::kFd}, msgs), 1u);
+  EXPECT_TRUE(msgs[0].fd);
+  EXPECT_EQ(msgs[0].id, 0x100u);
+  EXPECT_EQ(msgs[0].len, 24u);  // 13 + 8 = 21 -> 24
+  // Same bytes as the serial raw frame of docs/protocol.md section 6 after the type byte.
+  const std::array<uint8_t, 21> p{0xE8, 0x03, 0,    0,    0x00, 0xCA, 0x9A, 0x3B, 0,    0,   0,
+                                  0,    0x02, 0xFF, 0xFF, 0xFF, 0xFF, 0x00, 0x01, 0x00, 0x00};
+  SensorFrame s = sensor(1000, 2);
+  s.rig_time_ns = 1'000'000'000;
+  ASSERT_EQ(encode_can(s, {0x100, CanFormat::kFd}, msgs), 1u);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(msgs[0].data[i], p[i]) << i;
+  for (std::size_t i = p.size(); i < 24; ++i) EXPECT_EQ(msgs[0].data[i], 0) << i;
+  ASSERT_EQ(encode_can(actuator(7, 1000, 1), {0x100, CanFormat::kFd}, msgs), 1u);
+  EXPECT_EQ(msgs[0].len, 12u);
+  ASSERT_EQ(encode_can(Heartbeat{}, {0x100, CanFormat::kFd}, msgs), 1u);
+  EXPECT_EQ(msgs[0].len, 12u);
+  EXPECT_EQ(msgs[0].id, 0x108u);
+}
+
+TEST(CanCodec, RoundTripsEveryChannelCountBothFormats) {
+  for (const auto format : {CanFormat::kClassic, CanFormat::kFd}) {
+    for (uint8_t n = 1; n <= kMaxChannels; ++n) {
+      SensorFrame s = sensor(0xFFFFFFF0u + n, n);
+      const Frame got = roundtrip(s, format, 0x7F0);
+      if (format == CanFormat::kClassic) s.rig_time_ns = 0;  // not carried on classic CAN
+      EXPECT_EQ(std::get<SensorFrame>(got), s) << int(n);
+      const ActuatorFrame a = actuator(1234, 0xFFFFFFFFu, n);
+      EXPECT_EQ(std::get<ActuatorFrame>(roundtrip(a, format, 0)), a) << int(n);
+    }
+    Heartbeat h;
+    h.role = Role::kDut;
+    h.seq = 77;
+    h.uptime_ms = 0xFFFFFFFFu;
+    EXPECT_EQ(std::get<Heartbeat>(roundtrip(h, format)), h);
+  }
+}
+
+TEST(CanCodec, SixteenBitCountersAreExtendedAcrossWrap) {
+  CanDecoder d;
+  Messages msgs;
+  uint32_t seq = 0xFFF0;
+  for (int i = 0; i < 100; ++i, seq += 3) {
+    ASSERT_EQ(encode_can(actuator(seq, 5, 1), {kCanIdBaseDefault, CanFormat::kClassic}, msgs), 1u);
+    Frame f;
+    ASSERT_TRUE(d.feed(msgs[0], f));
+    EXPECT_EQ(std::get<ActuatorFrame>(f).dut_seq, seq);
+  }
+}
+
+TEST(CanCodec, MinusFullScaleDutyIsSentAndDeliveredAsMinus32767) {
+  ActuatorFrame a = actuator(1, 2, 1);
+  a.duty_q15[0] = -32768;
+  EXPECT_EQ(std::get<ActuatorFrame>(roundtrip(a, CanFormat::kClassic)).duty_q15[0], -32767);
+  CanMessage m;
+  m.id = 0x104;
+  m.len = 8;
+  m.data[5] = 0x80;  // raw -32768 from a foreign encoder
+  CanDecoder d;
+  Frame f;
+  ASSERT_TRUE(d.feed(m, f));
+  EXPECT_EQ(std::get<ActuatorFrame>(f).duty_q15[0], -32767);
+}
+
+TEST(CanCodec, RejectsInvalidFramesAndBases) {
+  Messages msgs;
+  EXPECT_EQ(encode_can(sensor(1, 0), {}, msgs), 0u);
+  EXPECT_EQ(encode_can(sensor(1, 5), {}, msgs), 0u);
+  Heartbeat h;
+  h.role = static_cast<Role>(7);
+  EXPECT_EQ(encode_can(h, {}, msgs), 0u);
+  EXPECT_EQ(encode_can(sensor(1, 2), {0x101, CanFormat::kClassic}, msgs), 0u);
+  EXPECT_EQ(encode_can(sensor(1, 2), {0x800, CanFormat::kClassic}, msgs), 0u);
+  EXPECT_TRUE(valid_can_id_base(0x7F0));
+  EXPECT_FALSE(valid_can_id_base(0x7F8));
+}
+
+// Each kind of bad message counts exactly one error in its own counter and delivers nothing.
+TEST(CanCodec, EachBadMessageCountsOnceInItsCounter) {
+  struct Case {
+    const char* what;
+    CanMessage m;
+    uint64_t CanDecodeStats::*counter;
+  };
+  const auto msg = [](uint32_t id, uint8_t len, std::initializer_list<uint8_t> bytes) {
+    CanMessage m;
+    m.id = id;
+    m.len = len;
+    m.fd = len > 8;
+    std::size_t i = 0;
+    for (const uint8_t b : bytes) m.data[i++] = b;
+    return m;
+  };
+  const std::vector<Case> cases{
+      {"reserved slot", msg(0x10A, 8, {}), &CanDecodeStats::unknown_id},
+      {"outside the block", msg(0x110, 8, {}), &CanDecodeStats::unknown_id},
+      {"short sensor", msg(0x100, 4, {}), &CanDecodeStats::length_errors},
+      {"FD length on channel 1", msg(0x101, 24, {}), &CanDecodeStats::length_errors},
+      {"FD sensor, n = 0", msg(0x100, 24, {}), &CanDecodeStats::length_errors},
+      {"FD sensor, n = 2 in 32 bytes", msg(0x100, 32, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2}),
+       &CanDecodeStats::length_errors},
+      {"FD sensor, padding",
+       msg(0x100, 24, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0xAA}),
+       &CanDecodeStats::value_errors},
+      {"short actuator", msg(0x104, 7, {}), &CanDecodeStats::length_errors},
+      {"FD actuator, n = 9", msg(0x104, 12, {0, 0, 0, 0, 0, 0, 0, 0, 9}),
+       &CanDecodeStats::length_errors},
+      {"heartbeat, empty", msg(0x108, 0, {}), &CanDecodeStats::length_errors},
+      {"heartbeat, version 2", msg(0x108, 8, {2, 0}), &CanDecodeStats::version_errors},
+      {"heartbeat, version 2, other size", msg(0x108, 5, {2}), &CanDecodeStats::version_errors},
+      {"heartbeat, 6 bytes", msg(0x108, 6, {1, 0}), &CanDecodeStats::length_errors},
+      {"rig heartbeat, role DUT", msg(0x108, 8, {1, 1}), &CanDecodeStats::value_errors},
+      {"DUT heartbeat, role rig", msg(0x109, 8, {1, 0}), &CanDecodeStats::value_errors},
+  };
+  for (const auto& c : cases) {
+    CanDecoder d(0x100);
+    Frame f;
+    EXPECT_FALSE(d.feed(c.m, f)) << c.what;
+    EXPECT_EQ(d.stats().*(c.counter), 1u) << c.what;
+    EXPECT_EQ(d.stats().errors(), 1u) << c.what;
+    EXPECT_EQ(d.stats().messages_in, 1u) << c.what;
+  }
+}
+
+TEST(CanCodec, LostOrForeignPartsAreCountedIncomplete) {
+  Messages msgs;
+  CanDecoder d;
+  // Channel 2 of seq 5, then channels 2,1,0 of seq 6: the first part is abandoned.
+  ASSERT_EQ(encode_can(sensor(5, 3), {}, msgs), 3u);
+  Frame f;
+  EXPECT_FALSE(d.feed(msgs[0], f));
+  ASSERT_EQ(encode_can(sensor(6, 3), {}, msgs), 3u);
+  const auto frames = feed_all(d, std::span<const CanMessage>(msgs.data(), 3));
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(std::get<SensorFrame>(frames[0]).seq, 6u);
+  EXPECT_EQ(std::get<SensorFrame>(frames[0]).channel_count, 3u);
+  EXPECT_EQ(d.stats().incomplete, 1u);
+  // Channels 3 and 0 without 1 and 2 (lost in between): both parts counted, nothing delivered.
+  ASSERT_EQ(encode_can(sensor(7, 4), {}, msgs), 4u);
+  EXPECT_FALSE(d.feed(msgs[0], f));
+  EXPECT_FALSE(d.feed(msgs[3], f));
+  EXPECT_EQ(d.stats().incomplete, 3u);
+  EXPECT_EQ(d.stats().frames_ok, 1u);
+}
+
+// Random messages on the block never crash the decoder, and every message is accounted for:
+// each one is part of a delivered frame, an error, or (at most 3) a part still being collected.
+TEST(CanCodec, RandomMessagesAreAllAccountedFor) {
+  std::mt19937 rng(12345);
+  CanDecoder d(0x100);
+  uint64_t parts_in_frames = 0;
+  for (int i = 0; i < 200000; ++i) {
+    CanMessage m;
+    m.id = 0x0F8 + rng() % 0x20;
+    const uint32_t lens[] = {0, 1, 5, 8, 8, 8, 12, 16, 20, 24, 32, 48, 64};
+    m.len = static_cast<uint8_t>(lens[rng() % 13]);
+    m.fd = m.len > 8;
+    for (auto& b : m.data) b = static_cast<uint8_t>(rng() % 4 == 0 ? rng() : 0);
+    if (m.len > 12 && rng() % 2 == 0) m.data[12] = static_cast<uint8_t>(1 + rng() % 4);
+    if (rng() % 2 == 0) m.data[0] = 1;
+    Frame f;
+    if (d.feed(m, f)) {
+      const bool classic = m.len == 8;
+      if (classic && std::holds_alternative<SensorFrame>(f))
+        parts_in_frames += std::get<SensorFrame>(f).channel_count;
+      else if (classic && std::holds_alternative<ActuatorFrame>(f))
+        parts_in_frames += std::get<ActuatorFrame>(f).channel_count;
+      else
+        parts_in_frames += 1;
+    }
+  }
+  const auto& s = d.stats();
+  EXPECT_EQ(s.messages_in, 200000u);
+  EXPECT_GT(s.frames_ok, 1000u);
+  EXPECT_GT(s.unknown_id, 1000u);
+  EXPECT_GT(s.length_errors, 1000u);
+  const uint64_t accounted = parts_in_frames + s.errors();
+  EXPECT_LE(accounted, s.messages_in);
+  EXPECT_GE(accounted + 6, s.messages_in);  // up to 3 pending parts per assembly (sensor, actuator)
+}
+
+}  // namespace

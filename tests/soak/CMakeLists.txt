@@ -1,0 +1,18 @@
+# hil-soak: trend fit, record parsing, analysis and thresholds (unit tests), and a short soak run
+# end to end with real processes.
+add_executable(test_soak test_linear_fit.cpp test_soak_record.cpp test_soak_analysis.cpp
+  test_soak_config.cpp)
+target_link_libraries(test_soak PRIVATE hil_soak_core hil_test_process GTest::gtest_main)
+target_compile_definitions(test_soak PRIVATE HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+hil_warnings(test_soak)
+gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 30)
+
+add_executable(test_soak_e2e test_soak_e2e.cpp)
+target_link_libraries(test_soak_e2e PRIVATE hil_test_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_soak_e2e PRIVATE
+  HIL_SOAK="$<TARGET_FILE:hil-soak>"
+  HIL_SOAK_SHORT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-short.toml"
+  HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(test_soak_e2e hil-soak hil-rig hil-fw hil-monitor)
+hil_warnings(test_soak_e2e)
+gtest_discover_tests(test_soak_e2e DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

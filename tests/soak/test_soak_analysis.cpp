@@ -1,0 +1,121 @@
+#include <gtest/gtest.h>
+
+#include "hil/soak/soak_analysis.hpp"
+
+using namespace hil::soak;
+
+namespace {
+
+// A finished two-hour record sampled every 10 s; the rig's RSS grows by `rig_leak_kib_per_h`.
+SoakRecord synthetic(double rig_leak_kib_per_h, double fd_jump_at_s = -1) {
+  SoakRecord r;
+  r.dir = "synthetic";
+  for (const char* n : {"rig", "monitor", "firmware"}) r.processes.push_back({n, {}, {}, {}});
+  for (int i = 0; i <= 720; ++i) {
+    const double t = i * 10.0;
+    const double start_up = t < 30 ? 40000 : 0;  // start-up growth inside the warm-up
+    r.processes[0].t_s.push_back(t);
+    r.processes[0].rss_kib.push_back(128000 - start_up + rig_leak_kib_per_h * t / 3600.0);
+    r.processes[0].fds.push_back(fd_jump_at_s >= 0 && t >= fd_jump_at_s ? 12 : 11);
+    r.processes[1].t_s.push_back(t);
+    r.processes[1].rss_kib.push_back(8300 + (i % 2) * 4);  // page-sized noise, no trend
+    r.processes[1].fds.push_back(11);
+    r.processes[2].t_s.push_back(t);
+    r.processes[2].rss_kib.push_back(6048);
+    r.processes[2].fds.push_back(9);
+  }
+  for (int s = 0; s < 7200; ++s) {
+    MonitorSecond m;
+    m.t_s = s + 1;
+    m.rate_hz = 1000;
+    m.wakeup_max_us = 100 + (s % 100);
+    m.overruns_total = s / 10;
+    m.frames_sent = 1000.0 * (s + 1);
+    m.frames_received = 200.0 * (s + 1);
+    m.dut_latency_us = 300;
+    m.dut_alive = true;
+    r.seconds.push_back(m);
+  }
+  r.logs = {{"rig.txt", 2000, 20}, {"monitor.txt", 7200.0 * 150, 7200}};
+  r.rig_exit = 0;
+  r.monitor_exit = 0;
+  r.rig_report = {{"rig", {{"loop_rate_hz", 10000.0}}},
+                  {"loop", {{"cycles", 72000000.0}, {"overruns", 720.0}}},
+                  {"link", {{"frames_sent", 7200000.0}, {"frames_received", 1440000.0}, {"frames_bad", 0.0}}},
+                  {"telemetry", {{"queue_drops", 0.0}, {"publish_errors", 0.0}}}};
+  r.duration_s = 7200;
+  return r;
+}
+
+SoakConfig thresholds() {
+  SoakConfig c;
+  c.analysis.warmup_s = 60;
+  c.analysis.interval_s = 600;
+  c.thresholds.rss_slope_kib_per_h_max = 256;
+  c.thresholds.fd_growth_max = 0;
+  c.thresholds.overrun_fraction_max = 0.01;
+  c.thresholds.link_bad_frames_max = 0;
+  c.thresholds.log_bytes_per_h_max = 1e6;
+  return c;
+}
+
+const nlohmann::json& check(const nlohmann::json& a, const std::string& name) {
+  for (const auto& c : a["checks"]) {
+    if (c["name"] == name) return c;
+  }
+  throw std::runtime_error("no check " + name);
+}
+
+}  // namespace
+
+TEST(SoakAnalysis, FlatRecordPassesAndStartUpGrowthIsNotALeak) {
+  const auto a = analyse_soak(synthetic(0), thresholds());
+  EXPECT_EQ(a["verdict"], "pass") << a["checks"].dump(2);
+  EXPECT_NEAR(a["processes"][0]["rss_slope_kib_per_h"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(a["processes"][1]["rss_slope_kib_per_h"].get<double>(), 0.0, 1.0);
+  EXPECT_EQ(a["intervals"].size(), 12u);
+  EXPECT_DOUBLE_EQ(a["timing"]["overrun_fraction"].get<double>(), 1e-5);
+  EXPECT_EQ(check(a, "wake-up latency max")["result"], "not checked");
+}
+
+TEST(SoakAnalysis, ALeakFailsWithItsSlope) {
+  const auto a = analyse_soak(synthetic(1024), thresholds());
+  EXPECT_EQ(a["verdict"], "fail");
+  EXPECT_NEAR(a["processes"][0]["rss_slope_kib_per_h"].get<double>(), 1024.0, 1e-6);
+  EXPECT_EQ(check(a, "rig RSS slope")["result"], "fail");
+  EXPECT_EQ(check(a, "monitor RSS slope")["result"], "pass");
+}
+
+TEST(SoakAnalysis, AnFdLeakFails) {
+  const auto a = analyse_soak(synthetic(0, 3600), thresholds());
+  EXPECT_EQ(check(a, "rig fd growth after warm-up")["result"], "fail");
+  EXPECT_EQ(a["verdict"], "fail");
+}
+
+TEST(SoakAnalysis, LogVolumeProjectsTo24Hours) {
+  auto c = thresholds();
+  c.analysis.journal_overhead_bytes_per_line = 100;
+  const auto a = analyse_soak(synthetic(0), c);
+  const double bytes_per_h = (2000.0 + 7200.0 * 150) / 2.0;
+  EXPECT_NEAR(a["logs"]["bytes_per_h"].get<double>(), bytes_per_h, 1e-6);
+  EXPECT_NEAR(a["logs"]["text_bytes_24h"].get<double>(), 24 * bytes_per_h, 1e-3);
+  EXPECT_NEAR(a["logs"]["journal_bytes_24h_estimate"].get<double>(),
+              24 * (bytes_per_h + (20.0 + 7200.0) / 2.0 * 100), 1e-3);
+  EXPECT_EQ(check(a, "log volume")["result"], "pass");
+}
+
+TEST(SoakAnalysis, PartialRecordIsMarkedAndFailsTheCleanExitCheck) {
+  SoakRecord r = synthetic(0);
+  r.rig_report = nullptr;
+  r.rig_exit.reset();
+  auto c = thresholds();
+  const auto a = analyse_soak(r, c);
+  EXPECT_FALSE(a["run"]["complete"].get<bool>());
+  EXPECT_TRUE(a["timing"]["cycles_estimated"].get<bool>());
+  EXPECT_EQ(a["verdict"], "fail");  // require_clean_exit
+  c.thresholds.require_clean_exit = false;
+  EXPECT_EQ(analyse_soak(r, c)["verdict"], "pass");
+  const std::string md = report_markdown(a, "trends.svg");
+  EXPECT_NE(md.find("partial record"), std::string::npos);
+  EXPECT_NE(md.find("![trends](trends.svg)"), std::string::npos);
+}

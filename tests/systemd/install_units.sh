@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs the build into a fresh DESTDIR (units, binaries at their ExecStart paths, configs) and
+# prints its path. Used by the systemd tests.  usage: install_units.sh BUILD_DIR
+set -euo pipefail
+build=$1
+root=$(mktemp -d /tmp/hil-units.XXXXXX)
+DESTDIR=$root cmake --install "$build" >/dev/null
+echo "$root"
