@@ -66,11 +66,9 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   drain.join();
   dut.stop(500);
   const auto& h = loop->stats().wakeup_latency;
-  for (std::size_t i = 0; i < Histogram::bin_count(); ++i) {
-    for (uint64_t k = 0; k < h.bin(i); ++k) into.record(static_cast<int64_t>(i) * 1000 + 500);
-  }
-  // Overflowed samples keep their true value only as the max; record the max once more exactly.
-  for (uint64_t k = 0; k < h.overflow(); ++k) into.record(h.max_ns());
+  for (std::size_t i = 0; i < Histogram::bin_count(); ++i) into.add_bin_count(i, h.bin(i));
+  into.add_bin_count(Histogram::bin_count(), h.overflow());
+  into.note_extremes(h.min_ns(), h.max_ns());
   overruns += loop->stats().overruns;
 }
 
@@ -80,7 +78,7 @@ void run_cyclictest_segment(const BenchTimingOptions& o, double seconds, Histogr
   const int interval_us = static_cast<int>(std::lround(1e6 / o.rate_hz));
   std::string cmd = fmt::format("{} -m -q -t 1 -p {} -i {} -D {}s -h {} --histfile={}",
                                 o.cyclictest, o.priority, interval_us,
-                                static_cast<int>(std::ceil(seconds)), Histogram::bin_count() - 1,
+                                static_cast<int>(std::lround(seconds)), Histogram::bin_count() - 1,
                                 hist);
   if (o.cpu >= 0) cmd += fmt::format(" -a {}", o.cpu);
   cmd += " > /dev/null 2>&1";
@@ -91,19 +89,21 @@ void run_cyclictest_segment(const BenchTimingOptions& o, double seconds, Histogr
   }
   std::ifstream in(hist);
   std::string line;
-  int64_t max_us = -1;
+  int64_t max_us = -1, min_us = -1;
   while (std::getline(in, line)) {
     if (line.rfind("# Max Latencies:", 0) == 0) max_us = std::stoll(line.substr(16));
+    if (line.rfind("# Min Latencies:", 0) == 0) min_us = std::stoll(line.substr(16));
+    if (line.rfind("# Histogram Overflows:", 0) == 0) {
+      into.add_bin_count(Histogram::bin_count(), std::stoull(line.substr(22)));
+    }
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ls(line);
     int64_t bin = 0;
     uint64_t count = 0;
-    if (ls >> bin >> count) {
-      for (uint64_t k = 0; k < count; ++k) into.record(bin * 1000 + 500);
-    }
+    if (ls >> bin >> count && bin >= 0) into.add_bin_count(static_cast<std::size_t>(bin), count);
   }
   std::remove(hist.c_str());
-  if (max_us >= 0) into.record(max_us * 1000);  // one sample at the reported maximum
+  if (max_us >= 0 && min_us >= 0) into.note_extremes(min_us * 1000, max_us * 1000);
 }
 
 nlohmann::json table(const Histogram& h) {
@@ -125,13 +125,14 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
   auto rig = std::make_unique<Histogram>();
   auto cyc = std::make_unique<Histogram>();
   uint64_t overruns = 0;
-  const double segment = o.seconds / (2.0 * o.rounds);
+  // cyclictest takes whole seconds; both sides get the same segment length.
+  const double segment = std::max(1.0, std::round(o.seconds / (2.0 * o.rounds)));
   for (int r = 0; r < o.rounds; ++r) {
     run_rig_segment(o, segment, *rig, overruns);
     run_cyclictest_segment(o, segment, *cyc);
   }
   nlohmann::json j;
-  j["config"] = {{"rate_hz", o.rate_hz}, {"cpu", o.cpu},         {"seconds", o.seconds},
+  j["config"] = {{"rate_hz", o.rate_hz}, {"cpu", o.cpu}, {"seconds", 2 * segment * o.rounds},
                  {"rounds", o.rounds},   {"priority", o.priority}};
   j["rig"] = table(*rig);
   j["rig"]["overruns"] = overruns;

@@ -23,6 +23,7 @@
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
 #include "hil/rig/cycle_counter_task.hpp"
+#include "hil/rig/bench_timing.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/rig_report.hpp"
@@ -214,6 +215,13 @@ int run(const Options& opt) {
   hil::rig::TelemetryPump pump(*telemetry_queue, *event_queue, publisher.get());
 
   auto task = std::make_unique<hil::rig::RigLoop>(lc, plant, *link, *telemetry_queue, *event_queue);
+  // The loop's log records and 1 Hz timing snapshots leave through lock-free queues too.
+  auto rt_log = std::make_unique<hil::rt::RtLog>();
+  auto timing_queue = std::make_unique<hil::rig::TimingQueue>();
+  task->attach_rt_log(rt_log.get());
+  task->attach_timing_queue(timing_queue.get());
+  pump.attach_rt_log(rt_log.get());
+  pump.attach_timing_queue(timing_queue.get());
   hil::rt::LoopConfig loop_config;
   loop_config.period_ns = static_cast<int64_t>(std::llround(1e9 / loop_rate_hz));
   loop_config.overrun_policy = opt.overrun_policy == "skip" ? hil::rt::OverrunPolicy::kSkip
@@ -408,6 +416,18 @@ int main(int argc, char** argv) {
   // Test hook (hidden): the loop thread stalls S seconds after its first cycle, until shutdown, so
   // that tests can check that the systemd watchdog pings stop. Never set this in a service.
   app.add_option("--debug-stall-after", opt.debug_stall_after_s)->group("")->check(CLI::Range(0.0, 1e7));
+  // hil-rig bench-timing: the rig's loop against cyclictest on the same CPU (docs/timing.md).
+  hil::rig::BenchTimingOptions bench;
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench-timing", "run the rig's loop and cyclictest alternately with the same settings; print both");
+  bench_cmd->add_option("--rate-hz", bench.rate_hz, "loop rate, Hz")->check(CLI::Range(100.0, 100000.0));
+  bench_cmd->add_option("--cpu", bench.cpu, "CPU for both (-1 = no pinning)")->check(CLI::Range(-1, 1023));
+  bench_cmd->add_option("--seconds", bench.seconds, "total measuring time, s")->check(CLI::Range(1.0, 86400.0));
+  bench_cmd->add_option("--rounds", bench.rounds, "alternations rig/cyclictest")->check(CLI::Range(1, 1000));
+  bench_cmd->add_option("--priority", bench.priority, "SCHED_FIFO priority for both")->check(CLI::Range(1, 99));
+  bench_cmd->add_option("--fw", bench.fw_path, "hil-fw executable (default: next to hil-rig)");
+  bench_cmd->add_option("--cyclictest", bench.cyclictest, "cyclictest executable");
+  bench_cmd->add_option("--report-json", bench.report_json, "also write the result as JSON");
   // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
   // keys are the long option names above, e.g. dut-cmd = "hil-fw --link {tty}". See config/rig-example.toml.
   app.set_config("--config", "", "read options from this TOML file (keys: the long option names)");
@@ -420,6 +440,21 @@ int main(int argc, char** argv) {
       std::cerr << "hil-rig: in --config " << config->as<std::string>() << ": ";
     }
     return app.exit(e);
+  }
+  if (*bench_cmd) {
+    try {
+      bench.plant_config = opt.plant_config.empty() ? find_plant_config("rwp") : opt.plant_config;
+      if (bench.fw_path.empty()) {
+        bench.fw_path = (fs::read_symlink("/proc/self/exe").parent_path() / "hil-fw").string();
+      }
+      const auto report = hil::rig::run_bench_timing(bench);
+      std::cout << hil::rig::bench_timing_to_text(report);
+      if (!bench.report_json.empty()) std::ofstream(bench.report_json) << report.dump(2) << "\n";
+      return 0;
+    } catch (const std::exception& e) {
+      spdlog::error("bench-timing: {}", e.what());
+      return 1;
+    }
   }
   if (opt.link == "serial" && opt.device.empty()) {
     std::cerr << "hil-rig: --link serial needs --device PATH\n";

@@ -24,7 +24,22 @@ void TelemetryPump::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+void TelemetryPump::attach_rt_log(rt::RtLog* log) {
+  log_drain_ = log != nullptr ? std::make_unique<rt::RtLogDrain>(*log) : nullptr;
+}
+
 void TelemetryPump::drain() {
+  if (log_drain_) log_drain_->drain();
+  if (timing_ != nullptr) {
+    rt::TimingSnapshot t;
+    while (timing_->try_pop(t)) {
+      last_timing_ = t;
+      timing_snapshots_.fetch_add(1);
+      spdlog::debug("timing: wake-up p99 {} us max {} us over the last second, overruns {}",
+                    static_cast<double>(t.wakeup_interval.p99_ns) / 1e3,
+                    static_cast<double>(t.wakeup_interval.max_ns) / 1e3, t.overruns);
+    }
+  }
   monitor::TelemetrySample sample;
   while (telemetry_.try_pop(sample)) {
     if (publisher_ != nullptr) publisher_->publish(sample);
@@ -54,6 +69,7 @@ void TelemetryPump::run() {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   drain();
+  if (log_drain_) log_drain_->flush();
 }
 
 }  // namespace hil::rig

@@ -1,4 +1,5 @@
-add_executable(test_rt test_spsc_queue.cpp test_latency_histogram.cpp test_periodic_loop.cpp)
+add_executable(test_rt test_spsc_queue.cpp test_latency_histogram.cpp test_periodic_loop.cpp
+  test_rt_log.cpp test_cyclic_executor.cpp)
 target_link_libraries(test_rt PRIVATE hil_rt GTest::gtest_main)
 hil_warnings(test_rt)
 gtest_discover_tests(test_rt DISCOVERY_TIMEOUT 30)

@@ -2,11 +2,13 @@
 // Non-RT thread that drains the loop's telemetry queue into DDS, and the event queue into the log.
 // It is the only consumer of both queues; the loop thread is the only producer.
 #include <atomic>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/rig/rig_loop.hpp"
+#include "hil/rt/rt_log_drain.hpp"
 
 namespace hil::rig {
 
@@ -15,6 +17,12 @@ class TelemetryPump {
   // publisher may be null (telemetry disabled): samples are then drained and counted only.
   TelemetryPump(TelemetryQueue& telemetry, EventQueue& events, monitor::TelemetryPublisher* publisher);
   ~TelemetryPump();
+  // Optional, before start(): the loop's RT log and timing snapshots are drained here too.
+  void attach_rt_log(rt::RtLog* log);
+  void attach_timing_queue(TimingQueue* queue) { timing_ = queue; }
+  uint64_t timing_snapshots() const { return timing_snapshots_.load(); }
+  // The newest timing snapshot (valid after stop()).
+  const rt::TimingSnapshot& last_timing() const { return last_timing_; }
   void start();
   // Drains both queues completely, then joins.
   void stop();
@@ -29,6 +37,10 @@ class TelemetryPump {
   TelemetryQueue& telemetry_;
   EventQueue& events_;
   monitor::TelemetryPublisher* publisher_;
+  TimingQueue* timing_ = nullptr;
+  std::unique_ptr<rt::RtLogDrain> log_drain_;
+  rt::TimingSnapshot last_timing_{};
+  std::atomic<uint64_t> timing_snapshots_{0};
   std::vector<RigEvent> events_log_;
   std::atomic<uint64_t> drained_{0};
   std::atomic<bool> stop_{false};

@@ -28,6 +28,26 @@ class LatencyHistogram {
     max_ns_ = std::max(max_ns_, value_ns);
   }
 
+  // Merging histograms from elsewhere (cyclictest's histfile, another run): n samples in bin i,
+  // counted at the bin's centre for the mean; the true extremes are given separately.
+  void add_bin_count(std::size_t i, uint64_t n) noexcept {
+    if (n == 0) return;
+    const int64_t centre = static_cast<int64_t>(i) * kBinWidthNs + kBinWidthNs / 2;
+    if (i < Bins) {
+      bins_[i] += n;
+    } else {
+      overflow_ += n;
+    }
+    count_ += n;
+    sum_ns_ += centre * static_cast<int64_t>(n);
+    min_ns_ = std::min(min_ns_, static_cast<int64_t>(i) * kBinWidthNs);
+    max_ns_ = std::max(max_ns_, centre);
+  }
+  void note_extremes(int64_t min_ns, int64_t max_ns) noexcept {
+    min_ns_ = std::min(min_ns_, min_ns);
+    max_ns_ = std::max(max_ns_, max_ns);
+  }
+
   // RT-safe (no large temporary on the stack).
   void reset() noexcept {
     bins_.fill(0);

@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "hil/rt/clock.hpp"
+#include "hil/rt/cyclic_executor.hpp"
+#include "hil/rt/timing_summary.hpp"
+
+namespace {
+
+using hil::rt::CycleInfo;
+using hil::rt::CyclicExecutor;
+using hil::rt::TaskFn;
+
+struct Recorder {
+  std::vector<uint64_t> fast, slow;
+  int64_t slow_busy_ns = 0;
+  void on_fast(const CycleInfo& i) noexcept { fast.push_back(i.period_index); }
+  void on_slow(const CycleInfo& i) noexcept {
+    slow.push_back(i.period_index);
+    const int64_t until = hil::rt::monotonic_ns() + slow_busy_ns;
+    while (hil::rt::monotonic_ns() < until) {
+    }
+  }
+};
+
+CycleInfo cycle_at(uint64_t k) {
+  CycleInfo c;
+  c.cycle = k;
+  c.period_index = k;
+  c.woke_ns = hil::rt::monotonic_ns();
+  c.deadline_ns = c.woke_ns;
+  return c;
+}
+
+TEST(CyclicExecutor, TasksRunAtTheirOwnRatesAndPhases) {
+  Recorder rec;
+  auto ex = std::make_unique<CyclicExecutor>(100'000);
+  ex->add({"fast", 1, 0}, TaskFn::bind<&Recorder::on_fast>(&rec));
+  ex->add({"slow", 10, 3}, TaskFn::bind<&Recorder::on_slow>(&rec));
+  for (uint64_t k = 0; k < 40; ++k) ex->on_cycle(cycle_at(k));
+  EXPECT_EQ(rec.fast.size(), 40u);
+  EXPECT_EQ(rec.slow, (std::vector<uint64_t>{3, 13, 23, 33}));
+  EXPECT_EQ(ex->task_stats(1).runs, 4u);
+  EXPECT_EQ(ex->task_stats(0).overruns, 0u);
+}
+
+TEST(CyclicExecutor, ATaskSlowerThanItsOwnPeriodCountsOverrunsPerTask) {
+  Recorder rec;
+  rec.slow_busy_ns = 1'500'000;  // 1.5 ms for a task with a 1 ms period (10 x 100 us)
+  auto ex = std::make_unique<CyclicExecutor>(100'000);
+  ex->add({"fast", 1, 0}, TaskFn::bind<&Recorder::on_fast>(&rec));
+  ex->add({"slow", 10, 0}, TaskFn::bind<&Recorder::on_slow>(&rec));
+  for (uint64_t k = 0; k < 20; ++k) ex->on_cycle(cycle_at(k));
+  EXPECT_EQ(ex->task_stats(1).overruns, 2u);
+  EXPECT_EQ(ex->task_stats(0).overruns, 0u);  // the fast task itself finished in time
+  EXPECT_GE(ex->task_stats(1).exec_time.max_ns(), 1'500'000);
+}
+
+TEST(CyclicExecutor, RejectsBadTaskDeclarations) {
+  Recorder rec;
+  CyclicExecutor ex(100'000);
+  EXPECT_THROW(ex.add({"x", 0, 0}, TaskFn::bind<&Recorder::on_fast>(&rec)), std::invalid_argument);
+  EXPECT_THROW(ex.add({"x", 4, 4}, TaskFn::bind<&Recorder::on_fast>(&rec)), std::invalid_argument);
+  for (std::size_t i = 0; i < CyclicExecutor::kMaxTasks; ++i) {
+    ex.add({"x", 1, 0}, TaskFn::bind<&Recorder::on_fast>(&rec));
+  }
+  EXPECT_THROW(ex.add({"x", 1, 0}, TaskFn::bind<&Recorder::on_fast>(&rec)), std::invalid_argument);
+}
+
+TEST(TimingSummary, OnePassPercentilesMatchTheHistogram) {
+  auto h = std::make_unique<hil::rt::LatencyHistogram<1000>>();
+  for (int i = 0; i < 100'000; ++i) h->record((i % 100) * 1000 + 10);  // 0..99 us uniform
+  h->record(5'000'000);                                                 // one overflow
+  const auto s = hil::rt::summarize(*h);
+  EXPECT_EQ(s.count, 100'001u);
+  EXPECT_EQ(s.p50_ns, h->percentile_ns(0.5));
+  EXPECT_EQ(s.p99_ns, h->percentile_ns(0.99));
+  EXPECT_EQ(s.p999_ns, h->percentile_ns(0.999));
+  EXPECT_EQ(s.p9999_ns, h->percentile_ns(0.9999));
+  EXPECT_EQ(s.max_ns, 5'000'000);
+  EXPECT_EQ(s.p50_ns, 51'000);  // the 50000.5th of 100001 samples is in bin [50, 51) us
+}
+
+}  // namespace
