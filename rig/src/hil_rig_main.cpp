@@ -66,6 +66,8 @@ struct Options {
   std::string dds_config;
   bool no_telemetry = false;
   int priority = 80;
+  std::string policy = "fifo";
+  int cpu_dma_latency_us = -1;
   int cpu = -1;
   bool require_rt = false;
   std::string overrun_policy = "catch-up";
@@ -227,6 +229,16 @@ int run(const Options& opt) {
   loop_config.overrun_policy = opt.overrun_policy == "skip" ? hil::rt::OverrunPolicy::kSkip
                                                             : hil::rt::OverrunPolicy::kCatchUp;
   loop_config.thread.priority = opt.priority;
+  loop_config.thread.policy = opt.policy == "rr"         ? hil::rt::SchedPolicy::kRr
+                              : opt.policy == "deadline" ? hil::rt::SchedPolicy::kDeadline
+                              : opt.policy == "other"    ? hil::rt::SchedPolicy::kOther
+                                                         : hil::rt::SchedPolicy::kFifo;
+  // SCHED_DEADLINE: the whole period as deadline, half of it as the runtime budget.
+  loop_config.thread.dl_period_ns = loop_config.thread.dl_deadline_ns =
+      static_cast<int64_t>(std::llround(1e9 / loop_rate_hz));
+  loop_config.thread.dl_runtime_ns = loop_config.thread.dl_period_ns / 2;
+  hil::rt::CpuDmaLatencyHold dma_latency;
+  if (opt.cpu_dma_latency_us >= 0) spdlog::info("rt: {}", dma_latency.hold(opt.cpu_dma_latency_us));
   loop_config.thread.cpu = opt.cpu;
   // The loop runs the task through a cycle counter that the systemd watchdog thread reads.
   hil::rig::CycleCounterTask counted(
@@ -407,6 +419,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_flag("--no-telemetry", opt.no_telemetry, "do not publish telemetry over DDS");
   app.add_option("--priority", opt.priority, "SCHED_FIFO priority of the loop thread")->check(CLI::Range(1, 99));
+  app.add_option("--policy", opt.policy, "loop thread policy: fifo, rr, deadline (runtime = period/2) or other")
+      ->check(CLI::IsMember({"fifo", "rr", "deadline", "other"}));
+  app.add_option("--cpu-dma-latency-us", opt.cpu_dma_latency_us, "hold /dev/cpu_dma_latency at this value during the run (-1 = don't)")
+      ->check(CLI::Range(-1, 100000));
   app.add_option("--cpu", opt.cpu, "pin the loop thread to this CPU (-1 = no pinning)")->check(CLI::Range(-1, 1023));
   app.add_flag("--require-rt", opt.require_rt, "refuse to run unless SCHED_FIFO, affinity and mlockall are granted");
   app.add_option("--overrun-policy", opt.overrun_policy, "after an overrun: catch-up (run the missed periods late) or skip (drop them)")

@@ -3,7 +3,10 @@
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
+#include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -17,10 +20,34 @@ int native_policy(SchedPolicy p) {
       return SCHED_FIFO;
     case SchedPolicy::kRr:
       return SCHED_RR;
+    case SchedPolicy::kDeadline:
     case SchedPolicy::kOther:
       break;
   }
   return SCHED_OTHER;
+}
+
+// glibc 2.36 has no wrapper for sched_setattr; the kernel ABI is stable.
+struct SchedAttr {
+  uint32_t size;
+  uint32_t sched_policy;
+  uint64_t sched_flags;
+  int32_t sched_nice;
+  uint32_t sched_priority;
+  uint64_t sched_runtime;
+  uint64_t sched_deadline;
+  uint64_t sched_period;
+};
+constexpr uint32_t kSchedDeadline = 6;
+
+int set_deadline(const ThreadConfig& c) {
+  SchedAttr attr{};
+  attr.size = sizeof(attr);
+  attr.sched_policy = kSchedDeadline;
+  attr.sched_runtime = static_cast<uint64_t>(c.dl_runtime_ns);
+  attr.sched_deadline = static_cast<uint64_t>(c.dl_deadline_ns);
+  attr.sched_period = static_cast<uint64_t>(c.dl_period_ns);
+  return syscall(SYS_sched_setattr, 0, &attr, 0) == 0 ? 0 : errno;
 }
 
 // Touch a stack region of the given size so its pages are mapped (and locked) before the loop.
@@ -40,6 +67,8 @@ const char* to_string(SchedPolicy policy) {
       return "SCHED_FIFO";
     case SchedPolicy::kRr:
       return "SCHED_RR";
+    case SchedPolicy::kDeadline:
+      return "SCHED_DEADLINE";
     case SchedPolicy::kOther:
       break;
   }
@@ -63,9 +92,20 @@ void lock_process_memory(RtGrant& grant) {
 void apply_to_current_thread(const ThreadConfig& config, RtGrant& grant) {
   const int policy = native_policy(config.policy);
   sched_param param{};
-  param.sched_priority = config.policy == SchedPolicy::kOther ? 0 : config.priority;
-  const int rc = pthread_setschedparam(pthread_self(), policy, &param);
-  if (rc == 0) {
+  param.sched_priority =
+      config.policy == SchedPolicy::kOther || config.policy == SchedPolicy::kDeadline ? 0 : config.priority;
+  const int rc = config.policy == SchedPolicy::kDeadline
+                     ? set_deadline(config)
+                     : pthread_setschedparam(pthread_self(), policy, &param);
+  if (config.policy == SchedPolicy::kDeadline) {
+    grant.policy_granted = rc == 0;
+    grant.notes.push_back("scheduling: asked SCHED_DEADLINE runtime/deadline/period " +
+                          std::to_string(config.dl_runtime_ns / 1000) + "/" +
+                          std::to_string(config.dl_deadline_ns / 1000) + "/" +
+                          std::to_string(config.dl_period_ns / 1000) + " us, " +
+                          (rc == 0 ? std::string("got it")
+                                   : std::string("NOT granted (") + std::strerror(rc) + ")"));
+  } else if (rc == 0) {
     grant.policy_granted = true;
     grant.notes.push_back(std::string("scheduling: asked ") + to_string(config.policy) +
                           " priority " + std::to_string(param.sched_priority) + ", got it");
@@ -88,6 +128,22 @@ void apply_to_current_thread(const ThreadConfig& config, RtGrant& grant) {
                                                        std::strerror(arc) + ")"));
   }
   if (config.prefault_stack_bytes > 0) prefault_stack(config.prefault_stack_bytes);
+}
+
+CpuDmaLatencyHold::~CpuDmaLatencyHold() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string CpuDmaLatencyHold::hold(int32_t latency_us) {
+  // The kernel keeps the request only while the file stays open.
+  fd_ = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (fd_ >= 0 && ::write(fd_, &latency_us, sizeof(latency_us)) == sizeof(latency_us)) {
+    return "cpu_dma_latency: asked " + std::to_string(latency_us) + " us, got it";
+  }
+  const std::string why = std::strerror(errno);
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  return "cpu_dma_latency: asked " + std::to_string(latency_us) + " us, NOT granted (" + why + ")";
 }
 
 }  // namespace hil::rt

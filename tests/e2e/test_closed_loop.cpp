@@ -113,4 +113,32 @@ TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
   EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
 }
 
+// SIGTERM mid-run: the rig stops at a cycle boundary, flushes its telemetry (the monitor sees the
+// end-of-run sample and no gap), writes its final report and exits 0.
+TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process monitor({HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-sigterm",
+                   "--exit-on-end-of-run", "--idle-timeout", "10", "--quiet", "--report-json",
+                   dir + "/monitor.json"},
+                  dir + "/monitor.log");
+  Process rig({HIL_RIG, "--rig-name", "e2e-sigterm", "--link", "pty", "--dut-cmd",
+               std::string(HIL_FW) + " --link {tty}", "--duration", "60", "--dds-config",
+               kDdsConfig, "--wait-for-monitor", "10", "--report-json", dir + "/rig.json"},
+              dir + "/rig.log");
+  // Wait until the run is under way (the monitor's first samples), then 1.5 s more.
+  std::this_thread::sleep_for(4s);
+  rig.signal(SIGTERM);
+  ASSERT_EQ(rig.wait(20s), 0) << hil::test::read_file(dir + "/rig.log");
+  ASSERT_EQ(monitor.wait(20s), 0) << hil::test::read_file(dir + "/monitor.log");
+  const json r = load_json(dir + "/rig.json");
+  EXPECT_TRUE(r["interrupted"].get<bool>());
+  EXPECT_LT(r["balance"]["plant_time_s"].get<double>(), 59.0);
+  EXPECT_GT(r["balance"]["plant_time_s"].get<double>(), 0.5);
+  const json m = load_json(dir + "/monitor.json");
+  const auto& rig_m = m["rigs"]["e2e-sigterm"];
+  EXPECT_TRUE(rig_m["end_of_run"].get<bool>());
+  EXPECT_EQ(rig_m["gap_events"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(), r["telemetry"]["pushed"].get<uint64_t>() + 1);
+}
+
 }  // namespace

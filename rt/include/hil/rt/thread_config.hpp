@@ -6,7 +6,7 @@
 
 namespace hil::rt {
 
-enum class SchedPolicy { kOther, kFifo, kRr };
+enum class SchedPolicy { kOther, kFifo, kRr, kDeadline };
 
 struct ThreadConfig {
   SchedPolicy policy = SchedPolicy::kFifo;
@@ -14,6 +14,23 @@ struct ThreadConfig {
   int cpu = -1;                 // pin to this CPU; -1 = no affinity change
   bool lock_memory = true;      // mlockall(MCL_CURRENT | MCL_FUTURE) + malloc tuning
   std::size_t prefault_stack_bytes = 256 * 1024;  // touched once so the loop never page-faults on it
+  // SCHED_DEADLINE parameters (runtime <= deadline <= period), used when policy == kDeadline.
+  int64_t dl_runtime_ns = 50'000, dl_deadline_ns = 100'000, dl_period_ns = 100'000;
+};
+
+// Holds /dev/cpu_dma_latency at a target (0 = keep CPUs out of deep idle states) while alive.
+class CpuDmaLatencyHold {
+ public:
+  CpuDmaLatencyHold() = default;
+  ~CpuDmaLatencyHold();
+  CpuDmaLatencyHold(const CpuDmaLatencyHold&) = delete;
+  CpuDmaLatencyHold& operator=(const CpuDmaLatencyHold&) = delete;
+  // Returns a line for the start-up report ("asked ..., got/NOT granted ...").
+  std::string hold(int32_t latency_us);
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
 };
 
 struct RtGrant {
