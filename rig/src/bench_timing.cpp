@@ -46,7 +46,8 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   task->attach_loop_stats(&loop->stats());
   DutProcess dut;
   std::atomic<bool> stop{false};
-  // Drain the queues as the rig's telemetry thread would (no DDS here: the loop is what is measured).
+  // Drain the queues as the rig's telemetry thread would (no DDS here: the loop is what is
+  // measured).
   std::thread drain([&] {
     monitor::TelemetrySample s;
     RigEvent e;
@@ -76,10 +77,9 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
 void run_cyclictest_segment(const BenchTimingOptions& o, double seconds, Histogram& into) {
   const std::string hist = fmt::format("/tmp/hil-bench-cyclictest-{}.hist", getpid());
   const int interval_us = static_cast<int>(std::lround(1e6 / o.rate_hz));
-  std::string cmd = fmt::format("{} -m -q -t 1 -p {} -i {} -D {}s -h {} --histfile={}",
-                                o.cyclictest, o.priority, interval_us,
-                                static_cast<int>(std::lround(seconds)), Histogram::bin_count() - 1,
-                                hist);
+  std::string cmd = fmt::format(
+      "{} -m -q -t 1 -p {} -i {} -D {}s -h {} --histfile={}", o.cyclictest, o.priority, interval_us,
+      static_cast<int>(std::lround(seconds)), Histogram::bin_count() - 1, hist);
   if (o.cpu >= 0) cmd += fmt::format(" -a {}", o.cpu);
   cmd += " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
@@ -132,8 +132,11 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
     run_cyclictest_segment(o, segment, *cyc);
   }
   nlohmann::json j;
-  j["config"] = {{"rate_hz", o.rate_hz}, {"cpu", o.cpu}, {"seconds", 2 * segment * o.rounds},
-                 {"rounds", o.rounds},   {"priority", o.priority}};
+  j["config"] = {{"rate_hz", o.rate_hz},
+                 {"cpu", o.cpu},
+                 {"seconds", 2 * segment * o.rounds},
+                 {"rounds", o.rounds},
+                 {"priority", o.priority}};
   j["rig"] = table(*rig);
   j["rig"]["overruns"] = overruns;
   j["cyclictest"] = table(*cyc);
@@ -146,7 +149,8 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
 
 std::string bench_timing_to_text(const nlohmann::json& j) {
   std::string s = fmt::format(
-      "bench-timing: {:.0f} Hz, priority {}, cpu {}, {} rounds, {:.1f} s in all (rig and cyclictest "
+      "bench-timing: {:.0f} Hz, priority {}, cpu {}, {} rounds, {:.1f} s in all (rig and "
+      "cyclictest "
       "alternating)\n",
       j["config"]["rate_hz"].get<double>(), j["config"]["priority"].get<int>(),
       j["config"]["cpu"].get<int>(), j["config"]["rounds"].get<int>(),
@@ -155,11 +159,11 @@ std::string bench_timing_to_text(const nlohmann::json& j) {
                    "samples", "min", "avg", "p50", "p99", "p99.9", "max");
   for (const char* who : {"rig", "cyclictest"}) {
     const auto& t = j[who];
-    s += fmt::format("  {:<12} {:>10} {:>8.1f} {:>8.1f} {:>8.0f} {:>8.0f} {:>8.0f} {:>8.0f}\n", who,
-                     t["samples"].get<uint64_t>(), t["min_us"].get<double>(),
-                     t["avg_us"].get<double>(), t["p50_us"].get<double>(),
-                     t["p99_us"].get<double>(), t["p999_us"].get<double>(),
-                     t["max_us"].get<double>());
+    s +=
+        fmt::format("  {:<12} {:>10} {:>8.1f} {:>8.1f} {:>8.0f} {:>8.0f} {:>8.0f} {:>8.0f}\n", who,
+                    t["samples"].get<uint64_t>(), t["min_us"].get<double>(),
+                    t["avg_us"].get<double>(), t["p50_us"].get<double>(), t["p99_us"].get<double>(),
+                    t["p999_us"].get<double>(), t["max_us"].get<double>());
   }
   s += fmt::format("  ratio rig/cyclictest: p50 {:.2f}, p99 {:.2f}, p99.9 {:.2f}, max {:.2f}\n",
                    j["ratio"]["p50_us"].get<double>(), j["ratio"]["p99_us"].get<double>(),

@@ -7,7 +7,9 @@ namespace hil::rig {
 CycleCounterTask::CycleCounterTask(rt::CyclicTask& inner, int64_t stall_after_ns) noexcept
     : inner_(inner), stall_after_ns_(stall_after_ns) {}
 
-void CycleCounterTask::on_start() { inner_.on_start(); }
+void CycleCounterTask::on_start() {
+  inner_.on_start();
+}
 
 void CycleCounterTask::on_cycle(const rt::CycleInfo& info) noexcept {
   if (first_woke_ns_ < 0) first_woke_ns_ = info.woke_ns;
@@ -16,13 +18,16 @@ void CycleCounterTask::on_cycle(const rt::CycleInfo& info) noexcept {
     // Test hook: hold the loop thread as a hung task would, but stay releasable for shutdown.
     stalled_.store(true, std::memory_order_release);
     const timespec step{0, 1'000'000};
-    while (!release_.load(std::memory_order_acquire)) clock_nanosleep(CLOCK_MONOTONIC, 0, &step, nullptr);
+    while (!release_.load(std::memory_order_acquire))
+      clock_nanosleep(CLOCK_MONOTONIC, 0, &step, nullptr);
     stalled_.store(false, std::memory_order_release);
   }
   inner_.on_cycle(info);
   cycles_.fetch_add(1, std::memory_order_acq_rel);
 }
 
-void CycleCounterTask::on_stop() { inner_.on_stop(); }
+void CycleCounterTask::on_stop() {
+  inner_.on_stop();
+}
 
 }  // namespace hil::rig

@@ -13,7 +13,9 @@ extern char** environ;
 
 namespace hil::rig {
 
-DutProcess::~DutProcess() { stop(200); }
+DutProcess::~DutProcess() {
+  stop(200);
+}
 
 std::string DutProcess::substitute(const std::string& command_template,
                                    const std::string& tty_path) {
@@ -39,7 +41,8 @@ void DutProcess::start(const std::string& command_template, const std::string& t
   sched_param sp{};
   posix_spawnattr_setschedpolicy(&attr, SCHED_OTHER);
   posix_spawnattr_setschedparam(&attr, &sp);
-  const int rc = posix_spawn(&pid_, "/bin/sh", nullptr, &attr, const_cast<char* const*>(argv), environ);
+  const int rc =
+      posix_spawn(&pid_, "/bin/sh", nullptr, &attr, const_cast<char* const*>(argv), environ);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) {
     pid_ = -1;

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdint>
@@ -11,7 +12,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <spdlog/spdlog.h>
 
 #include "hil/link/can_bus_load.hpp"
 #include "hil/link/can_frame_log.hpp"
@@ -22,8 +22,8 @@
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
-#include "hil/rig/cycle_counter_task.hpp"
 #include "hil/rig/bench_timing.hpp"
+#include "hil/rig/cycle_counter_task.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/rig_report.hpp"
@@ -49,9 +49,9 @@ struct Options {
   std::string can_iface = "vcan0";
   uint32_t can_id_base = hil::link::kCanIdBaseDefault;
   bool can_fd = false;
-  uint32_t can_bitrate = 500000;      // for the bus-load estimate (the interface is set with ip)
-  uint32_t can_data_bitrate = 0;      // CAN FD data phase; 0 = no bit-rate switch
-  double can_dut_rate_hz = 200.0;     // expected actuator frame rate of the DUT, for the estimate
+  uint32_t can_bitrate = 500000;   // for the bus-load estimate (the interface is set with ip)
+  uint32_t can_data_bitrate = 0;   // CAN FD data phase; 0 = no bit-rate switch
+  double can_dut_rate_hz = 200.0;  // expected actuator frame rate of the DUT, for the estimate
   std::string can_log;
   int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
   std::string dut_cmd;
@@ -85,7 +85,8 @@ std::string find_plant_config(const std::string& plant) {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     candidates.push_back(exe.parent_path() / ".." / ".." / rel);
-    candidates.push_back(exe.parent_path() / ".." / "share" / "hil-rig" / "plants" / (plant + ".toml"));
+    candidates.push_back(exe.parent_path() / ".." / "share" / "hil-rig" / "plants" /
+                         (plant + ".toml"));
   }
   for (const auto& c : candidates) {
     if (fs::exists(c)) return fs::weakly_canonical(c).string();
@@ -108,7 +109,8 @@ int run(const Options& opt) {
   // Threads created from here on inherit the blocked mask; only main() takes the signals.
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  const std::string plant_config = opt.plant_config.empty() ? find_plant_config(opt.plant) : opt.plant_config;
+  const std::string plant_config =
+      opt.plant_config.empty() ? find_plant_config(opt.plant) : opt.plant_config;
   auto params = hil::plant::load_rwp_params(plant_config);
   if (opt.initial_angle_deg) params.initial_state[0] = *opt.initial_angle_deg * kDegToRad;
   hil::plant::ReactionWheelPendulum plant(params);
@@ -117,8 +119,9 @@ int run(const Options& opt) {
   const auto divider = [&](double rate_hz, const char* name) {
     const double d = loop_rate_hz / rate_hz;
     if (rate_hz <= 0 || d < 1.0 || std::abs(d - std::round(d)) > 1e-9) {
-      throw std::runtime_error(fmt::format("--{} {} Hz: must divide the plant rate {} Hz (allowed: {} / N, N >= 1)",
-                                           name, rate_hz, loop_rate_hz, loop_rate_hz));
+      throw std::runtime_error(
+          fmt::format("--{} {} Hz: must divide the plant rate {} Hz (allowed: {} / N, N >= 1)",
+                      name, rate_hz, loop_rate_hz, loop_rate_hz));
     }
     return static_cast<uint32_t>(std::lround(d));
   };
@@ -128,7 +131,8 @@ int run(const Options& opt) {
   std::unique_ptr<hil::link::CanFrameLog> can_log;
   hil::link::CanLink* can_link = nullptr;
   if (opt.link == "can") {
-    if (!opt.can_log.empty()) can_log = std::make_unique<hil::link::CanFrameLog>(opt.can_log, opt.can_iface);
+    if (!opt.can_log.empty())
+      can_log = std::make_unique<hil::link::CanFrameLog>(opt.can_log, opt.can_iface);
     hil::link::CanLinkConfig cc;
     cc.iface = opt.can_iface;
     cc.id_base = opt.can_id_base;
@@ -149,25 +153,37 @@ int run(const Options& opt) {
     tc.data_bitrate = opt.can_data_bitrate;
     const auto load = hil::link::estimate_can_bus_load(tc);
     for (const auto& st : load.streams) {
-      spdlog::info("CAN {}: {:.0f} msg/s x {} bits{} = {:.1f} % of the bus", st.name, st.messages_per_s,
-                   st.bits.nominal_bits, st.bits.data_bits > 0 ? fmt::format(" + {} data-phase bits", st.bits.data_bits) : "",
-                   st.bus_time_per_s * 100);
+      spdlog::info(
+          "CAN {}: {:.0f} msg/s x {} bits{} = {:.1f} % of the bus", st.name, st.messages_per_s,
+          st.bits.nominal_bits,
+          st.bits.data_bits > 0 ? fmt::format(" + {} data-phase bits", st.bits.data_bits) : "",
+          st.bus_time_per_s * 100);
     }
     if (load.load > 0.7) {
-      spdlog::warn("CAN bus load {:.1f} % at {} bit/s{} (worst-case stuffing): above 70 %, frames will queue and drop on a real bus",
-                   load.load * 100, opt.can_bitrate, opt.can_fd ? fmt::format(", data {} bit/s", tc.data_bitrate ? tc.data_bitrate : opt.can_bitrate) : "");
+      spdlog::warn(
+          "CAN bus load {:.1f} % at {} bit/s{} (worst-case stuffing): above 70 %, frames will "
+          "queue and drop on a real bus",
+          load.load * 100, opt.can_bitrate,
+          opt.can_fd
+              ? fmt::format(", data {} bit/s", tc.data_bitrate ? tc.data_bitrate : opt.can_bitrate)
+              : "");
     } else {
-      spdlog::info("CAN bus load {:.1f} % at {} bit/s{} (worst-case stuffing)", load.load * 100, opt.can_bitrate,
-                   opt.can_fd ? fmt::format(", data {} bit/s", tc.data_bitrate ? tc.data_bitrate : opt.can_bitrate) : "");
+      spdlog::info("CAN bus load {:.1f} % at {} bit/s{} (worst-case stuffing)", load.load * 100,
+                   opt.can_bitrate,
+                   opt.can_fd ? fmt::format(", data {} bit/s",
+                                            tc.data_bitrate ? tc.data_bitrate : opt.can_bitrate)
+                              : "");
     }
   } else if (opt.link == "pty") {
-    link = std::make_unique<hil::link::FramedLink>(hil::link::SerialPort::create_pty_master(opt.baud));
+    link =
+        std::make_unique<hil::link::FramedLink>(hil::link::SerialPort::create_pty_master(opt.baud));
     if (!opt.pty_link.empty()) {
       fs::remove(opt.pty_link);
       fs::create_symlink(std::string(link->name()), opt.pty_link);
     }
   } else {
-    link = std::make_unique<hil::link::FramedLink>(hil::link::SerialPort::open_device(opt.device, opt.baud));
+    link = std::make_unique<hil::link::FramedLink>(
+        hil::link::SerialPort::open_device(opt.device, opt.baud));
   }
   const std::string link_path(link->name());
   if (opt.link != "can") {
@@ -176,11 +192,14 @@ int run(const Options& opt) {
     hil::link::SensorFrame probe;
     probe.channel_count = static_cast<uint8_t>(plant.sensor_count());
     std::array<uint8_t, hil::link::kMaxEncodedFrameSize> buf{};
-    const double bytes_per_s = opt.sensor_rate_hz * static_cast<double>(hil::link::encode_frame(probe, buf)) + 10.0 * 20.0;
+    const double bytes_per_s =
+        opt.sensor_rate_hz * static_cast<double>(hil::link::encode_frame(probe, buf)) + 10.0 * 20.0;
     const double load = bytes_per_s / (opt.baud / 10.0);
     if (load > 0.7) {
-      spdlog::warn("link load {:.0f} % of {} baud for {:.0f} sensor frames/s{}", load * 100, opt.baud,
-                   opt.sensor_rate_hz, opt.link == "pty" ? " (a pty has no line rate: harmless here, not on a real UART)" : "");
+      spdlog::warn(
+          "link load {:.0f} % of {} baud for {:.0f} sensor frames/s{}", load * 100, opt.baud,
+          opt.sensor_rate_hz,
+          opt.link == "pty" ? " (a pty has no line rate: harmless here, not on a real UART)" : "");
     } else {
       spdlog::info("link load {:.0f} % of {} baud", load * 100, opt.baud);
     }
@@ -242,7 +261,8 @@ int run(const Options& opt) {
   loop_config.thread.cpu = opt.cpu;
   // The loop runs the task through a cycle counter that the systemd watchdog thread reads.
   hil::rig::CycleCounterTask counted(
-      *task, opt.debug_stall_after_s < 0 ? -1 : static_cast<int64_t>(opt.debug_stall_after_s * 1e9));
+      *task,
+      opt.debug_stall_after_s < 0 ? -1 : static_cast<int64_t>(opt.debug_stall_after_s * 1e9));
   hil::rig::SystemdNotifier notifier([&counted] { return counted.cycles(); });
   auto loop = std::make_unique<hil::rt::PeriodicLoop>(loop_config, counted);
   task->attach_loop_stats(&loop->stats());
@@ -255,10 +275,12 @@ int run(const Options& opt) {
     if (opt.require_rt) {
       loop->stop();
       pump.stop();
-      spdlog::error("--require-rt: real-time configuration not fully granted (see above); refusing to run");
+      spdlog::error(
+          "--require-rt: real-time configuration not fully granted (see above); refusing to run");
       return 4;
     }
-    spdlog::warn("real-time configuration not fully granted: timing figures of this run are not real-time");
+    spdlog::warn(
+        "real-time configuration not fully granted: timing figures of this run are not real-time");
   }
   if (!opt.dut_cmd.empty()) {
     dut.start(opt.dut_cmd, link_path);
@@ -281,9 +303,10 @@ int run(const Options& opt) {
   bool interrupted = false;
   const timespec tick = hil::rt::to_timespec(20'000'000);
   const int64_t hard_deadline =
-      opt.duration_s == 0 ? INT64_MAX
-                          : hil::rt::monotonic_ns() +
-                                static_cast<int64_t>((opt.duration_s * 2 + opt.wait_for_dut_s + 10) * 1e9);
+      opt.duration_s == 0
+          ? INT64_MAX
+          : hil::rt::monotonic_ns() +
+                static_cast<int64_t>((opt.duration_s * 2 + opt.wait_for_dut_s + 10) * 1e9);
   while (!task->finished()) {
     const int sig = sigtimedwait(&signals, nullptr, &tick);
     if (sig == SIGINT || sig == SIGTERM) {
@@ -337,33 +360,55 @@ int run(const Options& opt) {
   if (can_link != nullptr) {
     if (can_log) can_log->close();
     const auto& c = can_link->can_stats();
-    report["can"] = {{"iface", opt.can_iface}, {"id_base", opt.can_id_base}, {"fd", opt.can_fd},
+    report["can"] = {{"iface", opt.can_iface},
+                     {"id_base", opt.can_id_base},
+                     {"fd", opt.can_fd},
                      {"bitrate", opt.can_bitrate},
-                     {"messages_sent", c.messages_sent}, {"messages_received", c.messages_received},
-                     {"enobufs", c.enobufs}, {"tx_retries", c.tx_retries}, {"tx_queue_full", c.tx_queue_full},
-                     {"kernel_rx_drops", c.kernel_rx_drops}, {"timestamp_fallbacks", c.timestamp_fallbacks},
-                     {"implausible_seq", c.implausible_seq}, {"error_frames", c.error_frames},
-                     {"bus_off", c.bus_off}, {"error_passive", c.error_passive}, {"error_warning", c.error_warning},
-                     {"back_to_error_active", c.back_to_error_active}, {"arbitration_lost", c.arbitration_lost},
-                     {"controller_problems", c.controller_problems}, {"rx_overflow", c.rx_overflow},
-                     {"tx_overflow", c.tx_overflow}, {"protocol_violations", c.protocol_violations},
-                     {"ack_errors", c.ack_errors}, {"transceiver_errors", c.transceiver_errors},
-                     {"tx_timeouts", c.tx_timeouts}, {"bus_errors", c.bus_errors}, {"restarts", c.restarts},
-                     {"netdown", c.netdown}, {"rebinds", c.rebinds}, {"log_drops", c.log_drops},
+                     {"messages_sent", c.messages_sent},
+                     {"messages_received", c.messages_received},
+                     {"enobufs", c.enobufs},
+                     {"tx_retries", c.tx_retries},
+                     {"tx_queue_full", c.tx_queue_full},
+                     {"kernel_rx_drops", c.kernel_rx_drops},
+                     {"timestamp_fallbacks", c.timestamp_fallbacks},
+                     {"implausible_seq", c.implausible_seq},
+                     {"error_frames", c.error_frames},
+                     {"bus_off", c.bus_off},
+                     {"error_passive", c.error_passive},
+                     {"error_warning", c.error_warning},
+                     {"back_to_error_active", c.back_to_error_active},
+                     {"arbitration_lost", c.arbitration_lost},
+                     {"controller_problems", c.controller_problems},
+                     {"rx_overflow", c.rx_overflow},
+                     {"tx_overflow", c.tx_overflow},
+                     {"protocol_violations", c.protocol_violations},
+                     {"ack_errors", c.ack_errors},
+                     {"transceiver_errors", c.transceiver_errors},
+                     {"tx_timeouts", c.tx_timeouts},
+                     {"bus_errors", c.bus_errors},
+                     {"restarts", c.restarts},
+                     {"netdown", c.netdown},
+                     {"rebinds", c.rebinds},
+                     {"log_drops", c.log_drops},
                      {"log_written", can_log ? can_log->written() : 0},
                      {"log_queue_drops", can_log ? can_log->drops() : 0},
-                     {"decode", {{"messages_in", c.decode.messages_in}, {"frames_ok", c.decode.frames_ok},
-                                 {"unknown_id", c.decode.unknown_id}, {"length_errors", c.decode.length_errors},
-                                 {"version_errors", c.decode.version_errors}, {"value_errors", c.decode.value_errors},
-                                 {"incomplete", c.decode.incomplete}}}};
+                     {"decode",
+                      {{"messages_in", c.decode.messages_in},
+                       {"frames_ok", c.decode.frames_ok},
+                       {"unknown_id", c.decode.unknown_id},
+                       {"length_errors", c.decode.length_errors},
+                       {"version_errors", c.decode.version_errors},
+                       {"value_errors", c.decode.value_errors},
+                       {"incomplete", c.decode.incomplete}}}};
     if (!opt.quiet) {
-      std::cout << fmt::format("CAN {}: {} messages sent, {} received, {} error frames (bus-off {}, error-passive {}, "
-                               "arbitration lost {}, ACK {}), unknown IDs {}, length {}, value {}, implausible seq {}, "
-                               "incomplete {}, ENOBUFS {}\n",
-                               opt.can_iface, c.messages_sent, c.messages_received, c.error_frames, c.bus_off,
-                               c.error_passive, c.arbitration_lost, c.ack_errors, c.decode.unknown_id,
-                               c.decode.length_errors, c.decode.value_errors, c.implausible_seq, c.decode.incomplete,
-                               c.enobufs);
+      std::cout << fmt::format(
+          "CAN {}: {} messages sent, {} received, {} error frames (bus-off {}, error-passive {}, "
+          "arbitration lost {}, ACK {}), unknown IDs {}, length {}, value {}, implausible seq {}, "
+          "incomplete {}, ENOBUFS {}\n",
+          opt.can_iface, c.messages_sent, c.messages_received, c.error_frames, c.bus_off,
+          c.error_passive, c.arbitration_lost, c.ack_errors, c.decode.unknown_id,
+          c.decode.length_errors, c.decode.value_errors, c.implausible_seq, c.decode.incomplete,
+          c.enobufs);
     }
   }
   if (!opt.quiet) std::cout << hil::rig::report_to_text(report) << std::flush;
@@ -382,70 +427,103 @@ int main(int argc, char** argv) {
   Options opt;
   app.add_option("--rig-name", opt.rig_name, "name of this rig on the DDS domain");
   app.add_option("--plant", opt.plant, "plant model")->check(CLI::IsMember({"rwp"}));
-  app.add_option("--plant-config", opt.plant_config, "plant TOML (default config/plants/<plant>.toml)")
+  app.add_option("--plant-config", opt.plant_config,
+                 "plant TOML (default config/plants/<plant>.toml)")
       ->check(CLI::ExistingFile);
-  app.add_option("--initial-angle-deg", opt.initial_angle_deg, "override the initial angle from upright, deg")
+  app.add_option("--initial-angle-deg", opt.initial_angle_deg,
+                 "override the initial angle from upright, deg")
       ->check(CLI::Range(-180.0, 180.0));
-  app.add_option("--link", opt.link, "DUT link: pty (a pseudo-terminal the DUT opens), serial or can (SocketCAN)")
+  app.add_option("--link", opt.link,
+                 "DUT link: pty (a pseudo-terminal the DUT opens), serial or can (SocketCAN)")
       ->check(CLI::IsMember({"pty", "serial", "can"}));
-  app.add_option("--can-iface", opt.can_iface, "--link can: SocketCAN interface ({tty} in --dut-cmd becomes this name)");
-  app.add_option("--can-id-base", opt.can_id_base, "--link can: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
+  app.add_option("--can-iface", opt.can_iface,
+                 "--link can: SocketCAN interface ({tty} in --dut-cmd becomes this name)");
+  app.add_option("--can-id-base", opt.can_id_base,
+                 "--link can: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
       ->check(CLI::Range(0u, 0x7F0u));
   app.add_flag("--can-fd", opt.can_fd, "--link can: send CAN FD frames (interface MTU 72)");
-  app.add_option("--can-bitrate", opt.can_bitrate, "--link can: the bus's bitrate, bit/s, for the bus-load estimate")
+  app.add_option("--can-bitrate", opt.can_bitrate,
+                 "--link can: the bus's bitrate, bit/s, for the bus-load estimate")
       ->check(CLI::Range(10000u, 1000000u));
-  app.add_option("--can-data-bitrate", opt.can_data_bitrate, "--link can --can-fd: data-phase bitrate, bit/s (0 = no bit-rate switch)")
+  app.add_option("--can-data-bitrate", opt.can_data_bitrate,
+                 "--link can --can-fd: data-phase bitrate, bit/s (0 = no bit-rate switch)")
       ->check(CLI::Range(0u, 12000000u));
-  app.add_option("--can-dut-rate-hz", opt.can_dut_rate_hz, "--link can: the DUT's actuator frame rate, Hz, for the bus-load estimate")
+  app.add_option("--can-dut-rate-hz", opt.can_dut_rate_hz,
+                 "--link can: the DUT's actuator frame rate, Hz, for the bus-load estimate")
       ->check(CLI::Range(0.0, 100000.0));
-  app.add_option("--can-log", opt.can_log, "--link can: write every CAN message sent and received to this file (candump -l format)");
+  app.add_option(
+      "--can-log", opt.can_log,
+      "--link can: write every CAN message sent and received to this file (candump -l format)");
   app.add_option("--device", opt.device, "serial device for --link serial");
   app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
-  app.add_option("--dut-cmd", opt.dut_cmd, "command that starts the DUT; {tty} is replaced by the link path");
-  app.add_option("--pty-link", opt.pty_link, "create this symlink to the pty slave (for a DUT started elsewhere)");
+  app.add_option("--dut-cmd", opt.dut_cmd,
+                 "command that starts the DUT; {tty} is replaced by the link path");
+  app.add_option("--pty-link", opt.pty_link,
+                 "create this symlink to the pty slave (for a DUT started elsewhere)");
   app.add_option("--duration", opt.duration_s, "plant time to run, s (0 = until SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 1e7));
-  app.add_option("--wait-for-dut", opt.wait_for_dut_s, "hold the plant until the DUT answers, at most this long, s (0 = start at once)")
+  app.add_option("--wait-for-dut", opt.wait_for_dut_s,
+                 "hold the plant until the DUT answers, at most this long, s (0 = start at once)")
       ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--wait-for-monitor", opt.wait_for_monitor_s, "wait up to this long for a telemetry reader before starting, s")
+  app.add_option("--wait-for-monitor", opt.wait_for_monitor_s,
+                 "wait up to this long for a telemetry reader before starting, s")
       ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--sensor-rate-hz", opt.sensor_rate_hz, "sensor frame rate, Hz (divides the plant rate)");
-  app.add_option("--telemetry-rate-hz", opt.telemetry_rate_hz, "telemetry rate, Hz (divides the plant rate)");
-  app.add_option("--dut-timeout-ms", opt.dut_timeout_ms, "no actuator frame for this long = DUT silent, ms")
+  app.add_option("--sensor-rate-hz", opt.sensor_rate_hz,
+                 "sensor frame rate, Hz (divides the plant rate)");
+  app.add_option("--telemetry-rate-hz", opt.telemetry_rate_hz,
+                 "telemetry rate, Hz (divides the plant rate)");
+  app.add_option("--dut-timeout-ms", opt.dut_timeout_ms,
+                 "no actuator frame for this long = DUT silent, ms")
       ->check(CLI::Range(1.0, 60000.0));
   app.add_option("--on-dut-silent", opt.on_dut_silent, "PWM when the DUT is silent: zero or hold")
       ->check(CLI::IsMember({"zero", "hold"}));
-  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML configuration (sets CYCLONEDDS_URI)")
+  app.add_option("--dds-config", opt.dds_config,
+                 "Cyclone DDS XML configuration (sets CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
   app.add_flag("--no-telemetry", opt.no_telemetry, "do not publish telemetry over DDS");
-  app.add_option("--priority", opt.priority, "SCHED_FIFO priority of the loop thread")->check(CLI::Range(1, 99));
-  app.add_option("--policy", opt.policy, "loop thread policy: fifo, rr, deadline (runtime = period/2) or other")
+  app.add_option("--priority", opt.priority, "SCHED_FIFO priority of the loop thread")
+      ->check(CLI::Range(1, 99));
+  app.add_option("--policy", opt.policy,
+                 "loop thread policy: fifo, rr, deadline (runtime = period/2) or other")
       ->check(CLI::IsMember({"fifo", "rr", "deadline", "other"}));
-  app.add_option("--cpu-dma-latency-us", opt.cpu_dma_latency_us, "hold /dev/cpu_dma_latency at this value during the run (-1 = don't)")
+  app.add_option("--cpu-dma-latency-us", opt.cpu_dma_latency_us,
+                 "hold /dev/cpu_dma_latency at this value during the run (-1 = don't)")
       ->check(CLI::Range(-1, 100000));
-  app.add_option("--cpu", opt.cpu, "pin the loop thread to this CPU (-1 = no pinning)")->check(CLI::Range(-1, 1023));
-  app.add_flag("--require-rt", opt.require_rt, "refuse to run unless SCHED_FIFO, affinity and mlockall are granted");
-  app.add_option("--overrun-policy", opt.overrun_policy, "after an overrun: catch-up (run the missed periods late) or skip (drop them)")
+  app.add_option("--cpu", opt.cpu, "pin the loop thread to this CPU (-1 = no pinning)")
+      ->check(CLI::Range(-1, 1023));
+  app.add_flag("--require-rt", opt.require_rt,
+               "refuse to run unless SCHED_FIFO, affinity and mlockall are granted");
+  app.add_option("--overrun-policy", opt.overrun_policy,
+                 "after an overrun: catch-up (run the missed periods late) or skip (drop them)")
       ->check(CLI::IsMember({"catch-up", "skip"}));
   app.add_option("--report-json", opt.report_json, "also write the report as JSON to this file");
   app.add_flag("--quiet", opt.quiet, "no text report");
   // Test hook (hidden): the loop thread stalls S seconds after its first cycle, until shutdown, so
   // that tests can check that the systemd watchdog pings stop. Never set this in a service.
-  app.add_option("--debug-stall-after", opt.debug_stall_after_s)->group("")->check(CLI::Range(0.0, 1e7));
+  app.add_option("--debug-stall-after", opt.debug_stall_after_s)
+      ->group("")
+      ->check(CLI::Range(0.0, 1e7));
   // hil-rig bench-timing: the rig's loop against cyclictest on the same CPU (docs/timing.md).
   hil::rig::BenchTimingOptions bench;
   CLI::App* bench_cmd = app.add_subcommand(
-      "bench-timing", "run the rig's loop and cyclictest alternately with the same settings; print both");
-  bench_cmd->add_option("--rate-hz", bench.rate_hz, "loop rate, Hz")->check(CLI::Range(100.0, 100000.0));
-  bench_cmd->add_option("--cpu", bench.cpu, "CPU for both (-1 = no pinning)")->check(CLI::Range(-1, 1023));
-  bench_cmd->add_option("--seconds", bench.seconds, "total measuring time, s")->check(CLI::Range(1.0, 86400.0));
-  bench_cmd->add_option("--rounds", bench.rounds, "alternations rig/cyclictest")->check(CLI::Range(1, 1000));
-  bench_cmd->add_option("--priority", bench.priority, "SCHED_FIFO priority for both")->check(CLI::Range(1, 99));
+      "bench-timing",
+      "run the rig's loop and cyclictest alternately with the same settings; print both");
+  bench_cmd->add_option("--rate-hz", bench.rate_hz, "loop rate, Hz")
+      ->check(CLI::Range(100.0, 100000.0));
+  bench_cmd->add_option("--cpu", bench.cpu, "CPU for both (-1 = no pinning)")
+      ->check(CLI::Range(-1, 1023));
+  bench_cmd->add_option("--seconds", bench.seconds, "total measuring time, s")
+      ->check(CLI::Range(1.0, 86400.0));
+  bench_cmd->add_option("--rounds", bench.rounds, "alternations rig/cyclictest")
+      ->check(CLI::Range(1, 1000));
+  bench_cmd->add_option("--priority", bench.priority, "SCHED_FIFO priority for both")
+      ->check(CLI::Range(1, 99));
   bench_cmd->add_option("--fw", bench.fw_path, "hil-fw executable (default: next to hil-rig)");
   bench_cmd->add_option("--cyclictest", bench.cyclictest, "cyclictest executable");
   bench_cmd->add_option("--report-json", bench.report_json, "also write the result as JSON");
   // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
-  // keys are the long option names above, e.g. dut-cmd = "hil-fw --link {tty}". See config/rig-example.toml.
+  // keys are the long option names above, e.g. dut-cmd = "hil-fw --link {tty}". See
+  // config/rig-example.toml.
   app.set_config("--config", "", "read options from this TOML file (keys: the long option names)");
   app.allow_config_extras(CLI::config_extras_mode::error);
   try {

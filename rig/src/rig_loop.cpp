@@ -73,7 +73,6 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
   // Sensor frames from the DUT side make no sense; the codec counts them as received frames.
 }
 
-
 void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   const int64_t now = info.woke_ns;
   cycle_woke_ns_ = now;
@@ -200,7 +199,8 @@ monitor::TelemetrySample RigLoop::make_sample(int64_t now_ns, bool end_of_run) n
   std::copy_n(x.begin(), s.state_count, s.state.begin());
   s.sensor_count = static_cast<uint8_t>(std::min(plant_.sensor_count(), monitor::kMaxSensors));
   plant_.read_sensors(std::span<int32_t>(s.sensor_counts.data(), s.sensor_count));
-  s.actuator_count = static_cast<uint8_t>(std::min(plant_.actuator_count(), monitor::kMaxActuators));
+  s.actuator_count =
+      static_cast<uint8_t>(std::min(plant_.actuator_count(), monitor::kMaxActuators));
   std::copy_n(duty_.begin(), s.actuator_count, s.duty.begin());
   s.wakeup_latency_max_ns = window_latency_max_ns_;
   s.wakeup_latency_last_ns = last_latency_ns_;

@@ -40,15 +40,14 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
               {"initial_angle_deg", run.initial_angle_rad * kRadToDeg},
               {"rt_fully_granted", run.rt_fully_granted},
               {"rt_notes", run.rt_notes}};
-  j["balance"] = {
-      {"plant_started", loop.plant_started},
-      {"plant_time_s", loop.plant_time_s},
-      {"threshold_deg", loop_config.balance_threshold_rad * kRadToDeg},
-      {"window_start_s", loop_config.settle_window_start_s},
-      {"max_abs_angle_window_deg", loop.max_abs_angle_window_rad * kRadToDeg},
-      {"max_abs_angle_deg", loop.max_abs_angle_rad * kRadToDeg},
-      // -1 when the angle never exceeded the threshold
-      {"last_time_above_threshold_s", loop.last_time_above_threshold_s}};
+  j["balance"] = {{"plant_started", loop.plant_started},
+                  {"plant_time_s", loop.plant_time_s},
+                  {"threshold_deg", loop_config.balance_threshold_rad * kRadToDeg},
+                  {"window_start_s", loop_config.settle_window_start_s},
+                  {"max_abs_angle_window_deg", loop.max_abs_angle_window_rad * kRadToDeg},
+                  {"max_abs_angle_deg", loop.max_abs_angle_rad * kRadToDeg},
+                  // -1 when the angle never exceeded the threshold
+                  {"last_time_above_threshold_s", loop.last_time_above_threshold_s}};
   j["loop"] = {{"cycles", timing.cycles},
                {"overruns", timing.overruns},
                {"skipped_periods", timing.skipped_periods},
@@ -105,30 +104,33 @@ std::string report_to_text(const nlohmann::json& r) {
                    r["rig"]["plant_config"].get<std::string>(), r["rig"]["link"].get<std::string>(),
                    r["rig"]["link_path"].get<std::string>());
   s += fmt::format("  real-time   : {}\n", r["rig"]["rt_fully_granted"].get<bool>()
-                                                ? "all requests granted"
-                                                : "NOT fully granted (figures are not real-time)");
-  s += fmt::format("  balance     : start {:.2f} deg; max |angle| after t={:.1f} s: {:.3f} deg; "
-                   "last above {:.2f} deg at t={:.3f} s; plant time {:.3f} s\n",
-                   r["rig"]["initial_angle_deg"].get<double>(), b["window_start_s"].get<double>(),
-                   b["max_abs_angle_window_deg"].get<double>(), b["threshold_deg"].get<double>(),
-                   b["last_time_above_threshold_s"].get<double>(), b["plant_time_s"].get<double>());
+                                               ? "all requests granted"
+                                               : "NOT fully granted (figures are not real-time)");
+  s += fmt::format(
+      "  balance     : start {:.2f} deg; max |angle| after t={:.1f} s: {:.3f} deg; "
+      "last above {:.2f} deg at t={:.3f} s; plant time {:.3f} s\n",
+      r["rig"]["initial_angle_deg"].get<double>(), b["window_start_s"].get<double>(),
+      b["max_abs_angle_window_deg"].get<double>(), b["threshold_deg"].get<double>(),
+      b["last_time_above_threshold_s"].get<double>(), b["plant_time_s"].get<double>());
   s += fmt::format("  loop        : {} cycles at {:.0f} Hz, overruns {}, skipped periods {}\n",
                    l["cycles"].get<uint64_t>(), r["rig"]["loop_rate_hz"].get<double>(),
                    l["overruns"].get<uint64_t>(), l["skipped_periods"].get<uint64_t>());
   s += fmt::format("  wake-up lat.: p50 {:.0f} us, p99 {:.0f} us, p99.9 {:.0f} us, max {:.0f} us\n",
-                   w["p50_us"].get<double>(), w["p99_us"].get<double>(),
-                   w["p999_us"].get<double>(), w["max_us"].get<double>());
+                   w["p50_us"].get<double>(), w["p99_us"].get<double>(), w["p999_us"].get<double>(),
+                   w["max_us"].get<double>());
   s += fmt::format("  exec time   : p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us\n",
                    x["p50_us"].get<double>(), x["p99_us"].get<double>(), x["max_us"].get<double>());
-  s += fmt::format("  frames      : sent {}, received {}, bad {}, tx dropped {}, hang-ups {}, "
-                   "reconnects {}\n",
-                   k["frames_sent"].get<uint64_t>(), k["frames_received"].get<uint64_t>(),
-                   k["frames_bad"].get<uint64_t>(), k["tx_dropped"].get<uint64_t>(),
-                   k["hangups"].get<uint64_t>(), k["reconnects"].get<uint64_t>());
-  s += fmt::format("  DUT latency : p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us over {} answers "
-                   "(resolution: one loop period)\n",
-                   d["p50_us"].get<double>(), d["p99_us"].get<double>(), d["max_us"].get<double>(),
-                   d["count"].get<uint64_t>());
+  s += fmt::format(
+      "  frames      : sent {}, received {}, bad {}, tx dropped {}, hang-ups {}, "
+      "reconnects {}\n",
+      k["frames_sent"].get<uint64_t>(), k["frames_received"].get<uint64_t>(),
+      k["frames_bad"].get<uint64_t>(), k["tx_dropped"].get<uint64_t>(),
+      k["hangups"].get<uint64_t>(), k["reconnects"].get<uint64_t>());
+  s += fmt::format(
+      "  DUT latency : p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us over {} answers "
+      "(resolution: one loop period)\n",
+      d["p50_us"].get<double>(), d["p99_us"].get<double>(), d["max_us"].get<double>(),
+      d["count"].get<uint64_t>());
   s += fmt::format("  telemetry   : {} samples pushed, {} queue drops, {} published, {} errors\n",
                    t["pushed"].get<uint64_t>(), t["queue_drops"].get<uint64_t>(),
                    t["published"].get<uint64_t>(), t["publish_errors"].get<uint64_t>());

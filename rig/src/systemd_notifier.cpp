@@ -2,8 +2,8 @@
 
 #include <systemd/sd-daemon.h>
 
-#include <cstdlib>
 #include <spdlog/spdlog.h>
+#include <cstdlib>
 
 namespace hil::rig {
 
@@ -18,7 +18,9 @@ SystemdNotifier::SystemdNotifier(std::function<uint64_t()> cycle_count)
   }
 }
 
-SystemdNotifier::~SystemdNotifier() { stop_watchdog(); }
+SystemdNotifier::~SystemdNotifier() {
+  stop_watchdog();
+}
 
 void SystemdNotifier::send(const std::string& message) {
   if (!enabled_) return;
@@ -41,7 +43,9 @@ bool SystemdNotifier::notify_ready_when_cycling(std::chrono::milliseconds timeou
   return true;
 }
 
-void SystemdNotifier::notify_status(const std::string& status) { send("STATUS=" + status); }
+void SystemdNotifier::notify_status(const std::string& status) {
+  send("STATUS=" + status);
+}
 
 void SystemdNotifier::notify_stopping(const std::string& status) {
   stop_watchdog();

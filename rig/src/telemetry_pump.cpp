@@ -12,7 +12,9 @@ TelemetryPump::TelemetryPump(TelemetryQueue& telemetry, EventQueue& events,
   events_log_.reserve(1024);
 }
 
-TelemetryPump::~TelemetryPump() { stop(); }
+TelemetryPump::~TelemetryPump() {
+  stop();
+}
 
 void TelemetryPump::start() {
   stop_.store(false);

@@ -10,7 +10,8 @@ namespace hil::rt {
 
 std::size_t CyclicExecutor::add(const TaskInfo& info, TaskFn fn) {
   if (count_ == kMaxTasks) {
-    throw std::invalid_argument("cyclic executor: more than " + std::to_string(kMaxTasks) + " tasks");
+    throw std::invalid_argument("cyclic executor: more than " + std::to_string(kMaxTasks) +
+                                " tasks");
   }
   if (info.divider == 0 || info.phase >= info.divider || fn.fn == nullptr) {
     throw std::invalid_argument(std::string("cyclic executor: task '") + info.name +
@@ -32,7 +33,8 @@ void CyclicExecutor::on_cycle(const CycleInfo& info) noexcept {
     st.exec_time.record(end - start);
     ++st.runs;
     // The task's own deadline is its next release.
-    if (end > info.deadline_ns + static_cast<int64_t>(s.info.divider) * base_period_ns_) ++st.overruns;
+    if (end > info.deadline_ns + static_cast<int64_t>(s.info.divider) * base_period_ns_)
+      ++st.overruns;
     if (st.last_start_ns >= 0) {
       const int64_t period = start - st.last_start_ns;
       st.period_min_ns = st.runs == 2 ? period : std::min(st.period_min_ns, period);

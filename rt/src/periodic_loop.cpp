@@ -4,10 +4,11 @@
 
 namespace hil::rt {
 
-PeriodicLoop::PeriodicLoop(LoopConfig config, CyclicTask& task)
-    : config_(config), task_(task) {}
+PeriodicLoop::PeriodicLoop(LoopConfig config, CyclicTask& task) : config_(config), task_(task) {}
 
-PeriodicLoop::~PeriodicLoop() { stop(); }
+PeriodicLoop::~PeriodicLoop() {
+  stop();
+}
 
 void PeriodicLoop::start() {
   stop_requested_.store(false);

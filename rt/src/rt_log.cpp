@@ -4,6 +4,8 @@
 
 namespace hil::rt {
 
-int64_t RtLog::now_ns() noexcept { return monotonic_ns(); }
+int64_t RtLog::now_ns() noexcept {
+  return monotonic_ns();
+}
 
 }  // namespace hil::rt

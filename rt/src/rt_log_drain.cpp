@@ -61,7 +61,8 @@ std::size_t RtLogDrain::drain() {
     Window& w = windows_[r.format];
     if (r.time_ns - w.start_ns >= window_ns_) {
       if (w.suppressed > 0) {
-        spdlog::log(to_spdlog(w.level), "rt: \"{}\" repeated {} more times", r.format, w.suppressed);
+        spdlog::log(to_spdlog(w.level), "rt: \"{}\" repeated {} more times", r.format,
+                    w.suppressed);
       }
       w = Window{r.time_ns, 0, 0, r.level};
     }

@@ -1,9 +1,9 @@
 #include "hil/rt/thread_config.hpp"
 
+#include <fcntl.h>
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -93,26 +93,28 @@ void apply_to_current_thread(const ThreadConfig& config, RtGrant& grant) {
   const int policy = native_policy(config.policy);
   sched_param param{};
   param.sched_priority =
-      config.policy == SchedPolicy::kOther || config.policy == SchedPolicy::kDeadline ? 0 : config.priority;
+      config.policy == SchedPolicy::kOther || config.policy == SchedPolicy::kDeadline
+          ? 0
+          : config.priority;
   const int rc = config.policy == SchedPolicy::kDeadline
                      ? set_deadline(config)
                      : pthread_setschedparam(pthread_self(), policy, &param);
   if (config.policy == SchedPolicy::kDeadline) {
     grant.policy_granted = rc == 0;
-    grant.notes.push_back("scheduling: asked SCHED_DEADLINE runtime/deadline/period " +
-                          std::to_string(config.dl_runtime_ns / 1000) + "/" +
-                          std::to_string(config.dl_deadline_ns / 1000) + "/" +
-                          std::to_string(config.dl_period_ns / 1000) + " us, " +
-                          (rc == 0 ? std::string("got it")
-                                   : std::string("NOT granted (") + std::strerror(rc) + ")"));
+    grant.notes.push_back(
+        "scheduling: asked SCHED_DEADLINE runtime/deadline/period " +
+        std::to_string(config.dl_runtime_ns / 1000) + "/" +
+        std::to_string(config.dl_deadline_ns / 1000) + "/" +
+        std::to_string(config.dl_period_ns / 1000) + " us, " +
+        (rc == 0 ? std::string("got it") : std::string("NOT granted (") + std::strerror(rc) + ")"));
   } else if (rc == 0) {
     grant.policy_granted = true;
     grant.notes.push_back(std::string("scheduling: asked ") + to_string(config.policy) +
                           " priority " + std::to_string(param.sched_priority) + ", got it");
   } else {
     grant.notes.push_back(std::string("scheduling: asked ") + to_string(config.policy) +
-                          " priority " + std::to_string(param.sched_priority) +
-                          ", NOT granted (" + std::strerror(rc) + "), running SCHED_OTHER");
+                          " priority " + std::to_string(param.sched_priority) + ", NOT granted (" +
+                          std::strerror(rc) + "), running SCHED_OTHER");
   }
   if (config.cpu < 0) {
     grant.affinity_granted = true;
@@ -123,9 +125,9 @@ void apply_to_current_thread(const ThreadConfig& config, RtGrant& grant) {
     CPU_SET(static_cast<unsigned>(config.cpu), &set);
     const int arc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
     grant.affinity_granted = arc == 0;
-    grant.notes.push_back("affinity: asked CPU " + std::to_string(config.cpu) +
-                          (arc == 0 ? ", got it" : std::string(", NOT granted (") +
-                                                       std::strerror(arc) + ")"));
+    grant.notes.push_back(
+        "affinity: asked CPU " + std::to_string(config.cpu) +
+        (arc == 0 ? ", got it" : std::string(", NOT granted (") + std::strerror(arc) + ")"));
   }
   if (config.prefault_stack_bytes > 0) prefault_stack(config.prefault_stack_bytes);
 }

@@ -33,15 +33,15 @@ std::vector<json> events_of(const json& report, const std::string& kind) {
 // to the end of a 10 s run; telemetry reaches the monitor at 1 kHz without a sequence gap.
 TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
   const std::string dir = hil::test::make_temp_dir();
-  Process monitor({HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-balance",
-                   "--exit-on-end-of-run", "--idle-timeout", "10", "--quiet", "--report-json",
-                   dir + "/monitor.json"},
-                  dir + "/monitor.log");
-  Process rig({HIL_RIG, "--rig-name", "e2e-balance", "--plant", "rwp", "--link", "pty",
-               "--dut-cmd", std::string(HIL_FW) + " --link {tty}", "--duration", "10",
-               "--initial-angle-deg", "5", "--dds-config", kDdsConfig, "--wait-for-monitor", "10",
-               "--report-json", dir + "/rig.json"},
-              dir + "/rig.log");
+  Process monitor(
+      {HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-balance", "--exit-on-end-of-run",
+       "--idle-timeout", "10", "--quiet", "--report-json", dir + "/monitor.json"},
+      dir + "/monitor.log");
+  Process rig(
+      {HIL_RIG, "--rig-name", "e2e-balance", "--plant", "rwp", "--link", "pty", "--dut-cmd",
+       std::string(HIL_FW) + " --link {tty}", "--duration", "10", "--initial-angle-deg", "5",
+       "--dds-config", kDdsConfig, "--wait-for-monitor", "10", "--report-json", dir + "/rig.json"},
+      dir + "/rig.log");
   ASSERT_EQ(rig.wait(60s), 0) << hil::test::read_file(dir + "/rig.log");
   ASSERT_EQ(monitor.wait(30s), 0) << hil::test::read_file(dir + "/monitor.log");
   const json r = load_json(dir + "/rig.json");
@@ -52,7 +52,8 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
   EXPECT_NEAR(b["plant_time_s"].get<double>(), 10.0, 1e-3);
   EXPECT_GT(b["max_abs_angle_deg"].get<double>(), 4.9);  // it really started at 5 degrees
   EXPECT_GE(b["last_time_above_threshold_s"].get<double>(), 0.0);
-  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(), 2.0);  // below 0.5 deg within 2 s, for good
+  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(),
+            2.0);  // below 0.5 deg within 2 s, for good
   EXPECT_LT(b["max_abs_angle_window_deg"].get<double>(), 0.5);
   EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
   EXPECT_GT(r["dut_latency"]["count"].get<uint64_t>(), 1900u);  // ~200 Hz answers over 10 s
@@ -65,7 +66,8 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
   EXPECT_EQ(rig_m["missing_samples"].get<uint64_t>(), 0u);
   EXPECT_EQ(rig_m["first_seq"].get<uint64_t>(), 0u);
   // Every sample the rig produced arrived: the 1 kHz stream plus the end-of-run sample.
-  EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(), r["telemetry"]["pushed"].get<uint64_t>() + 1);
+  EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(),
+            r["telemetry"]["pushed"].get<uint64_t>() + 1);
   EXPECT_GT(rig_m["samples_received"].get<uint64_t>(), 9'900u);
   EXPECT_EQ(r["telemetry"]["queue_drops"].get<uint64_t>(), 0u);
 }
@@ -75,17 +77,18 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
 TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string tty = dir + "/dut.tty";
-  Process rig({HIL_RIG, "--rig-name", "e2e-silent", "--link", "pty", "--pty-link", tty,
-               "--duration", "6", "--wait-for-dut", "10", "--no-telemetry", "--report-json",
-               dir + "/rig.json"},
-              dir + "/rig.log");
+  Process rig(
+      {HIL_RIG, "--rig-name", "e2e-silent", "--link", "pty", "--pty-link", tty, "--duration", "6",
+       "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
+      dir + "/rig.log");
   for (int i = 0; i < 500 && access(tty.c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(10ms);
   ASSERT_EQ(access(tty.c_str(), F_OK), 0) << hil::test::read_file(dir + "/rig.log");
   {
     Process fw1({HIL_FW, "--link", tty, "--exit-after", "1"}, dir + "/fw1.log");
     ASSERT_EQ(fw1.wait(10s), 0) << hil::test::read_file(dir + "/fw1.log");
   }
-  // Long enough for a well-balanced pendulum (|theta| ~ 0.01 deg) to fall: e^(6.45/s * 1.2 s) ~ 2000.
+  // Long enough for a well-balanced pendulum (|theta| ~ 0.01 deg) to fall: e^(6.45/s * 1.2 s) ~
+  // 2000.
   std::this_thread::sleep_for(2500ms);
   Process fw2({HIL_FW, "--link", tty}, dir + "/fw2.log");
   ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
@@ -117,10 +120,10 @@ TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
 // end-of-run sample and no gap), writes its final report and exits 0.
 TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
   const std::string dir = hil::test::make_temp_dir();
-  Process monitor({HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-sigterm",
-                   "--exit-on-end-of-run", "--idle-timeout", "10", "--quiet", "--report-json",
-                   dir + "/monitor.json"},
-                  dir + "/monitor.log");
+  Process monitor(
+      {HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-sigterm", "--exit-on-end-of-run",
+       "--idle-timeout", "10", "--quiet", "--report-json", dir + "/monitor.json"},
+      dir + "/monitor.log");
   Process rig({HIL_RIG, "--rig-name", "e2e-sigterm", "--link", "pty", "--dut-cmd",
                std::string(HIL_FW) + " --link {tty}", "--duration", "60", "--dds-config",
                kDdsConfig, "--wait-for-monitor", "10", "--report-json", dir + "/rig.json"},
@@ -138,7 +141,8 @@ TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
   const auto& rig_m = m["rigs"]["e2e-sigterm"];
   EXPECT_TRUE(rig_m["end_of_run"].get<bool>());
   EXPECT_EQ(rig_m["gap_events"].get<uint64_t>(), 0u);
-  EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(), r["telemetry"]["pushed"].get<uint64_t>() + 1);
+  EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(),
+            r["telemetry"]["pushed"].get<uint64_t>() + 1);
 }
 
 }  // namespace

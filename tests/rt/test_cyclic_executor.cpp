@@ -72,7 +72,7 @@ TEST(CyclicExecutor, RejectsBadTaskDeclarations) {
 TEST(TimingSummary, OnePassPercentilesMatchTheHistogram) {
   auto h = std::make_unique<hil::rt::LatencyHistogram<1000>>();
   for (int i = 0; i < 100'000; ++i) h->record((i % 100) * 1000 + 10);  // 0..99 us uniform
-  h->record(5'000'000);                                                 // one overflow
+  h->record(5'000'000);                                                // one overflow
   const auto s = hil::rt::summarize(*h);
   EXPECT_EQ(s.count, 100'001u);
   EXPECT_EQ(s.p50_ns, h->percentile_ns(0.5));

@@ -14,8 +14,8 @@ TEST(LatencyHistogram, PercentilesUseUpperBinEdgeAndTrueMax) {
   EXPECT_EQ(h->overflow(), 1u);
   EXPECT_EQ(h->min_ns(), 5'500);
   EXPECT_EQ(h->max_ns(), 2'000'000);
-  EXPECT_EQ(h->percentile_ns(0.5), 6'000);     // bin [5,6) us reports 6 us
-  EXPECT_EQ(h->percentile_ns(0.99), 6'000);    // 990th sample is still 5.5 us
+  EXPECT_EQ(h->percentile_ns(0.5), 6'000);   // bin [5,6) us reports 6 us
+  EXPECT_EQ(h->percentile_ns(0.99), 6'000);  // 990th sample is still 5.5 us
   EXPECT_EQ(h->percentile_ns(0.995), 41'000);
   EXPECT_EQ(h->percentile_ns(0.9999), 2'000'000);  // overflow: the true max, never understated
   EXPECT_NEAR(h->mean_ns(), (990 * 5'500.0 + 9 * 40'200.0 + 2e6) / 1000.0, 1e-6);

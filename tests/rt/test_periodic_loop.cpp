@@ -51,8 +51,12 @@ TEST(PeriodicLoopOverrun, TaskOfOneAndAHalfPeriodsUnderSkipKeepsPhase) {
   EXPECT_EQ(loop.stats->skipped_periods, 1u);
   for (int i = 0; i < 5; ++i) loop.cycle(10'000);
   // The release at start + 2 periods was dropped; every deadline stays on the grid.
-  const std::vector<int64_t> expected{kStart,           kStart + kPeriod,     kStart + 3 * kPeriod,
-                                      kStart + 4 * kPeriod, kStart + 5 * kPeriod, kStart + 6 * kPeriod,
+  const std::vector<int64_t> expected{kStart,
+                                      kStart + kPeriod,
+                                      kStart + 3 * kPeriod,
+                                      kStart + 4 * kPeriod,
+                                      kStart + 5 * kPeriod,
+                                      kStart + 6 * kPeriod,
                                       kStart + 7 * kPeriod};
   EXPECT_EQ(loop.deadlines, expected);
   EXPECT_EQ(loop.stats->overruns, 1u);

@@ -11,7 +11,8 @@ using hil::rt::LogLevel;
 
 TEST(RtLog, RecordsCarryNumbersAndAreFormattedOffTheLoop) {
   auto log = std::make_unique<hil::rt::RtLog>();
-  ASSERT_TRUE(log->log(LogLevel::kWarn, "overrun {} took {:.1f} us on cpu {}", uint64_t{7}, 123.45, -1));
+  ASSERT_TRUE(
+      log->log(LogLevel::kWarn, "overrun {} took {:.1f} us on cpu {}", uint64_t{7}, 123.45, -1));
   hil::rt::LogRecord r;
   ASSERT_TRUE(log->queue().try_pop(r));
   EXPECT_EQ(r.level, LogLevel::kWarn);
@@ -43,9 +44,9 @@ TEST(RtLogDrain, RepeatsOfOneMessageAreRateLimited) {
   for (int i = 0; i < 100; ++i) log->log(LogLevel::kWarn, "same message {}", i);
   log->log(LogLevel::kInfo, "another message");
   EXPECT_EQ(drain.drain(), 101u);
-  EXPECT_EQ(drain.printed(), 4u);      // 3 of the repeated one + the other
+  EXPECT_EQ(drain.printed(), 4u);  // 3 of the repeated one + the other
   EXPECT_EQ(drain.suppressed(), 97u);
-  drain.flush();                        // prints the "repeated 97 more times" summary
+  drain.flush();  // prints the "repeated 97 more times" summary
 }
 
 }  // namespace

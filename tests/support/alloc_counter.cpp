@@ -38,11 +38,21 @@ inline void note_allocation() noexcept {
 }  // namespace
 
 namespace hil::test {
-void start_counting_this_thread() noexcept { t_counting = true; }
-void stop_counting_this_thread() noexcept { t_counting = false; }
-uint64_t counted_allocations() noexcept { return g_count.load(); }
-void reset_counted_allocations() noexcept { g_count.store(0); }
-bool counts_malloc() noexcept { return HIL_INTERPOSE_MALLOC != 0; }
+void start_counting_this_thread() noexcept {
+  t_counting = true;
+}
+void stop_counting_this_thread() noexcept {
+  t_counting = false;
+}
+uint64_t counted_allocations() noexcept {
+  return g_count.load();
+}
+void reset_counted_allocations() noexcept {
+  g_count.store(0);
+}
+bool counts_malloc() noexcept {
+  return HIL_INTERPOSE_MALLOC != 0;
+}
 }  // namespace hil::test
 
 #if HIL_INTERPOSE_MALLOC
@@ -76,7 +86,7 @@ void free(void* p) {
 #else
 #define HIL_RAW_ALLOC(n) std::malloc(n)
 #define HIL_RAW_FREE(p) std::free(p)
-#define HIL_RAW_ALIGNED(a, n) std::aligned_alloc(a, ((n) + (a) - 1) / (a) * (a))
+#define HIL_RAW_ALIGNED(a, n) std::aligned_alloc(a, ((n) + (a)-1) / (a) * (a))
 #endif
 
 // operator new/delete: counted in every build (the sanitizers allow replacing them).
@@ -85,26 +95,46 @@ void* operator new(std::size_t n) {
   if (void* p = HIL_RAW_ALLOC(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   note_allocation();
   return HIL_RAW_ALLOC(n == 0 ? 1 : n);
 }
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
+  return operator new(n, t);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   note_allocation();
   if (void* p = HIL_RAW_ALIGNED(static_cast<std::size_t>(a), n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return operator new(n, a);
+}
 void operator delete(void* p) noexcept {
   if (p != nullptr) note_allocation();
   HIL_RAW_FREE(p);
 }
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { operator delete(p); }
-void operator delete(void* p, std::align_val_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { operator delete(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { operator delete(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { operator delete(p); }
+void operator delete[](void* p) noexcept {
+  operator delete(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  operator delete(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  operator delete(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  operator delete(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  operator delete(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  operator delete(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  operator delete(p);
+}

@@ -10,9 +10,9 @@ namespace hil::rig {
 
 struct BenchTimingOptions {
   double rate_hz = 10000;
-  int cpu = -1;          // -1: no pinning (then cyclictest is not pinned either)
-  double seconds = 20;   // total measuring time, split evenly between rig and cyclictest
-  int rounds = 5;        // alternations
+  int cpu = -1;         // -1: no pinning (then cyclictest is not pinned either)
+  double seconds = 20;  // total measuring time, split evenly between rig and cyclictest
+  int rounds = 5;       // alternations
   int priority = 80;
   std::string plant_config;  // RWP preset
   std::string fw_path;       // hil-fw executable for the DUT side

@@ -24,26 +24,28 @@ using EventQueue = rt::SpscQueue<RigEvent, 256>;
 using TimingQueue = rt::SpscQueue<rt::TimingSnapshot, 16>;
 
 struct RigLoopConfig {
-  double plant_step_s = 1e-4;           // one RK4 step per loop period
-  uint32_t sensor_divider = 10;         // a sensor frame every N plant steps (1 kHz at 10 kHz)
-  uint32_t telemetry_divider = 10;      // a telemetry sample every N plant steps
+  double plant_step_s = 1e-4;       // one RK4 step per loop period
+  uint32_t sensor_divider = 10;     // a sensor frame every N plant steps (1 kHz at 10 kHz)
+  uint32_t telemetry_divider = 10;  // a telemetry sample every N plant steps
   int64_t heartbeat_period_ns = 100'000'000;
   int64_t dut_timeout_ns = 50'000'000;  // no actuator frame for this long = DUT silent
-  int64_t wait_for_dut_ns = 2'000'000'000;  // hold the plant until the DUT first answers (0 = don't)
-  bool zero_duty_when_silent = true;    // a silent DUT's PWM output drops to 0 (else: hold)
+  int64_t wait_for_dut_ns =
+      2'000'000'000;                  // hold the plant until the DUT first answers (0 = don't)
+  bool zero_duty_when_silent = true;  // a silent DUT's PWM output drops to 0 (else: hold)
   double balance_threshold_rad = 0.5 * 3.14159265358979323846 / 180.0;
-  double settle_window_start_s = 5.0;   // max |angle| is taken from this plant time on
-  uint64_t max_plant_steps = 0;         // stop integrating after this many steps (0 = no limit)
+  double settle_window_start_s = 5.0;       // max |angle| is taken from this plant time on
+  uint64_t max_plant_steps = 0;             // stop integrating after this many steps (0 = no limit)
   int64_t stats_period_ns = 1'000'000'000;  // timing snapshot export interval
 };
 
 // Results the loop accumulates; read by others only after the loop thread has been joined.
 struct RigLoopResults {
-  rt::LatencyHistogram<100000> dut_latency;  // sensor frame sent -> actuator frame answering it, 1 µs bins to 100 ms
+  rt::LatencyHistogram<100000>
+      dut_latency;  // sensor frame sent -> actuator frame answering it, 1 µs bins to 100 ms
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t sensor_frames = 0, telemetry_pushed = 0;
   uint64_t plant_steps = 0;
-  double max_abs_angle_window_rad = 0;     // over sim time >= settle_window_start_s
+  double max_abs_angle_window_rad = 0;      // over sim time >= settle_window_start_s
   double last_time_above_threshold_s = -1;  // last plant time |angle| exceeded the threshold
   double max_abs_angle_rad = 0;
   bool plant_started = false;

@@ -15,7 +15,8 @@ namespace hil::rig {
 class TelemetryPump {
  public:
   // publisher may be null (telemetry disabled): samples are then drained and counted only.
-  TelemetryPump(TelemetryQueue& telemetry, EventQueue& events, monitor::TelemetryPublisher* publisher);
+  TelemetryPump(TelemetryQueue& telemetry, EventQueue& events,
+                monitor::TelemetryPublisher* publisher);
   ~TelemetryPump();
   // Optional, before start(): the loop's RT log and timing snapshots are drained here too.
   void attach_rt_log(rt::RtLog* log);

@@ -20,15 +20,16 @@ struct TaskFn {
   // TaskFn::bind<&Class::method>(object)
   template <auto Method, class T>
   static TaskFn bind(T* object) noexcept {
-    return TaskFn{[](void* ctx, const CycleInfo& info) noexcept { (static_cast<T*>(ctx)->*Method)(info); },
-                  object};
+    return TaskFn{
+        [](void* ctx, const CycleInfo& info) noexcept { (static_cast<T*>(ctx)->*Method)(info); },
+        object};
   }
 };
 
 struct TaskStats {
   LatencyHistogram<10000> exec_time;  // 1 µs bins to 10 ms
   uint64_t runs = 0;
-  uint64_t overruns = 0;         // completions after the task's next release
+  uint64_t overruns = 0;                         // completions after the task's next release
   int64_t period_min_ns = 0, period_max_ns = 0;  // start-to-start, over the run
   int64_t last_start_ns = -1;
 };

@@ -19,11 +19,11 @@ enum class OverrunPolicy {
 // Both keep the phase: deadlines always stay on the grid start + k * period.
 
 struct CycleInfo {
-  uint64_t cycle = 0;          // index of this cycle (cycles actually run)
-  uint64_t period_index = 0;   // index of its release on the grid (jumps over skipped periods)
-  int64_t deadline_ns = 0;     // when this cycle was due (its release time)
-  int64_t woke_ns = 0;         // when the thread actually started it
-  int64_t latency_ns = 0;      // woke - deadline
+  uint64_t cycle = 0;         // index of this cycle (cycles actually run)
+  uint64_t period_index = 0;  // index of its release on the grid (jumps over skipped periods)
+  int64_t deadline_ns = 0;    // when this cycle was due (its release time)
+  int64_t woke_ns = 0;        // when the thread actually started it
+  int64_t latency_ns = 0;     // woke - deadline
 };
 
 class CyclicTask {
@@ -40,7 +40,8 @@ class CyclicTask {
 struct LoopConfig {
   int64_t period_ns = 100'000;
   OverrunPolicy overrun_policy = OverrunPolicy::kCatchUp;
-  uint64_t max_catch_up_periods = 100;  // backlog bound after a long stall; older releases are skipped
+  uint64_t max_catch_up_periods =
+      100;  // backlog bound after a long stall; older releases are skipped
   ThreadConfig thread;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // What a real-time thread asks for, and what it was actually granted. The rig prints both at
-// start-up so nobody mistakes a run without SCHED_FIFO or without locked memory for a real-time one.
+// start-up so nobody mistakes a run without SCHED_FIFO or without locked memory for a real-time
+// one.
 #include <string>
 #include <vector>
 
@@ -10,10 +11,11 @@ enum class SchedPolicy { kOther, kFifo, kRr, kDeadline };
 
 struct ThreadConfig {
   SchedPolicy policy = SchedPolicy::kFifo;
-  int priority = 80;            // 1..99 for FIFO/RR, ignored for OTHER
-  int cpu = -1;                 // pin to this CPU; -1 = no affinity change
-  bool lock_memory = true;      // mlockall(MCL_CURRENT | MCL_FUTURE) + malloc tuning
-  std::size_t prefault_stack_bytes = 256 * 1024;  // touched once so the loop never page-faults on it
+  int priority = 80;        // 1..99 for FIFO/RR, ignored for OTHER
+  int cpu = -1;             // pin to this CPU; -1 = no affinity change
+  bool lock_memory = true;  // mlockall(MCL_CURRENT | MCL_FUTURE) + malloc tuning
+  std::size_t prefault_stack_bytes =
+      256 * 1024;  // touched once so the loop never page-faults on it
   // SCHED_DEADLINE parameters (runtime <= deadline <= period), used when policy == kDeadline.
   int64_t dl_runtime_ns = 50'000, dl_deadline_ns = 100'000, dl_period_ns = 100'000;
 };

@@ -30,7 +30,8 @@ TimingSummary summarize(const LatencyHistogram<Bins>& h) noexcept {
   for (std::size_t i = 0; i < Bins && next < kQuantiles.size(); ++i) {
     seen += h.bin(i);
     while (next < kQuantiles.size() &&
-           static_cast<double>(seen) >= kQuantiles[next] * static_cast<double>(s.count) && seen > 0) {
+           static_cast<double>(seen) >= kQuantiles[next] * static_cast<double>(s.count) &&
+           seen > 0) {
       const int64_t edge = static_cast<int64_t>(i + 1) * LatencyHistogram<Bins>::kBinWidthNs;
       *out[next++] = edge < s.max_ns ? edge : s.max_ns;
     }
@@ -41,7 +42,7 @@ TimingSummary summarize(const LatencyHistogram<Bins>& h) noexcept {
 
 struct TaskTimingSnapshot {
   std::array<char, 16> name{};
-  TimingSummary exec;         // since start
+  TimingSummary exec;  // since start
   uint64_t runs = 0, overruns = 0;
   int64_t period_min_ns = 0, period_max_ns = 0;
 };

@@ -18,7 +18,8 @@ struct RwpControllerConfig {
   std::array<double, 3> gain_K{-55.4067, -8.5226, -0.5919};
   double max_duty = 1.0;
   // Cut-off of the first-order filter on the differentiated encoder angles; the encoders are the
-  // only sensors, and an unfiltered difference of a 8192-count encoder at 200 Hz has 0.15 rad/s steps.
+  // only sensors, and an unfiltered difference of a 8192-count encoder at 200 Hz has 0.15 rad/s
+  // steps.
   double velocity_filter_hz = 40.0;
   // true: the wheel speed in the state is absolute (motor encoder speed / n + theta_dot), as the
   // paper's model assumes; false: the relative speed the motor encoder measures.
