@@ -21,7 +21,9 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 // Calls a callable for every frame a DutLink delivers.
 template <class OnFrame>
@@ -41,7 +43,7 @@ struct Options {
   bool can_fd = false;
   int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
   double rate_hz = 200.0;
-  double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
+  double exit_after_s = 0.0;   // fault: exit this long after the first control output; 0 = never
   double rig_timeout_s = 2.0;  // exit when the rig has been silent this long after it spoke
   // timer: control runs on the DUT's own 200 Hz clock, on the newest sensor frame (as an MCU timer
   // interrupt would); sensor: control runs when every Nth sensor frame arrives (N = divider).
@@ -123,13 +125,15 @@ int run(const Options& opt) {
     const int64_t now = monotonic_ns();
     if (opt.exit_after_s > 0 && first_output_ns != 0 &&
         now - first_output_ns >= static_cast<int64_t>(opt.exit_after_s * 1e9)) {
-      if (!opt.quiet) std::fprintf(stderr, "hil-fw: --exit-after %.3f s reached, exiting\n", opt.exit_after_s);
+      if (!opt.quiet)
+        std::fprintf(stderr, "hil-fw: --exit-after %.3f s reached, exiting\n", opt.exit_after_s);
       return 0;
     }
     if (now >= next_tick) {
       if (!sensor_trigger && controller.has_sensor()) send_output();
       // Keep the phase of the 200 Hz timer, like a hardware timer interrupt would.
-      do next_tick += period_ns; while (next_tick <= now);
+      do next_tick += period_ns;
+      while (next_tick <= now);
     }
     if (now >= next_heartbeat) {
       hil::link::Heartbeat hb;
@@ -139,8 +143,10 @@ int run(const Options& opt) {
       link.send(hb);
       next_heartbeat += heartbeat_period_ns;
     }
-    if (last_rig_frame_ns != 0 && now - last_rig_frame_ns > static_cast<int64_t>(opt.rig_timeout_s * 1e9)) {
-      if (!rig_lost_reported) std::fprintf(stderr, "hil-fw: rig silent for %.1f s, exiting\n", opt.rig_timeout_s);
+    if (last_rig_frame_ns != 0 &&
+        now - last_rig_frame_ns > static_cast<int64_t>(opt.rig_timeout_s * 1e9)) {
+      if (!rig_lost_reported)
+        std::fprintf(stderr, "hil-fw: rig silent for %.1f s, exiting\n", opt.rig_timeout_s);
       return 3;
     }
     if (link.state() == hil::link::LinkState::kDown && !rig_lost_reported) {
@@ -168,21 +174,32 @@ int run(const Options& opt) {
 int main(int argc, char** argv) {
   CLI::App app{"hil-fw: reference DUT firmware (reaction-wheel pendulum LQR), host build"};
   Options opt;
-  app.add_option("--link", opt.link_path, "serial device or pty slave path, or can:IFACE for SocketCAN")->required();
-  app.add_option("--can-id-base", opt.can_id_base, "with --link can:IFACE: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
+  app.add_option("--link", opt.link_path,
+                 "serial device or pty slave path, or can:IFACE for SocketCAN")
+      ->required();
+  app.add_option("--can-id-base", opt.can_id_base,
+                 "with --link can:IFACE: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
       ->check(CLI::Range(0u, 0x7F0u));
-  app.add_flag("--can-fd", opt.can_fd, "with --link can:IFACE: send CAN FD frames (interface MTU 72)");
+  app.add_flag("--can-fd", opt.can_fd,
+               "with --link can:IFACE: send CAN FD frames (interface MTU 72)");
   app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
   app.add_option("--rate-hz", opt.rate_hz, "control rate in Hz")->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--exit-after", opt.exit_after_s, "fault injection: exit this many seconds after the first control output (0 = never)")
+  app.add_option(
+         "--exit-after", opt.exit_after_s,
+         "fault injection: exit this many seconds after the first control output (0 = never)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--rig-timeout", opt.rig_timeout_s, "exit when no frame from the rig for this long, s")
+  app.add_option("--rig-timeout", opt.rig_timeout_s,
+                 "exit when no frame from the rig for this long, s")
       ->check(CLI::Range(0.01, 3600.0));
-  app.add_option("--trigger", opt.trigger, "what starts a control period: timer (own 200 Hz clock) or sensor (every Nth sensor frame)")
+  app.add_option("--trigger", opt.trigger,
+                 "what starts a control period: timer (own 200 Hz clock) or sensor (every Nth "
+                 "sensor frame)")
       ->check(CLI::IsMember({"timer", "sensor"}));
-  app.add_option("--sensor-divider", opt.sensor_divider, "with --trigger sensor: run on every Nth sensor frame")
+  app.add_option("--sensor-divider", opt.sensor_divider,
+                 "with --trigger sensor: run on every Nth sensor frame")
       ->check(CLI::Range(1u, 1000u));
-  app.add_option("--priority", opt.priority, "SCHED_FIFO priority (0 = stay SCHED_OTHER)")->check(CLI::Range(0, 99));
+  app.add_option("--priority", opt.priority, "SCHED_FIFO priority (0 = stay SCHED_OTHER)")
+      ->check(CLI::Range(0, 99));
   app.add_flag("--quiet", opt.quiet, "no informational messages");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);

@@ -53,6 +53,19 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+// "--opt: 2.5e9 s is outside 0..86400 s" instead of CLI11's generic number ranges.
+CLI::Validator seconds_in(double lo_s, double hi_s) {
+  return CLI::Validator(
+      [lo_s, hi_s](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !(v >= lo_s && v <= hi_s)) {
+          return fmt::format("'{}' is not a number of seconds in {}..{}", text, lo_s, hi_s);
+        }
+        return {};
+      },
+      fmt::format("SECONDS in {}..{}", lo_s, hi_s));
+}
+
 struct Options {
   std::string dds_config;
   int domain_id = 0;
@@ -76,17 +89,18 @@ int main(int argc, char** argv) {
   app.add_option("--rig", opt.rig, "only this rig (default: all rigs)")
       ->check([](const std::string& name) {
         return (name.empty() || name.size() > hil::monitor::kMaxRigNameLength)
-                   ? std::string("--rig: 1..31 characters")
+                   ? fmt::format("'{}' has {} characters; allowed 1..{}", name, name.size(),
+                                 hil::monitor::kMaxRigNameLength)
                    : std::string();
       });
   app.add_option("--duration", opt.duration_s, "stop after S seconds; 0: until SIGINT/SIGTERM")
-      ->check(CLI::NonNegativeNumber);
+      ->check(seconds_in(0, 1e7));
   app.add_flag("--exit-on-end-of-run", opt.exit_on_end_of_run,
                "exit once every watched rig sent end_of_run, or after --idle-timeout without "
                "samples once some arrived");
   app.add_option("--idle-timeout", opt.idle_timeout_s,
                  "seconds without samples before exiting (with --exit-on-end-of-run)")
-      ->check(CLI::PositiveNumber);
+      ->check(seconds_in(0.001, 86400));
   app.add_option("--report-json", opt.report_json, "write the final report as JSON to FILE");
   app.add_flag("--quiet", opt.quiet, "no per-second lines (final report only)");
   CLI11_PARSE(app, argc, argv);

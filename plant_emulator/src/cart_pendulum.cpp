@@ -230,7 +230,7 @@ void CartPendulum::step(double dt_s) noexcept {
           if (kept == 1) g_hi *= 0.5;
           kept = 1;
         }
-        if (std::abs(g) < 1e-15 * limit) break;
+        if (std::abs(g) < 1e-15 * limit) return t;  // on the stop to rounding
       }
       return hi;
     };

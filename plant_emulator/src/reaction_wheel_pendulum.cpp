@@ -1,5 +1,6 @@
 #include "hil/plant/reaction_wheel_pendulum.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -41,7 +42,11 @@ ReactionWheelPendulum::ReactionWheelPendulum(const RwpParams& params)
       state_size_(backlash_ ? kBacklashStateSize : kStateSize),
       hbridge_(params.hbridge),
       pendulum_encoder_(params.pendulum_encoder),
-      motor_encoder_(params.motor_encoder) {
+      motor_encoder_(params.motor_encoder),
+      contact_omega_rad_s_(backlash_ ? std::sqrt(params.backlash.contact_stiffness_Nm_rad *
+                                                 (1.0 / params.motor_side_inertia_kgm2 +
+                                                  1.0 / params.wheel_inertia_kgm2))
+                                     : 0.0) {
   x_.setZero();
   for (std::size_t i = 0; i < kStateSize; ++i)
     x_[static_cast<Eigen::Index>(i)] = params.initial_state[i];
@@ -133,16 +138,75 @@ bool ReactionWheelPendulum::evaluate_derivative(std::span<const double> x,
   return true;
 }
 
+ReactionWheelPendulum::BacklashState ReactionWheelPendulum::rk4_with_backlash(
+    const BacklashState& x, double dt_s, double voltage_V, bool open_circuit) const noexcept {
+  const BacklashState k1 = derivative_with_backlash(x, voltage_V, open_circuit);
+  const BacklashState k2 = derivative_with_backlash(x + (0.5 * dt_s) * k1, voltage_V, open_circuit);
+  const BacklashState k3 = derivative_with_backlash(x + (0.5 * dt_s) * k2, voltage_V, open_circuit);
+  const BacklashState k4 = derivative_with_backlash(x + dt_s * k3, voltage_V, open_circuit);
+  return x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+int ReactionWheelPendulum::contact_side(const BacklashState& x) const noexcept {
+  const double deflection = x[kMotorSideAngle] - (x[kWheelAngle] - x[kTheta]);
+  const double half = 0.5 * params_.backlash.dead_band_rad;
+  return deflection > half ? 1 : (deflection < -half ? -1 : 0);
+}
+
+void ReactionWheelPendulum::step_with_backlash(double dt_s, double voltage_V,
+                                               bool open_circuit) noexcept {
+  // The contact torque has a kink where the teeth meet or part; RK4 across it would lose two
+  // orders. Each step is split at those instants (regula falsi on the RK4 step itself), so that
+  // every piece is smooth.
+  constexpr int kMaxSplits = 8;
+  const double half = 0.5 * params_.backlash.dead_band_rad;
+  double remaining = dt_s;
+  for (int split = 0; remaining > 0.0; ++split) {
+    const int side0 = contact_side(x_);
+    const BacklashState end = rk4_with_backlash(x_, remaining, voltage_V, open_circuit);
+    if (contact_side(end) == side0 || split == kMaxSplits) {
+      x_ = end;
+      return;
+    }
+    // g < 0 before the event, > 0 after: leaving a contact (side0 != 0) or entering one.
+    const auto g = [&](const BacklashState& x) {
+      const double deflection = x[kMotorSideAngle] - (x[kWheelAngle] - x[kTheta]);
+      return side0 != 0 ? half - side0 * deflection : std::abs(deflection) - half;
+    };
+    double lo = 0.0, hi = remaining, g_lo = g(x_), g_hi = g(end);
+    int kept = 0;
+    for (int it = 0; it < 60 && hi - lo > 1e-15 * dt_s && g_lo < 0.0; ++it) {
+      const double t = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+      const double gt = g(rk4_with_backlash(x_, t, voltage_V, open_circuit));
+      if (gt > 0.0) {
+        hi = t;
+        g_hi = gt;
+        if (kept == -1) g_lo *= 0.5;
+        kept = -1;
+      } else {
+        lo = t;
+        g_lo = gt;
+        if (kept == 1) g_hi *= 0.5;
+        kept = 1;
+      }
+    }
+    // hi is just past the event: the next piece starts in the new contact state.
+    x_ = rk4_with_backlash(x_, hi, voltage_V, open_circuit);
+    remaining -= hi;
+  }
+}
+
 void ReactionWheelPendulum::step(double dt_s) noexcept {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
   const double v = hbridge_.voltage_V();
   const bool open = hbridge_.open_circuit();
   if (backlash_) {
-    const BacklashState k1 = derivative_with_backlash(x_, v, open);
-    const BacklashState k2 = derivative_with_backlash(x_ + (0.5 * dt_s) * k1, v, open);
-    const BacklashState k3 = derivative_with_backlash(x_ + (0.5 * dt_s) * k2, v, open);
-    const BacklashState k4 = derivative_with_backlash(x_ + dt_s * k3, v, open);
-    x_ += (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    // The contact is a stiff spring (frequency contact_omega_): RK4 loses energy as
+    // (h omega)^6 per step, so the step is divided until h omega <= 0.015 (1e-7 of the energy over
+    // 10 s of continuous rattling).
+    const double substeps = std::max(1.0, std::ceil(dt_s * contact_omega_rad_s_ / 0.015));
+    const double h = dt_s / substeps;
+    for (int i = 0; i < static_cast<int>(substeps); ++i) step_with_backlash(h, v, open);
   } else {
     const Eigen::Vector4d x = x_.head<4>();
     const Eigen::Vector4d k1 = derivative(x, v, open);

@@ -42,7 +42,8 @@ TwoWheeledRobot::TwoWheeledRobot(const TwoWheeledRobotParams& params)
       hbridge_(params.hbridge),
       encoder_(params.wheel_encoder),
       imu_(params.imu),
-      battery_adc_(params.battery_adc) {
+      battery_adc_(params.battery_adc),
+      stiff_rate_1_s_(stiff_rate(params)) {
   x_.setZero();
   reset(std::span<const double>(params.initial_state.data(), 4));
 }
@@ -110,11 +111,18 @@ void TwoWheeledRobot::step(double dt_s) noexcept {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
   const double v = hbridge_.voltage_V();
   const bool open = hbridge_.open_circuit();
-  const State k1 = derivative(x_, v, open);
-  const State k2 = derivative(x_ + (0.5 * dt_s) * k1, v, open);
-  const State k3 = derivative(x_ + (0.5 * dt_s) * k2, v, open);
-  const State k4 = derivative(x_ + dt_s * k3, v, open);
-  x_ += (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  // A strong motor (Table 5) makes the back-emf damping a stiff mode (26611 1/s): RK4 is only
+  // stable below h |lambda| = 2.78 and accurate well below it, so the step is divided until
+  // h |lambda| <= 0.25.
+  const double substeps = std::max(1.0, std::ceil(dt_s * stiff_rate_1_s_ / 0.25));
+  const double h = dt_s / substeps;
+  for (int i = 0; i < static_cast<int>(substeps); ++i) {
+    const State k1 = derivative(x_, v, open);
+    const State k2 = derivative(x_ + (0.5 * h) * k1, v, open);
+    const State k3 = derivative(x_ + (0.5 * h) * k2, v, open);
+    const State k4 = derivative(x_ + h * k3, v, open);
+    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
   if (open && current_state_) x_[kCurrent] = 0.0;
 
   const double increment = dt_s - time_compensation_s_;
@@ -219,6 +227,12 @@ RobotLinearModel two_wheeled_robot_paper_linear_model(const TwoWheeledRobotParam
       (2 * n * Jr * kt + 2 * n * r * kt * ((L + r) * mp + r * mr)) / (den * Ra);
   return m;
 }
+
+namespace {
+RobotLinearModel linear_model(const TwoWheeledRobotParams& p) noexcept {
+  return two_wheeled_robot_linear_model(p);
+}
+}  // namespace
 
 RobotLinearModel two_wheeled_robot_linear_model(const TwoWheeledRobotParams& p) noexcept {
   const double w = wheels(p);

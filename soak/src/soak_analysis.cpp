@@ -194,7 +194,7 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
       {"cycles_estimated", cycles_estimated},
       {"overruns", overruns},
       {"overrun_fraction", cycles > 0 ? overruns / cycles : 0.0},
-      {"skipped_periods", get(rig, P("/loop/skipped_periods"), std::nan(""))},
+      {"skipped_periods", num(get(rig, P("/loop/skipped_periods"), std::nan("")))},
       {"wakeup_p50_us", num(get(rig, P("/loop/wakeup_latency/p50_us"), std::nan("")))},
       {"wakeup_p99_us", num(get(rig, P("/loop/wakeup_latency/p99_us"), std::nan("")))},
       {"wakeup_p999_us", num(get(rig, P("/loop/wakeup_latency/p999_us"), std::nan("")))},

@@ -9,7 +9,7 @@ mount -t tmpfs tmp /tmp
 flavour=$(sed -n 's/.*hil_flavour=\([a-z]*\).*/\1/p' /proc/cmdline)
 echo "HIL guest: kernel $(uname -r) ($flavour), $(nproc) CPUs, preempt: $(uname -v)"
 verdict=1
-for m in 9pnet_virtio 9p can can_raw can_bcm can_gw can_dev vcan sja1000 kvaser_pci; do
+for m in virtio_pci 9pnet_virtio 9p can can_raw can_bcm can_gw can_dev vcan sja1000 kvaser_pci; do
   modprobe "$m" 2>/dev/null || echo "HIL guest: modprobe $m failed (built in?)"
 done
 if mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144 host0 /share; then

@@ -1,8 +1,9 @@
 // hil-can-check: the verdicts inside the qemu guest (built static: the guest has only busybox).
 //   hil-can-check json FILE PATH<OP>VALUE ...   OP: < <= > >= == (PATH: a.b.c into the JSON)
 //   hil-can-check logs CANDUMP_LOG RIG_LOG ID_BASE
-//     Every data message of the 16-ID block in one log is in the other, ID by ID in the same
-//     order with the same bytes (each ID has one sender, so per-ID order is the bus order); prints
+//     Every data message of the 16-ID block in the rig's log is in candump's, ID by ID in the
+//     same order with the same bytes (each ID has one sender, so per-ID order is the bus order);
+//     candump may only have more after the rig's last message (the rig stopped reading); prints
 //     the largest timestamp difference. Exit 0 = pass, 1 = fail (with a reason), 2 = usage.
 #include <cmath>
 #include <cstdio>
@@ -51,8 +52,11 @@ int check_json(const std::string& file, int argc, char** argv) {
     }
     if (node == nullptr) continue;
     const double got = node->is_boolean() ? (node->get<bool>() ? 1.0 : 0.0) : node->get<double>();
-    const bool ok = op == "<" ? got < want : op == "<=" ? got <= want : op == ">" ? got > want
-                  : op == ">=" ? got >= want : std::abs(got - want) < 1e-9;
+    const bool ok = op == "<"    ? got < want
+                    : op == "<=" ? got <= want
+                    : op == ">"  ? got > want
+                    : op == ">=" ? got >= want
+                                 : std::abs(got - want) < 1e-9;
     std::printf("hil-can-check: %s %s = %g (want %s %g)\n", ok ? "ok  " : "FAIL", path.c_str(), got,
                 op.c_str(), want);
     if (!ok) ++bad;
@@ -91,28 +95,48 @@ int check_logs(const std::string& candump, const std::string& rig, uint32_t base
   std::size_t na = 0, nb = 0;
   if (!load_log(candump, base, a, na)) return fail("cannot read " + candump);
   if (!load_log(rig, base, b, nb)) return fail("cannot read " + rig);
-  std::printf("hil-can-check: candump %zu messages, rig log %zu messages in the block 0x%03X..0x%03X\n",
-              na, nb, base, base + 15);
-  if (na == 0) return fail("no messages captured");
-  if (na != nb) return fail("message counts differ: candump " + std::to_string(na) + ", rig " + std::to_string(nb));
+  std::printf(
+      "hil-can-check: candump %zu messages, rig log %zu messages in the block 0x%03X..0x%03X\n", na,
+      nb, base, base + 15);
+  if (nb == 0) return fail("the rig logged nothing");
+  // The rig stops reading when its loop ends, the DUT keeps sending until it is stopped: candump
+  // may hold more messages after the rig's last one, never fewer or different ones before it.
+  double rig_last = 0;
+  for (const auto& [id, list] : b) rig_last = std::max(rig_last, list.back().t);
   double max_dt = 0;
+  std::size_t after = 0;
   for (const auto& [id, list] : a) {
     const auto& other = b[id];
-    if (other.size() != list.size()) {
-      return fail("ID " + std::to_string(id) + ": candump " + std::to_string(list.size()) + ", rig " +
-                  std::to_string(other.size()));
+    if (list.size() < other.size()) {
+      return fail("ID " + std::to_string(id) + ": candump " + std::to_string(list.size()) +
+                  " < rig " + std::to_string(other.size()));
     }
-    for (std::size_t i = 0; i < list.size(); ++i) {
+    for (std::size_t i = 0; i < other.size(); ++i) {
       if (list[i].data != other[i].data) {
-        return fail("ID " + std::to_string(id) + " message " + std::to_string(i) + ": candump " + list[i].data +
-                    ", rig " + other[i].data);
+        return fail("ID " + std::to_string(id) + " message " + std::to_string(i) + ": candump " +
+                    list[i].data + ", rig " + other[i].data);
       }
       max_dt = std::max(max_dt, std::abs(list[i].t - other[i].t));
     }
-    std::printf("hil-can-check: ID 0x%03X: %zu messages agree\n", id, list.size());
+    for (std::size_t i = other.size(); i < list.size(); ++i) {
+      if (list[i].t < rig_last - 0.05) {
+        return fail("ID " + std::to_string(id) + " message " + std::to_string(i) + " (" +
+                    list[i].data + ") is missing from the rig log");
+      }
+      ++after;
+    }
+    std::printf("hil-can-check: ID 0x%03X: %zu messages agree (%zu more after the rig stopped)\n",
+                id, other.size(), list.size() - other.size());
   }
-  std::printf("hil-can-check: largest timestamp difference %.6f s\n", max_dt);
+  for (const auto& [id, list] : b) {
+    if (a.find(id) == a.end()) return fail("ID " + std::to_string(id) + " only in the rig log");
+  }
+  std::printf(
+      "hil-can-check: largest timestamp difference %.6f s; %zu candump messages after the rig "
+      "stopped\n",
+      max_dt, after);
   if (max_dt > 0.5) return fail("timestamps differ by more than 0.5 s");
+  if (after > 100) return fail("too many messages after the rig stopped");
   std::printf("hil-can-check: ok   logs agree frame by frame\n");
   return 0;
 }
@@ -122,7 +146,10 @@ int check_logs(const std::string& candump, const std::string& rig, uint32_t base
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "json" && argc >= 3) return check_json(argv[2], argc - 3, argv + 3);
-  if (mode == "logs" && argc == 5) return check_logs(argv[2], argv[3], static_cast<uint32_t>(std::stoul(argv[4], nullptr, 0)));
-  std::fprintf(stderr, "usage: hil-can-check json FILE PATH<OP>VALUE... | logs CANDUMP_LOG RIG_LOG ID_BASE\n");
+  if (mode == "logs" && argc == 5)
+    return check_logs(argv[2], argv[3], static_cast<uint32_t>(std::stoul(argv[4], nullptr, 0)));
+  std::fprintf(
+      stderr,
+      "usage: hil-can-check json FILE PATH<OP>VALUE... | logs CANDUMP_LOG RIG_LOG ID_BASE\n");
   return 2;
 }

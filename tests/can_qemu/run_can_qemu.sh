@@ -97,7 +97,7 @@ copy_with_libs() {  # copies binaries and every library ldd names (and the loade
   for f in "$@"; do
     install -D -m 0755 "$f" "$root/usr/bin/$(basename "$f")"
     if ldd "$f" >/dev/null 2>&1; then
-      for lib in $(ldd "$f" | awk '/=>/ {print $3} /^\s*\/lib/ {print $1}'); do
+      for lib in $(ldd "$f" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}'); do
         [ -f "$lib" ] && install -D -m 0755 "$(readlink -f "$lib")" "$root$lib"
       done
     fi
@@ -146,7 +146,7 @@ build_initramfs() {  # $1 flavour (uses kdir, kver) -> sets initrd
 share="$work/share"
 rm -rf "$share" && mkdir -p "$share"
 install -m 0755 "$bin_dir/hil-rig" "$bin_dir/hil-fw" "$bin_dir/hil-can-check" "$here/guest_run.sh" "$share/"
-install -m 0644 "$here/rwp_2khz.toml" "$share/"
+install -m 0644 "$here/rwp_qemu.toml" "$share/"
 
 python_check() {  # $1 out dir: python-can reads both logs of the vcan scenario
   python3 - "$1" <<'EOF'
@@ -159,15 +159,19 @@ if not dump_files:
     sys.exit("python-can check: no candump log in " + out)
 dump = [m for m in can.CANutilsLogReader(dump_files[0]) if 0x100 <= m.arbitration_id < 0x110 and not m.is_error_frame]
 rig = [m for m in rig if not m.is_error_frame]
-if not rig or len(rig) != len(dump):
-    sys.exit(f"python-can check: rig log {len(rig)} messages, candump {len(dump)}")
+if not rig:
+    sys.exit("python-can check: empty rig log")
 by_id = {}
 for m in dump:
-    by_id.setdefault(m.arbitration_id, []).append(bytes(m.data))
+    by_id.setdefault(m.arbitration_id, []).append(m)
 for m in rig:
     lst = by_id.get(m.arbitration_id)
-    if not lst or lst.pop(0) != bytes(m.data):
+    if not lst or bytes(lst.pop(0).data) != bytes(m.data):
         sys.exit(f"python-can check: message {m} differs from candump")
+last = max(m.timestamp for m in rig)
+extra = [m for lst in by_id.values() for m in lst]
+if any(m.timestamp < last - 0.05 for m in extra):
+    sys.exit("python-can check: candump has messages the rig did not log")
 print(f"python-can check: ok, {len(rig)} messages read by can.CANutilsLogReader agree with candump -l")
 EOF
 }

@@ -23,5 +23,5 @@ target_link_libraries(hil-link-bench PRIVATE hil_link benchmark::benchmark)
 hil_warnings(hil-link-bench)
 # Smoke run so the bench cannot rot; the figures come from running it by hand.
 add_test(NAME hil_link_bench_smoke
-         COMMAND hil-link-bench --benchmark_min_time=0.01 --benchmark_filter=BM_EncodeDecode)
+         COMMAND hil-link-bench --benchmark_min_time=0.01 --benchmark_filter=EncodeDecode)
 set_tests_properties(hil_link_bench_smoke PROPERTIES LABELS dut_link)

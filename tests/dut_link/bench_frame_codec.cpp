@@ -3,6 +3,7 @@
 
 #include <array>
 
+#include "hil/link/can_codec.hpp"
 #include "hil/link/frame_codec.hpp"
 
 namespace {
@@ -92,6 +93,33 @@ BENCHMARK_CAPTURE(BM_Encode, heartbeat, FrameType::kHeartbeat);
 BENCHMARK_CAPTURE(BM_Decode, sensor_4ch, FrameType::kSensor);
 BENCHMARK_CAPTURE(BM_Decode, actuator_1ch, FrameType::kActuator);
 BENCHMARK_CAPTURE(BM_Decode, heartbeat, FrameType::kHeartbeat);
+
+// CAN mapping: encode_can + CanDecoder::feed of every message (classic: one per channel).
+void BM_CanEncodeDecode(benchmark::State& state, FrameType type, CanFormat format) {
+  const Frame frame = make_frame(type);
+  std::array<CanMessage, kMaxCanMessagesPerFrame> msgs;
+  CanDecoder decoder;
+  const CanMapping mapping{kCanIdBaseDefault, format};
+  std::size_t delivered = 0;
+  for (auto _ : state) {
+    const std::size_t n = encode_can(frame, mapping, msgs);
+    for (std::size_t i = 0; i < n; ++i) {
+      Frame out;
+      if (decoder.feed(msgs[i], out)) {
+        benchmark::DoNotOptimize(&out);
+        ++delivered;
+      }
+    }
+  }
+  if (delivered != static_cast<std::size_t>(state.iterations())) state.SkipWithError("lost frames");
+  count_frames(state);
+}
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_sensor_4ch, FrameType::kSensor, CanFormat::kClassic);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_actuator_1ch, FrameType::kActuator, CanFormat::kClassic);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_heartbeat, FrameType::kHeartbeat, CanFormat::kClassic);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_sensor_4ch, FrameType::kSensor, CanFormat::kFd);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_actuator_1ch, FrameType::kActuator, CanFormat::kFd);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_heartbeat, FrameType::kHeartbeat, CanFormat::kFd);
 
 }  // namespace
 

@@ -1,14 +1,19 @@
 # tests for plant_emulator
 add_executable(test_plant_emulator
+  all_plants_test.cpp
   allocation_counter.cpp
+  cart_pendulum_test.cpp
   h_bridge_test.cpp
+  parts_test.cpp
   quadrature_encoder_test.cpp
+  rwp_backlash_test.cpp
   rwp_config_test.cpp
   rwp_conservation_test.cpp
   rwp_integration_test.cpp
   rwp_interface_test.cpp
   rwp_linearisation_test.cpp
   rwp_realtime_test.cpp
+  two_wheeled_robot_test.cpp
 )
 target_link_libraries(test_plant_emulator PRIVATE hil_plant GTest::gtest GTest::gtest_main)
 # Presets and docs are read from the source tree.

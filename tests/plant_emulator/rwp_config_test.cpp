@@ -9,11 +9,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "hil/plant/cart_pendulum_config.hpp"
 #include "hil/plant/plant_factory.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
 #include "hil/plant/rwp_config.hpp"
+#include "hil/plant/two_wheeled_robot_config.hpp"
 
 namespace hil::plant {
 namespace {
@@ -118,7 +121,7 @@ TEST(RwpPresets, MakePlantBuildsTheRwp) {
   EXPECT_EQ(plant->name(), "rwp");
   EXPECT_EQ(plant->state()[0], 0.0872665);
   EXPECT_DOUBLE_EQ(plant->nominal_step_s(), 1e-4);
-  ASSERT_EQ(plant_names().size(), 1U);
+  ASSERT_EQ(plant_names().size(), 3U);
   EXPECT_EQ(plant_names()[0], "rwp");
 }
 
@@ -128,7 +131,9 @@ TEST(RwpPresets, MakePlantRejectsUnknownNames) {
     FAIL() << "unknown plant accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              kRwpPreset.string() + ": plant = \"cart_pole\": unknown plant name; allowed \"rwp\"");
+              kRwpPreset.string() +
+                  ": plant = \"cart_pole\": unknown plant name; allowed \"rwp\", "
+                  "\"cart_pendulum\", \"two_wheeled_robot\"");
     EXPECT_EQ(e.key(), "plant");
   }
 }
@@ -174,7 +179,8 @@ TEST_F(RwpConfigFile, UnknownSection) {
   EXPECT_EQ(load_error(path),
             path.string() +
                 ": simulaton: unknown section; allowed [pendulum], [wheel], [motor], "
-                "[environment], [hbridge], [encoders], [simulation], [initial], description");
+                "[backlash], [environment], [hbridge], [encoders], [simulation], [initial], "
+                "description");
 }
 
 TEST_F(RwpConfigFile, WrongTypes) {
@@ -289,16 +295,27 @@ std::vector<std::string> table_cells(const std::string& row) {
 TEST(RwpConfigDocs, EveryKeyIsDocumentedWithRangeAndDefault) {
   const std::string doc = read_text(kSourceDir / "docs/config.md");
   ASSERT_FALSE(doc.empty());
-  for (const auto& key : rwp_config_keys()) {
-    const auto at = doc.find("| `" + key.path + "` |");
-    ASSERT_NE(at, std::string::npos) << key.path << " is not documented";
-    const std::string row = doc.substr(at, doc.find('\n', at) - at);
-    // | key | type | unit | allowed | default | meaning |
-    const auto cells = table_cells(row);
-    ASSERT_EQ(cells.size(), 8U) << row;
-    EXPECT_EQ(cells[1], key.path);
-    EXPECT_EQ(cells[4], key.allowed) << row;
-    EXPECT_EQ(cells[5], key.required ? "required" : key.default_value) << row;
+  // Each plant's table follows its own heading, so equal key names of different plants are told
+  // apart.
+  const std::vector<std::pair<std::string, std::vector<ConfigKeyInfo>>> plants = {
+      {"## Reaction-wheel pendulum (`rwp`)", rwp_config_keys()},
+      {"## Bytronics cart-pendulum (`cart_pendulum`)", cart_pendulum_config_keys()},
+      {"## Two-wheeled robot (`two_wheeled_robot`)", two_wheeled_robot_config_keys()},
+  };
+  for (const auto& [heading, keys] : plants) {
+    const auto section = doc.find(heading);
+    ASSERT_NE(section, std::string::npos) << heading;
+    for (const auto& key : keys) {
+      const auto at = doc.find("| `" + key.path + "` |", section);
+      ASSERT_NE(at, std::string::npos) << key.path << " is not documented";
+      const std::string row = doc.substr(at, doc.find('\n', at) - at);
+      // | key | type | unit | allowed | default | meaning |
+      const auto cells = table_cells(row);
+      ASSERT_EQ(cells.size(), 8U) << row;
+      EXPECT_EQ(cells[1], key.path);
+      EXPECT_EQ(cells[4], key.allowed) << row;
+      EXPECT_EQ(cells[5], key.required ? "required" : key.default_value) << row;
+    }
   }
 }
 

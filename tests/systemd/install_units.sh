@@ -5,4 +5,8 @@ set -euo pipefail
 build=$1
 root=$(mktemp -d /tmp/hil-units.XXXXXX)
 DESTDIR=$root cmake --install "$build" >/dev/null
+# systemd-analyze --root resolves every unit inside the root: give it the host's own units
+# (sysinit.target, the journald namespace sockets, ...) next to ours.
+mkdir -p "$root/usr/lib/systemd"
+cp -a /usr/lib/systemd/system "$root/usr/lib/systemd/"
 echo "$root"

@@ -12,7 +12,7 @@ template=${unit/@*./@.}
 out=$(systemd-analyze security --offline=yes --root="$root" --threshold=100 --no-pager \
   "$root$prefix/lib/systemd/system/$template:$unit" 2>&1 || true)
 printf '%s\n' "$out"
-score=$(printf '%s\n' "$out" | sed -n 's/.*Overall exposure level for [^:]*: \([0-9.]*\).*/\1/p' | head -1)
+score=$(printf '%s\n' "$out" | sed -n 's/.*Overall exposure level for .*: \([0-9.]*\) .*/\1/p' | head -1)
 [ -n "$score" ] || { echo "FAIL: no exposure level in the output"; exit 1; }
 echo "exposure of $unit: $score (limit $limit)"
 awk -v s="$score" -v l="$limit" 'BEGIN { exit !(s <= l) }' || { echo "FAIL: $score > $limit"; exit 1; }

@@ -83,10 +83,11 @@ TEST(SystemdNotify, ReadyWatchdogStallAndStopping) {
   const std::string dir = hil::test::make_temp_dir();
   NotifySocket sock(dir + "/notify.sock");
   ASSERT_TRUE(sock.ok());
-  // Ping period = WATCHDOG_USEC / 2 = 100 ms. The loop stalls 3 s after its first cycle.
+  // Ping period = WATCHDOG_USEC / 2 = 500 ms: long against the ~100 ms hiccups a loaded VM can
+  // impose on the loop thread. The loop stalls 4 s after its first cycle.
   setenv("NOTIFY_SOCKET", (dir + "/notify.sock").c_str(), 1);
-  setenv("WATCHDOG_USEC", "200000", 1);
-  hil::test::Process rig(rig_argv(dir, {"--duration", "0", "--debug-stall-after", "3"}),
+  setenv("WATCHDOG_USEC", "1000000", 1);
+  hil::test::Process rig(rig_argv(dir, {"--duration", "0", "--debug-stall-after", "4"}),
                          dir + "/rig.log");
   unsetenv("NOTIFY_SOCKET");
   unsetenv("WATCHDOG_USEC");
@@ -97,16 +98,19 @@ TEST(SystemdNotify, ReadyWatchdogStallAndStopping) {
   const auto ready_at = msgs.back().at;
   EXPECT_NE(msgs.back().text.find("STATUS="), std::string::npos);
 
-  // Pings while the loop cycles, until it reports the stall.
-  ASSERT_TRUE(sock.receive_until(msgs, 15s, [](const Message& m) { return has(m, "loop stalled"); }))
-      << hil::test::read_file(dir + "/rig.log");
+  // Pings while the loop cycles, until it reports the deliberate stall. On a loaded VM the loop
+  // can still be held for a whole ping period once in a while: a stall reported well before the
+  // hook's 4 s is such a hiccup, and pings resume after it.
+  ASSERT_TRUE(sock.receive_until(msgs, 20s, [&](const Message& m) {
+    return has(m, "loop stalled") && m.at - ready_at > 3500ms;
+  })) << hil::test::read_file(dir + "/rig.log");
   const auto stalled_at = msgs.back().at;
   std::vector<Clock::time_point> pings;
   for (const auto& m : msgs) {
     if (has(m, "WATCHDOG=1")) pings.push_back(m.at);
   }
-  ASSERT_GE(pings.size(), 5u) << "no regular watchdog pings before the stall";
-  // At the configured interval: the median gap between pings is the 100 ms period (generous
+  ASSERT_GE(pings.size(), 4u) << "no regular watchdog pings before the stall";
+  // At the configured interval: the median gap between pings is the 500 ms period (generous
   // bounds: the process-level schedule on a shared VM, not a precision measurement).
   std::vector<double> gaps_ms;
   for (size_t i = 1; i < pings.size(); ++i) {
@@ -114,15 +118,15 @@ TEST(SystemdNotify, ReadyWatchdogStallAndStopping) {
   }
   std::sort(gaps_ms.begin(), gaps_ms.end());
   const double median_ms = gaps_ms[gaps_ms.size() / 2];
-  EXPECT_GT(median_ms, 60.0);
-  EXPECT_LT(median_ms, 250.0);
-  // Pings over the cycling time: about one per 100 ms (the stall begins ~3 s after READY).
+  EXPECT_GT(median_ms, 350.0);
+  EXPECT_LT(median_ms, 1000.0);
+  // Pings over the cycling time: about one per 500 ms (the stall begins ~4 s after READY).
   const double cycling_s = std::chrono::duration<double>(stalled_at - ready_at).count();
-  EXPECT_GE(static_cast<double>(pings.size()), 0.5 * cycling_s / 0.1);
+  EXPECT_GE(static_cast<double>(pings.size()), 0.5 * cycling_s / 0.5);
 
-  // While stalled: no ping for 1.5 s (15 ping periods).
+  // While stalled: no ping for 2.5 s (5 ping periods).
   std::vector<Message> during;
-  sock.receive_until(during, 1500ms, [](const Message&) { return false; });
+  sock.receive_until(during, 2500ms, [](const Message&) { return false; });
   for (const auto& m : during) EXPECT_FALSE(has(m, "WATCHDOG=1")) << "ping while the loop is stalled";
 
   // SIGTERM: STOPPING=1, then a clean exit with a report.

@@ -104,6 +104,10 @@ class ReactionWheelPendulum final : public Plant {
   // Speed the motor's back-emf and friction act on (wheel side of the gearbox).
   double motor_speed_rad_s(double theta_dot, double wheel_speed) const noexcept;
   double current_A(double voltage_V, bool open_circuit, double motor_speed) const noexcept;
+  BacklashState rk4_with_backlash(const BacklashState& x, double dt_s, double voltage_V,
+                                  bool open_circuit) const noexcept;
+  int contact_side(const BacklashState& x) const noexcept;  // -1, 0 (in the play), +1
+  void step_with_backlash(double dt_s, double voltage_V, bool open_circuit) noexcept;
 
   RwpParams params_;
   double gravity_torque_scale_Nm_;  // M g d
@@ -113,6 +117,7 @@ class ReactionWheelPendulum final : public Plant {
   HBridge hbridge_;
   QuadratureEncoder pendulum_encoder_;
   QuadratureEncoder motor_encoder_;
+  double contact_omega_rad_s_;  // sqrt(k (1/J_m + 1/J_w)), backlash only
   BacklashState x_;  // the first state_size_ entries are the state
   double time_s_ = 0.0;
   double time_compensation_s_ = 0.0;  // Kahan summation keeps time exact-ish over long runs

@@ -91,6 +91,7 @@ class TwoWheeledRobot final : public Plant {
   QuadratureEncoder encoder_;
   Mpu6050Imu imu_;
   PotentiometerAdc battery_adc_;
+  double stiff_rate_1_s_;  // fastest linear decay rate, for the sub-step count
   std::array<std::int32_t, kSensorCount> sensors_{};
   State x_;
   double time_s_ = 0.0;

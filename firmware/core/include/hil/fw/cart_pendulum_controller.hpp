@@ -17,8 +17,9 @@ struct CartPendulumControllerConfig {
   double angle_at_zero_rad = -0.6;
   double angle_at_full_rad = 0.6;
   double control_period_s = 0.01;  // 100 Hz, the paper's sample rate
-  // LQR at 100 Hz, Q = diag(100, 1, 100, 1), R = 1, on the linearised servo model.
-  std::array<double, 4> gain_K{-9.1487, -3.7346, 29.6232, 3.1458};
+  // hil-model lqr --plant cart_pendulum --preset config/plants/cart_pendulum.toml --ts 0.01
+  //   --q 100,1,100,1 --r 1  (servo drive, 100 Hz; u = -K x)
+  std::array<double, 4> gain_K{-4.4268, -0.367085, -0.75743, -0.112118};
   double velocity_filter_hz = 20.0;
   double max_output = 1.0;
 };

@@ -1,0 +1,63 @@
+// Closed loop with the firmware controllers, offline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "hil/model/closed_loop_sim.hpp"
+#include "hil/plant/plant_factory.hpp"
+
+namespace hil::model {
+namespace {
+
+const std::filesystem::path kPresets = std::filesystem::path(HIL_SOURCE_DIR) / "config/plants";
+
+TEST(ClosedLoopSim, RwpLqrBalancesFrom5Degrees) {
+  auto plant = plant::make_plant("rwp", kPresets / "rwp.toml");
+  auto controller = make_reference_controller(*plant);
+  SimOptions o;
+  o.duration_s = 3.0;
+  std::ostringstream csv;
+  const auto r = run_closed_loop(*plant, *controller, o, &csv);
+  EXPECT_EQ(r.steps, 30000U);
+  EXPECT_LT(std::abs(r.final_balance_angle_rad), 0.01);
+  EXPECT_NE(csv.str().find("time_s,theta_rad,theta_dot_rad_s"), std::string::npos);
+}
+
+TEST(ClosedLoopSim, CartPendulumStateFeedbackBalancesFrom3Degrees) {
+  auto plant = plant::make_plant("cart_pendulum", kPresets / "cart_pendulum.toml");
+  auto controller = make_reference_controller(*plant);
+  SimOptions o;
+  o.duration_s = 5.0;
+  const auto r = run_closed_loop(*plant, *controller, o, nullptr);
+  EXPECT_LT(std::abs(r.final_balance_angle_rad), 0.01);
+  EXPECT_LT(r.max_abs_balance_angle_rad, 0.5236);  // never reached the stop
+}
+
+TEST(ClosedLoopSim, RobotPaperPidFallsWithTheFirstMotorAndHoldsThePapersSecondMotorModel) {
+  // The paper's practical result: with the first motor the robot falls in under 2 s. Its
+  // simulation with the second motor holds; so does ours on the paper's model structure (one
+  // wheel, absolute back-emf) with the filter, the 10 ms Tustin PID, the 6 V clamp and the battery
+  // scaling in the loop. (On the physical model with the second motor it falls: docs/models.md.)
+  SimOptions o;
+  o.duration_s = 2.0;
+  const auto run_preset = [&](const char* preset) {
+    auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
+    auto controller = make_reference_controller(*plant);
+    return run_closed_loop(*plant, *controller, o, nullptr);
+  };
+  const auto weak = run_preset("two_wheeled_robot.toml");
+  const auto paper2 = run_preset("two_wheeled_robot_paper_motor2.toml");
+  const auto physical2 = run_preset("two_wheeled_robot_motor2.toml");
+  std::printf(
+      "robot PID, max |psi| over 2 s from 2 deg: motor 1 %.3f rad, paper model motor 2 "
+      "%.3f rad, physical model motor 2 %.3f rad\n",
+      weak.max_abs_balance_angle_rad, paper2.max_abs_balance_angle_rad,
+      physical2.max_abs_balance_angle_rad);
+  EXPECT_GT(weak.max_abs_balance_angle_rad, 1.0);    // fell
+  EXPECT_LT(paper2.max_abs_balance_angle_rad, 0.3);  // held
+}
+
+}  // namespace
+}  // namespace hil::model
