@@ -26,6 +26,17 @@ double wheels(const TwoWheeledRobotParams& p) {
   return p.both_wheels_inertia ? 2.0 : 1.0;
 }
 
+// Fastest decay rate of the linearised model: the velocity block's trace (its damping, dominated by
+// the back-emf) and, with inductance, R / L.
+double stiff_rate(const TwoWheeledRobotParams& p) {
+  const auto m = two_wheeled_robot_linear_model(p);
+  double rate = std::abs(m.A(2, 2) + m.A(3, 3));
+  if (p.motor.inductance_H > 0.0) {
+    rate = std::max(rate, p.motor.resistance_ohm / p.motor.inductance_H);
+  }
+  return rate;
+}
+
 }  // namespace
 
 TwoWheeledRobot::TwoWheeledRobot(const TwoWheeledRobotParams& params)
@@ -227,12 +238,6 @@ RobotLinearModel two_wheeled_robot_paper_linear_model(const TwoWheeledRobotParam
       (2 * n * Jr * kt + 2 * n * r * kt * ((L + r) * mp + r * mr)) / (den * Ra);
   return m;
 }
-
-namespace {
-RobotLinearModel linear_model(const TwoWheeledRobotParams& p) noexcept {
-  return two_wheeled_robot_linear_model(p);
-}
-}  // namespace
 
 RobotLinearModel two_wheeled_robot_linear_model(const TwoWheeledRobotParams& p) noexcept {
   const double w = wheels(p);

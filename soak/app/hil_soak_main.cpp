@@ -37,8 +37,8 @@ std::string utc_stamp() {
 
 // Analyses `from`, writes soak-report.{md,json} and trends.svg into `out`; returns the exit code.
 int write_report(const std::string& from, const std::string& out, const hil::soak::SoakConfig& cfg,
-                 const std::string& rig_name) {
-  const auto record = hil::soak::load_soak_record(from, rig_name);
+                 const std::string& rig_name, double until_s = -1) {
+  const auto record = hil::soak::load_soak_record(from, rig_name, until_s);
   auto analysis = hil::soak::analyse_soak(record, cfg);
   fs::create_directories(out);
   const auto plot = hil::soak::write_trend_plot(record, analysis, out);
@@ -51,7 +51,9 @@ int write_report(const std::string& from, const std::string& out, const hil::soa
   std::cout << "hil-soak: " << (pass ? "PASS" : "FAIL") << ", report in "
             << (fs::path(out) / "soak-report.md").string() << "\n";
   for (const auto& c : analysis["checks"]) {
-    if (c["result"] == "fail") std::cout << "  failed: " << c["name"].get<std::string>() << " = " << c["measured"] << " (limit " << c["limit"] << ")\n";
+    if (c["result"] == "fail")
+      std::cout << "  failed: " << c["name"].get<std::string>() << " = " << c["measured"]
+                << " (limit " << c["limit"] << ")\n";
   }
   return pass ? 0 : 1;
 }
@@ -61,7 +63,10 @@ int write_report(const std::string& from, const std::string& out, const hil::soa
 int main(int argc, char** argv) {
   CLI::App app{"hil-soak: soak runs of the HIL rig (RSS / fd trends, timing, errors, logs)"};
   app.require_subcommand(1);
-  std::string config_path, out_dir, out_root, from_dir, bin_dir = own_dir(), rig_name = "soak";
+  std::string config_path, out_dir, out_root, from_dir, bin_dir = own_dir();
+  // Unique per run: two soaks (or a soak and a rig) with one name on one DDS domain would mix
+  // their telemetry, and a monitor would stop on the other's end_of_run.
+  std::string rig_name = "soak-" + std::to_string(getpid());
   std::string title, note;
   double duration_s = 0;
 
@@ -69,20 +74,32 @@ int main(int argc, char** argv) {
   run->add_option("--config", config_path, "soak configuration (TOML)")->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "run directory (record and report)");
   run->add_option("--out-root", out_root, "create the run directory as ROOT/<UTC start time>");
-  run->add_option("--duration", duration_s, "override run.duration_s, s")->check(CLI::Range(10.0, 1e7));
-  run->add_option("--bin-dir", bin_dir, "where hil-rig, hil-fw and hil-monitor are (default: beside hil-soak)")
+  run->add_option("--duration", duration_s, "override run.duration_s, s")
+      ->check(CLI::Range(10.0, 1e7));
+  run->add_option("--bin-dir", bin_dir,
+                  "where hil-rig, hil-fw and hil-monitor are (default: beside hil-soak)")
       ->check(CLI::ExistingDirectory);
-  run->add_option("--rig-name", rig_name, "rig name on the DDS domain");
+  run->add_option("--rig-name", rig_name,
+                  "rig name on the DDS domain (default soak-<pid>; must be unique)");
 
   CLI::App* report = app.add_subcommand("report", "write the report of a recorded run directory");
-  report->add_option("--from", from_dir, "recorded run directory")->required()->check(CLI::ExistingDirectory);
+  report->add_option("--from", from_dir, "recorded run directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   report->add_option("--out", out_dir, "report directory (default: the run directory)");
   report->add_option("--config", config_path, "soak configuration with the thresholds (TOML)")
       ->check(CLI::ExistingFile);
-  report->add_option("--rig-name", rig_name, "rig whose monitor lines to read (default: the first seen)");
+  report->add_option("--rig-name", rig_name,
+                     "rig whose monitor lines to read (default: the first seen)");
+  double until_s = -1;
+  report
+      ->add_option("--until", until_s,
+                   "use only the first S seconds of the record (drops monitor.json)")
+      ->check(CLI::PositiveNumber);
   for (CLI::App* sub : {run, report}) {
     sub->add_option("--title", title, "report title (overrides analysis.title)");
-    sub->add_option("--note", note, "note printed at the top of the report (overrides analysis.note)");
+    sub->add_option("--note", note,
+                    "note printed at the top of the report (overrides analysis.note)");
   }
   CLI11_PARSE(app, argc, argv);
 
@@ -110,7 +127,7 @@ int main(int argc, char** argv) {
       return write_report(out_dir, out_dir, cfg, rig_name);
     }
     return write_report(from_dir, out_dir.empty() ? from_dir : out_dir, cfg,
-                        rig_name == "soak" && report->count("--rig-name") == 0 ? "" : rig_name);
+                        report->count("--rig-name") == 0 ? "" : rig_name, until_s);
   } catch (const std::exception& e) {
     std::cerr << "hil-soak: " << e.what() << "\n";
     return 2;

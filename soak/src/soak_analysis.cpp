@@ -21,7 +21,9 @@ double percentile(std::vector<double> v, double q) {
   return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 double get(const nlohmann::json& j, const nlohmann::json::json_pointer& p, double fallback) {
   if (j.is_null() || !j.contains(p) || !j.at(p).is_number()) return fallback;
@@ -115,7 +117,9 @@ struct Checker {
   }
   void add(const std::string& name, double measured, const std::optional<double>& limit,
            const std::string& unit, bool is_max) {
-    nlohmann::json c{{"name", name}, {"measured", num(measured)}, {"unit", unit},
+    nlohmann::json c{{"name", name},
+                     {"measured", num(measured)},
+                     {"unit", unit},
                      {"kind", is_max ? "max" : "min"}};
     if (!limit) {
       c["limit"] = nullptr;
@@ -131,8 +135,12 @@ struct Checker {
     list.push_back(c);
   }
   void flag(const std::string& name, bool ok, const std::string& detail) {
-    list.push_back({{"name", name}, {"measured", detail}, {"unit", ""}, {"kind", "condition"},
-                    {"limit", "required"}, {"result", ok ? "pass" : "fail"}});
+    list.push_back({{"name", name},
+                    {"measured", detail},
+                    {"unit", ""},
+                    {"kind", "condition"},
+                    {"limit", "required"},
+                    {"result", ok ? "pass" : "fail"}});
   }
 };
 
@@ -145,19 +153,21 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   const nlohmann::json& rig = rec.rig_report;
   const nlohmann::json& mon = rec.monitor_report;
   const bool complete = !rig.is_null();
-  j["run"] = {{"title", a.title},
-              {"note", a.note},
-              {"data_dir", rec.dir},
-              {"config", cfg.path},
-              {"complete", complete},
-              {"duration_s", rec.duration_s},
-              {"monitor_seconds", rec.seconds.size()},
-              {"warmup_s", a.warmup_s},
-              {"interval_s", a.interval_s},
-              {"rig_exit", rec.rig_exit ? nlohmann::json(*rec.rig_exit) : nlohmann::json(nullptr)},
-              {"monitor_exit",
-               rec.monitor_exit ? nlohmann::json(*rec.monitor_exit) : nlohmann::json(nullptr)},
-              {"info", rec.run_info}};
+  j["run"] = {
+      {"title", a.title},
+      {"note", a.note},
+      {"data_dir", rec.dir},
+      {"config", cfg.path},
+      {"complete", complete},
+      {"cut_at_s", rec.cut_at_s >= 0 ? nlohmann::json(rec.cut_at_s) : nlohmann::json(nullptr)},
+      {"duration_s", rec.duration_s},
+      {"monitor_seconds", rec.seconds.size()},
+      {"warmup_s", a.warmup_s},
+      {"interval_s", a.interval_s},
+      {"rig_exit", rec.rig_exit ? nlohmann::json(*rec.rig_exit) : nlohmann::json(nullptr)},
+      {"monitor_exit",
+       rec.monitor_exit ? nlohmann::json(*rec.monitor_exit) : nlohmann::json(nullptr)},
+      {"info", rec.run_info}};
   if (!rec.load1.empty()) {
     j["run"]["load1_mean"] = [&] {
       double s = 0;
@@ -183,7 +193,8 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   const double loop_rate = get(rig, P("/rig/loop_rate_hz"), kDefaultLoopRateHz);
   double cycles = get(rig, P("/loop/cycles"), get(mon, P("/rigs/0/last_sample/cycles_total"), -1));
   if (!mon.is_null() && mon.contains("rigs") && mon["rigs"].is_object() && !mon["rigs"].empty()) {
-    cycles = get(rig, P("/loop/cycles"), get(mon["rigs"].begin().value(), P("/last_sample/cycles_total"), -1));
+    cycles = get(rig, P("/loop/cycles"),
+                 get(mon["rigs"].begin().value(), P("/last_sample/cycles_total"), -1));
   }
   const bool cycles_estimated = cycles < 0;
   if (cycles_estimated) cycles = static_cast<double>(rec.seconds.size()) * loop_rate;
@@ -198,8 +209,7 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
       {"wakeup_p50_us", num(get(rig, P("/loop/wakeup_latency/p50_us"), std::nan("")))},
       {"wakeup_p99_us", num(get(rig, P("/loop/wakeup_latency/p99_us"), std::nan("")))},
       {"wakeup_p999_us", num(get(rig, P("/loop/wakeup_latency/p999_us"), std::nan("")))},
-      {"wakeup_max_us",
-       num(get(rig, P("/loop/wakeup_latency/max_us"), percentile(wake_all, 1.0)))},
+      {"wakeup_max_us", num(get(rig, P("/loop/wakeup_latency/max_us"), percentile(wake_all, 1.0)))},
       {"wakeup_1s_max_p50_us", num(percentile(wake_all, 0.5))},
       {"wakeup_1s_max_p99_us", num(percentile(wake_all, 0.99))},
       {"exec_p99_us", num(get(rig, P("/loop/exec_time/p99_us"), std::nan("")))},
@@ -215,13 +225,16 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
                {"hangups", num(get(rig, P("/link/hangups"), std::nan("")))},
                {"reconnects", num(get(rig, P("/link/reconnects"), std::nan("")))}};
   const double seconds = static_cast<double>(rec.seconds.size());
-  j["dut"] = {{"latency_p50_us", num(get(rig, P("/dut_latency/p50_us"), percentile(dut_all, 0.5)))},
-              {"latency_p99_us", num(get(rig, P("/dut_latency/p99_us"), percentile(dut_all, 0.99)))},
-              {"latency_max_us", num(get(rig, P("/dut_latency/max_us"), percentile(dut_all, 1.0)))},
-              {"latency_source", complete ? "rig report (every answer)" : "monitor lines (last answer each second)"},
-              {"alive_fraction", seconds > 0 ? alive / seconds : std::nan("")},
-              {"silent_events", rec.dut_silent_events},
-              {"max_abs_angle_window_deg", num(get(rig, P("/balance/max_abs_angle_window_deg"), std::nan("")))}};
+  j["dut"] = {
+      {"latency_p50_us", num(get(rig, P("/dut_latency/p50_us"), percentile(dut_all, 0.5)))},
+      {"latency_p99_us", num(get(rig, P("/dut_latency/p99_us"), percentile(dut_all, 0.99)))},
+      {"latency_max_us", num(get(rig, P("/dut_latency/max_us"), percentile(dut_all, 1.0)))},
+      {"latency_source",
+       complete ? "rig report (every answer)" : "monitor lines (last answer each second)"},
+      {"alive_fraction", seconds > 0 ? alive / seconds : std::nan("")},
+      {"silent_events", rec.dut_silent_events},
+      {"max_abs_angle_window_deg",
+       num(get(rig, P("/balance/max_abs_angle_window_deg"), std::nan("")))}};
   double missing = last.missing_total, gap_events = last.gap_events_total;
   if (!mon.is_null() && mon.contains("rigs") && mon["rigs"].is_object() && !mon["rigs"].empty()) {
     const auto& r0 = mon["rigs"].begin().value();
@@ -233,8 +246,10 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
                     {"queue_drops", num(get(rig, P("/telemetry/queue_drops"), std::nan("")))},
                     {"publish_errors", num(get(rig, P("/telemetry/publish_errors"), std::nan("")))},
                     {"dds_samples_lost", num(get(mon, P("/dds_samples_lost"), std::nan("")))},
-                    {"monitor_end_of_run", mon.is_null() ? nlohmann::json(nullptr)
-                                                         : nlohmann::json(mon.dump().find("\"end_of_run\":true") != std::string::npos)}};
+                    {"monitor_end_of_run",
+                     mon.is_null() ? nlohmann::json(nullptr)
+                                   : nlohmann::json(mon.dump().find("\"end_of_run\":true") !=
+                                                    std::string::npos)}};
 
   // Logs: what would reach the journal, and the 24 h projection.
   double bytes = 0, lines = 0;
@@ -265,25 +280,30 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
     const bool fitted = p.value("fitted", false);
     c.max(n + " RSS slope", fitted ? p["rss_slope_kib_per_h"].get<double>() : std::nan(""),
           t.rss_slope_kib_per_h_max, "KiB/h");
-    c.max(n + " RSS growth after warm-up", fitted ? p["rss_growth_kib"].get<double>() : std::nan(""),
-          t.rss_growth_kib_max, "KiB");
+    c.max(n + " RSS growth after warm-up",
+          fitted ? p["rss_growth_kib"].get<double>() : std::nan(""), t.rss_growth_kib_max, "KiB");
     c.max(n + " fd growth after warm-up", fitted ? p["fd_growth"].get<double>() : std::nan(""),
           t.fd_growth_max, "fds");
   }
-  c.max("overrun fraction", j["timing"]["overrun_fraction"].get<double>(), t.overrun_fraction_max, "");
+  c.max("overrun fraction", j["timing"]["overrun_fraction"].get<double>(), t.overrun_fraction_max,
+        "");
   c.max("wake-up latency max",
-        j["timing"]["wakeup_max_us"].is_null() ? std::nan("") : j["timing"]["wakeup_max_us"].get<double>(),
+        j["timing"]["wakeup_max_us"].is_null() ? std::nan("")
+                                               : j["timing"]["wakeup_max_us"].get<double>(),
         t.wakeup_max_us_max, "us");
   c.max("telemetry samples missing", missing, t.telemetry_missing_max, "samples");
   c.max("telemetry queue drops",
-        j["telemetry"]["queue_drops"].is_null() ? std::nan("") : j["telemetry"]["queue_drops"].get<double>(),
+        j["telemetry"]["queue_drops"].is_null() ? std::nan("")
+                                                : j["telemetry"]["queue_drops"].get<double>(),
         t.telemetry_queue_drops_max, "samples");
   c.max("link bad frames", j["link"]["frames_bad"].get<double>(), t.link_bad_frames_max, "frames");
   c.min("DUT alive fraction",
-        j["dut"]["alive_fraction"].is_null() ? std::nan("") : j["dut"]["alive_fraction"].get<double>(),
+        j["dut"]["alive_fraction"].is_null() ? std::nan("")
+                                             : j["dut"]["alive_fraction"].get<double>(),
         t.dut_alive_fraction_min, "");
   c.max("DUT latency p99",
-        j["dut"]["latency_p99_us"].is_null() ? std::nan("") : j["dut"]["latency_p99_us"].get<double>(),
+        j["dut"]["latency_p99_us"].is_null() ? std::nan("")
+                                             : j["dut"]["latency_p99_us"].get<double>(),
         t.dut_latency_p99_us_max, "us");
   c.max("log volume", bytes_per_h, t.log_bytes_per_h_max, "bytes/h");
   if (t.require_clean_exit) {
@@ -301,7 +321,9 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   return j;
 }
 
-bool soak_passed(const nlohmann::json& analysis) { return analysis.value("verdict", "") == "pass"; }
+bool soak_passed(const nlohmann::json& analysis) {
+  return analysis.value("verdict", "") == "pass";
+}
 
 namespace {
 
@@ -314,7 +336,9 @@ std::string f(const nlohmann::json& v, int decimals = 1) {
   return fmt::format("{:.{}f}", d, decimals);
 }
 
-std::string mib(double bytes) { return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0)); }
+std::string mib(double bytes) {
+  return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0));
+}
 
 }  // namespace
 
@@ -324,17 +348,28 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
   s += fmt::format("# {}\n\n", r["title"].get<std::string>());
   s += fmt::format("**Verdict: {}**{}\n\n", j["verdict"] == "pass" ? "PASS" : "FAIL",
                    r["complete"].get<bool>() ? "" : " (partial record: the run had not finished)");
-  if (!r["note"].get<std::string>().empty()) s += fmt::format("> {}\n\n", r["note"].get<std::string>());
-  s += fmt::format("- Data: `{}`; configuration: `{}`\n", r["data_dir"].get<std::string>(),
-                   r["config"].get<std::string>().empty() ? "(defaults)" : r["config"].get<std::string>());
-  s += fmt::format("- Duration: {:.0f} s ({:.2f} h), {} monitor seconds; warm-up left out of the "
-                   "fits: {:.0f} s; interval: {:.0f} s\n",
-                   r["duration_s"].get<double>(), r["duration_s"].get<double>() / 3600.0,
-                   f(r["monitor_seconds"]), r["warmup_s"].get<double>(), r["interval_s"].get<double>());
+  if (!r["note"].get<std::string>().empty())
+    s += fmt::format("> {}\n\n", r["note"].get<std::string>());
+  s += fmt::format(
+      "- Data: `{}`; configuration: `{}`\n", r["data_dir"].get<std::string>(),
+      r["config"].get<std::string>().empty() ? "(defaults)" : r["config"].get<std::string>());
+  s += fmt::format(
+      "- Duration: {:.0f} s ({:.2f} h), {} monitor seconds; warm-up left out of the "
+      "fits: {:.0f} s; interval: {:.0f} s\n",
+      r["duration_s"].get<double>(), r["duration_s"].get<double>() / 3600.0,
+      f(r["monitor_seconds"]), r["warmup_s"].get<double>(), r["interval_s"].get<double>());
   s += fmt::format("- Exit status: rig {}, monitor {}\n", f(r["rig_exit"]), f(r["monitor_exit"]));
+  if (!r["cut_at_s"].is_null()) {
+    s += fmt::format(
+        "- Record cut at {:.0f} s (`--until`): resources, monitor lines and logs after it "
+        "are left out, and so is the monitor's final report; the rig's final report "
+        "(whole run) is used as is.\n",
+        r["cut_at_s"].get<double>());
+  }
   if (r.contains("load1_mean")) {
-    s += fmt::format("- Machine load (1-min load average) during the run: mean {:.1f}, max {:.1f}\n",
-                     r["load1_mean"].get<double>(), r["load1_max"].get<double>());
+    s +=
+        fmt::format("- Machine load (1-min load average) during the run: mean {:.1f}, max {:.1f}\n",
+                    r["load1_mean"].get<double>(), r["load1_max"].get<double>());
   }
   if (!plot_file.empty()) s += fmt::format("\n![trends]({})\n", plot_file);
 
@@ -344,12 +379,14 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
     const std::string op = c["kind"] == "max" ? "≤ " : c["kind"] == "min" ? "≥ " : "";
     s += fmt::format("| {} | {}{} | {} | {} |\n", c["name"].get<std::string>(), f(c["measured"], 3),
                      unit.empty() || c["measured"].is_null() ? "" : " " + unit,
-                     c["limit"].is_null() ? "–" : op + f(c["limit"], 3), c["result"].get<std::string>());
+                     c["limit"].is_null() ? "–" : op + f(c["limit"], 3),
+                     c["result"].get<std::string>());
   }
 
   s += "\n## Memory and file descriptors\n\nSlope: least squares over the samples after the "
        "warm-up (start-up allocations are not a leak).\n\n"
-       "| process | samples | RSS at start | RSS first → last (after warm-up) | min / max | slope | R² | fds first → last (max) |\n"
+       "| process | samples | RSS at start | RSS first → last (after warm-up) | min / max | slope "
+       "| R² | fds first → last (max) |\n"
        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : j["processes"]) {
     if (!p.value("fitted", false)) {
@@ -357,67 +394,78 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
                        f(p["samples_total"]));
       continue;
     }
-    s += fmt::format("| {} | {} | {} KiB | {} → {} KiB | {} / {} KiB | {:+.1f} KiB/h | {:.2f} | {} → {} ({}) |\n",
-                     p["name"].get<std::string>(), f(p["samples_fitted"]), f(p["rss_at_start_kib"]),
-                     f(p["rss_first_kib"]), f(p["rss_last_kib"]), f(p["rss_min_kib"]),
-                     f(p["rss_max_kib"]), p["rss_slope_kib_per_h"].get<double>(),
-                     p["rss_r_squared"].get<double>(), f(p["fds_first"]), f(p["fds_last"]),
-                     f(p["fds_max"]));
+    s += fmt::format(
+        "| {} | {} | {} KiB | {} → {} KiB | {} / {} KiB | {:+.1f} KiB/h | {:.2f} | {} → {} ({}) "
+        "|\n",
+        p["name"].get<std::string>(), f(p["samples_fitted"]), f(p["rss_at_start_kib"]),
+        f(p["rss_first_kib"]), f(p["rss_last_kib"]), f(p["rss_min_kib"]), f(p["rss_max_kib"]),
+        p["rss_slope_kib_per_h"].get<double>(), p["rss_r_squared"].get<double>(), f(p["fds_first"]),
+        f(p["fds_last"]), f(p["fds_max"]));
   }
 
   const auto& t = j["timing"];
-  s += fmt::format("\n## Loop timing\n\nSource: {}. Cycles {}{}, overruns {} ({:.3f} %), skipped "
-                   "periods {}.\n\n",
-                   t["source"].get<std::string>(), f(t["cycles"]),
-                   t["cycles_estimated"].get<bool>() ? " (estimated from the run time)" : "",
-                   f(t["overruns"]), 100.0 * t["overrun_fraction"].get<double>(),
-                   f(t["skipped_periods"]));
-  s += fmt::format("Wake-up latency: p50 {} us, p99 {} us, p99.9 {} us, max {} us. Per-second "
-                   "maxima: median {} us, p99 {} us. Execution time p99 {} us, max {} us.\n\n",
-                   f(t["wakeup_p50_us"]), f(t["wakeup_p99_us"]), f(t["wakeup_p999_us"]),
-                   f(t["wakeup_max_us"]), f(t["wakeup_1s_max_p50_us"]), f(t["wakeup_1s_max_p99_us"]),
-                   f(t["exec_p99_us"]), f(t["exec_max_us"]));
+  s += fmt::format(
+      "\n## Loop timing\n\nSource: {}. Cycles {}{}, overruns {} ({:.3f} %), skipped "
+      "periods {}.\n\n",
+      t["source"].get<std::string>(), f(t["cycles"]),
+      t["cycles_estimated"].get<bool>() ? " (estimated from the run time)" : "", f(t["overruns"]),
+      100.0 * t["overrun_fraction"].get<double>(), f(t["skipped_periods"]));
+  s += fmt::format(
+      "Wake-up latency: p50 {} us, p99 {} us, p99.9 {} us, max {} us. Per-second "
+      "maxima: median {} us, p99 {} us. Execution time p99 {} us, max {} us.\n\n",
+      f(t["wakeup_p50_us"]), f(t["wakeup_p99_us"]), f(t["wakeup_p999_us"]), f(t["wakeup_max_us"]),
+      f(t["wakeup_1s_max_p50_us"]), f(t["wakeup_1s_max_p99_us"]), f(t["exec_p99_us"]),
+      f(t["exec_max_us"]));
   s += "Per interval (from the monitor's per-second lines: the wake-up column is the p99 and the "
        "max of the per-second maxima, so it bounds the interval's p99 from above):\n\n"
-       "| interval (s) | rate (Hz) | wake-up p99 of 1-s max (us) | wake-up max (us) | overruns | overruns/s | telemetry missing | bad frames | DUT lat. p99 (us) | DUT lat. max (us) | DUT dead (s) |\n"
+       "| interval (s) | rate (Hz) | wake-up p99 of 1-s max (us) | wake-up max (us) | overruns | "
+       "overruns/s | telemetry missing | bad frames | DUT lat. p99 (us) | DUT lat. max (us) | DUT "
+       "dead (s) |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& i : j["intervals"]) {
-    s += fmt::format("| {}–{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", f(i["start_s"]),
-                     f(i["end_s"]), f(i["rate_hz_mean"]), f(i["wakeup_max_us_p99"]),
-                     f(i["wakeup_max_us_max"]), f(i["overruns"]), f(i["overruns_per_s"]),
-                     f(i["telemetry_missing"]), f(i["frames_bad"]), f(i["dut_latency_us_p99"]),
-                     f(i["dut_latency_us_max"]), f(i["dut_dead_seconds"]));
+    s += fmt::format(
+        "| {}–{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", f(i["start_s"]),
+        f(i["end_s"]), f(i["rate_hz_mean"]), f(i["wakeup_max_us_p99"]), f(i["wakeup_max_us_max"]),
+        f(i["overruns"]), f(i["overruns_per_s"]), f(i["telemetry_missing"]), f(i["frames_bad"]),
+        f(i["dut_latency_us_p99"]), f(i["dut_latency_us_max"]), f(i["dut_dead_seconds"]));
   }
 
   const auto& l = j["link"];
   const auto& d = j["dut"];
   const auto& m = j["telemetry"];
-  s += fmt::format("\n## Link, DUT and telemetry\n\n- Frames: sent {}, received {}, bad {} (CRC {}), "
-                   "tx dropped {}, hang-ups {}, reconnects {}\n",
-                   f(l["frames_sent"]), f(l["frames_received"]), f(l["frames_bad"]), f(l["crc_errors"]),
-                   f(l["tx_dropped"]), f(l["hangups"]), f(l["reconnects"]));
-  s += fmt::format("- DUT latency ({}): p50 {} us, p99 {} us, max {} us; DUT alive in {:.1f} % of the "
-                   "seconds; {} dut_silent events; max |angle| over the second half {} deg\n",
-                   d["latency_source"].get<std::string>(), f(d["latency_p50_us"]), f(d["latency_p99_us"]),
-                   f(d["latency_max_us"]),
-                   d["alive_fraction"].is_null() ? 0.0 : 100.0 * d["alive_fraction"].get<double>(),
-                   f(d["silent_events"]), f(d["max_abs_angle_window_deg"], 2));
-  s += fmt::format("- Telemetry: {} gap events, {} samples missing at the monitor, {} queue drops and "
-                   "{} publish errors in the rig, DDS sample_lost {}\n",
-                   f(m["gap_events"]), f(m["missing_samples"]), f(m["queue_drops"]),
-                   f(m["publish_errors"]), f(m["dds_samples_lost"]));
+  s += fmt::format(
+      "\n## Link, DUT and telemetry\n\n- Frames: sent {}, received {}, bad {} (CRC {}), "
+      "tx dropped {}, hang-ups {}, reconnects {}\n",
+      f(l["frames_sent"]), f(l["frames_received"]), f(l["frames_bad"]), f(l["crc_errors"]),
+      f(l["tx_dropped"]), f(l["hangups"]), f(l["reconnects"]));
+  s += fmt::format(
+      "- DUT latency ({}): p50 {} us, p99 {} us, max {} us; DUT alive in {:.1f} % of the "
+      "seconds; {} dut_silent events; max |angle| over the second half {} deg\n",
+      d["latency_source"].get<std::string>(), f(d["latency_p50_us"]), f(d["latency_p99_us"]),
+      f(d["latency_max_us"]),
+      d["alive_fraction"].is_null() ? 0.0 : 100.0 * d["alive_fraction"].get<double>(),
+      f(d["silent_events"]), f(d["max_abs_angle_window_deg"], 2));
+  s += fmt::format(
+      "- Telemetry: {} gap events, {} samples missing at the monitor, {} queue drops and "
+      "{} publish errors in the rig, DDS sample_lost {}\n",
+      f(m["gap_events"]), f(m["missing_samples"]), f(m["queue_drops"]), f(m["publish_errors"]),
+      f(m["dds_samples_lost"]));
 
   const auto& g = j["logs"];
   s += "\n## Log volume\n\n| file | lines | bytes |\n|---|---|---|\n";
   for (const auto& x : g["files"]) {
-    s += fmt::format("| {} | {} | {} |\n", x["file"].get<std::string>(), f(x["lines"]), f(x["bytes"]));
+    s += fmt::format("| {} | {} | {} |\n", x["file"].get<std::string>(), f(x["lines"]),
+                     f(x["bytes"]));
   }
-  s += fmt::format("\nRate: {} bytes/h ({} lines/h). Over 24 h: {} of text; in the journal, with "
-                   "≈{} bytes of per-entry overhead, about {}.\n",
-                   f(g["bytes_per_h"], 0), f(g["lines_per_h"], 0),
-                   g["text_bytes_24h"].is_null() ? "–" : mib(g["text_bytes_24h"].get<double>()),
-                   f(g["journal_overhead_bytes_per_line"]),
-                   g["journal_bytes_24h_estimate"].is_null() ? "–" : mib(g["journal_bytes_24h_estimate"].get<double>()));
+  s += fmt::format(
+      "\nRate: {} bytes/h ({} lines/h). Over 24 h: {} of text; in the journal, with "
+      "≈{} bytes of per-entry overhead, about {}.\n",
+      f(g["bytes_per_h"], 0), f(g["lines_per_h"], 0),
+      g["text_bytes_24h"].is_null() ? "–" : mib(g["text_bytes_24h"].get<double>()),
+      f(g["journal_overhead_bytes_per_line"]),
+      g["journal_bytes_24h_estimate"].is_null()
+          ? "–"
+          : mib(g["journal_bytes_24h_estimate"].get<double>()));
   return s;
 }
 

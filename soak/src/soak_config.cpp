@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <set>
 #include <toml++/toml.h>
+#include <set>
 
 namespace hil::soak {
 namespace {
@@ -35,7 +35,8 @@ struct Reader {
     const std::string full = section + "." + key;
     const std::string range = fmt::format("a number in [{}, {}]", lo, hi);
     if (!v || !n->is_number()) fail(full, "must be " + range);
-    if (!(*v >= lo && *v <= hi)) fail(full, fmt::format("{} is out of range: must be {}", *v, range));
+    if (!(*v >= lo && *v <= hi))
+      fail(full, fmt::format("{} is out of range: must be {}", *v, range));
     return v;
   }
 
@@ -76,8 +77,8 @@ SoakConfig load_soak_config(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw SoakConfigError(fmt::format("{}: line {}: {}", path, e.source().begin.line,
-                                      std::string(e.description())));
+    throw SoakConfigError(
+        fmt::format("{}: line {}: {}", path, e.source().begin.line, std::string(e.description())));
   }
   SoakConfig c;
   c.path = path;
@@ -85,8 +86,9 @@ SoakConfig load_soak_config(const std::string& path) {
   r.only_keys(root, "", {"run", "analysis", "thresholds"});
 
   if (const toml::table* t = r.table(root, "run")) {
-    r.only_keys(*t, "run",
-                {"duration_s", "sample_interval_s", "dds_config", "dut_cmd", "rig_args", "monitor_args"});
+    r.only_keys(
+        *t, "run",
+        {"duration_s", "sample_interval_s", "dds_config", "dut_cmd", "rig_args", "monitor_args"});
     c.run.duration_s = r.number(*t, "run", "duration_s", 10, 1e7).value_or(c.run.duration_s);
     c.run.sample_interval_s =
         r.number(*t, "run", "sample_interval_s", 1, 3600).value_or(c.run.sample_interval_s);

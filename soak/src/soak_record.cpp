@@ -1,6 +1,8 @@
 #include "hil/soak/soak_record.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -34,7 +36,7 @@ nlohmann::json read_json_if_complete(const fs::path& p) {
   }
 }
 
-void read_resources(const fs::path& p, SoakRecord& r) {
+void read_resources(const fs::path& p, SoakRecord& r, double until_s) {
   std::ifstream in(p);
   if (!in) throw std::runtime_error(p.string() + ": cannot open (no resource samples)");
   std::string header;
@@ -64,6 +66,7 @@ void read_resources(const fs::path& p, SoakRecord& r) {
     };
     const auto t = field("t_s");
     if (!t) continue;
+    if (until_s >= 0 && *t > until_s) break;
     for (std::size_t k = 0; k < procs.size(); ++k) {
       const auto rss = field(procs[k].second + "_rss_kib");
       const auto fds = field(procs[k].second + "_fds");
@@ -131,12 +134,31 @@ bool parse_monitor_line(const std::string& line, std::string& rig, MonitorSecond
   return true;
 }
 
-SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name) {
+namespace {
+
+// Seconds since the epoch of a "[YYYY-MM-DD HH:MM:SS.mmm]" spdlog prefix, or nullopt.
+std::optional<double> log_time_s(const std::string& line) {
+  std::tm tm{};
+  double frac = 0;
+  if (line.size() < 25 || line[0] != '[') return std::nullopt;
+  if (std::sscanf(line.c_str(), "[%d-%d-%d %d:%d:%lf]", &tm.tm_year, &tm.tm_mon, &tm.tm_mday,
+                  &tm.tm_hour, &tm.tm_min, &frac) != 6) {
+    return std::nullopt;
+  }
+  tm.tm_year -= 1900;
+  tm.tm_mon -= 1;
+  return static_cast<double>(timegm(&tm)) + frac;
+}
+
+}  // namespace
+
+SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name, double until_s) {
   SoakRecord r;
   r.dir = dir;
+  r.cut_at_s = until_s;
   const fs::path d(dir);
   if (!fs::is_directory(d)) throw std::runtime_error(dir + ": not a directory");
-  read_resources(d / "resources.csv", r);
+  read_resources(d / "resources.csv", r, until_s);
 
   std::string rig = rig_name;
   {
@@ -147,6 +169,7 @@ SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name)
       if (!parse_monitor_line(line, name, s)) continue;
       if (rig.empty()) rig = name;
       if (name != rig) continue;
+      if (until_s >= 0 && static_cast<double>(r.seconds.size()) >= until_s) break;
       s.t_s = static_cast<double>(r.seconds.size() + 1);
       r.seconds.push_back(s);
     }
@@ -158,7 +181,21 @@ SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name)
     v.file = f;
     std::ifstream in(d / f);
     std::string line;
+    std::optional<double> first_log_s;
+    std::size_t monitor_lines = 0;
     while (std::getline(in, line)) {
+      if (until_s >= 0) {
+        // Cut the logs at the same point: monitor lines by count, rig lines by their timestamp.
+        std::string rig_of_line;
+        MonitorSecond unused;
+        if (parse_monitor_line(line, rig_of_line, unused) &&
+            ++monitor_lines > static_cast<std::size_t>(until_s))
+          break;
+        const auto ts = log_time_s(line);
+        if (ts && !first_log_s) first_log_s = ts;
+        if (ts && *ts - *first_log_s > until_s) break;
+        if (!ts && f == std::string("rig.txt") && first_log_s) continue;  // the final report
+      }
       // The runner's own "... exit N" bookkeeping lines are not part of the logs.
       if (line.rfind("rig exit ", 0) == 0 || line.rfind("monitor exit ", 0) == 0) continue;
       v.bytes += static_cast<double>(line.size() + 1);
@@ -172,7 +209,8 @@ SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name)
   r.rig_exit = exit_line(d / "rig.txt", "rig");
   r.monitor_exit = exit_line(d / "monitor.txt", "monitor");
   r.rig_report = read_json_if_complete(d / "rig.json");
-  r.monitor_report = read_json_if_complete(d / "monitor.json");
+  r.monitor_report =
+      until_s >= 0 ? nlohmann::json(nullptr) : read_json_if_complete(d / "monitor.json");
   r.run_info = read_json_if_complete(d / "run.json");
   return r;
 }

@@ -6,11 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -156,12 +156,14 @@ std::optional<pid_t> find_descendant(pid_t ancestor, const std::string& comm) {
 
 std::string find_shipped_file(const std::string& bin_dir, const std::string& name) {
   const fs::path b(bin_dir);
-  for (const fs::path& c : {b / ".." / "share" / "hil-rig" / name, b / ".." / ".." / "config" / name}) {
+  for (const fs::path& c :
+       {b / ".." / "share" / "hil-rig" / name, b / ".." / ".." / "config" / name}) {
     if (fs::exists(c)) return fs::weakly_canonical(c).string();
   }
-  throw std::runtime_error(fmt::format("cannot find {} beside {} (looked in ../share/hil-rig and "
-                                       "../../config); set run.dds_config in the soak config",
-                                       name, bin_dir));
+  throw std::runtime_error(
+      fmt::format("cannot find {} beside {} (looked in ../share/hil-rig and "
+                  "../../config); set run.dds_config in the soak config",
+                  name, bin_dir));
 }
 
 SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
@@ -172,20 +174,40 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
     if (!fs::exists(bin / p)) throw std::runtime_error(fmt::format("no {} in {}", p, opt.bin_dir));
   }
   const double duration_s = opt.duration_s.value_or(cfg.run.duration_s);
-  const std::string dds = cfg.run.dds_config.empty() ? find_shipped_file(opt.bin_dir, "dds-loopback.xml")
-                                                     : cfg.run.dds_config;
-  std::string dut_cmd = cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --link {tty}" : cfg.run.dut_cmd;
-  if (const auto at = dut_cmd.find("{bindir}"); at != std::string::npos) dut_cmd.replace(at, 8, opt.bin_dir);
+  const std::string dds = cfg.run.dds_config.empty()
+                              ? find_shipped_file(opt.bin_dir, "dds-loopback.xml")
+                              : cfg.run.dds_config;
+  std::string dut_cmd =
+      cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --link {tty}" : cfg.run.dut_cmd;
+  if (const auto at = dut_cmd.find("{bindir}"); at != std::string::npos)
+    dut_cmd.replace(at, 8, opt.bin_dir);
 
-  std::vector<std::string> mon_argv{(bin / "hil-monitor").string(), "--dds-config", dds, "--rig",
-                                    opt.rig_name, "--exit-on-end-of-run", "--idle-timeout", "30",
-                                    "--report-json", (out / "monitor.json").string()};
+  std::vector<std::string> mon_argv{(bin / "hil-monitor").string(),
+                                    "--dds-config",
+                                    dds,
+                                    "--rig",
+                                    opt.rig_name,
+                                    "--exit-on-end-of-run",
+                                    "--idle-timeout",
+                                    "30",
+                                    "--report-json",
+                                    (out / "monitor.json").string()};
   mon_argv.insert(mon_argv.end(), cfg.run.monitor_args.begin(), cfg.run.monitor_args.end());
-  std::vector<std::string> rig_argv{(bin / "hil-rig").string(), "--rig-name", opt.rig_name,
-                                    "--link", "pty", "--dut-cmd", dut_cmd,
-                                    "--duration", fmt::format("{}", duration_s),
-                                    "--dds-config", dds, "--wait-for-monitor", "20",
-                                    "--report-json", (out / "rig.json").string()};
+  std::vector<std::string> rig_argv{(bin / "hil-rig").string(),
+                                    "--rig-name",
+                                    opt.rig_name,
+                                    "--link",
+                                    "pty",
+                                    "--dut-cmd",
+                                    dut_cmd,
+                                    "--duration",
+                                    fmt::format("{}", duration_s),
+                                    "--dds-config",
+                                    dds,
+                                    "--wait-for-monitor",
+                                    "20",
+                                    "--report-json",
+                                    (out / "rig.json").string()};
   rig_argv.insert(rig_argv.end(), cfg.run.rig_args.begin(), cfg.run.rig_args.end());
 
   // The reports exist only once the processes finish: empty files mean "still running".
@@ -206,7 +228,8 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
                       {"rig_command", rig_argv},
                       {"monitor_command", mon_argv}};
   utsname u{};
-  if (uname(&u) == 0) info["host"] = {{"kernel", std::string(u.release)}, {"machine", std::string(u.machine)}};
+  if (uname(&u) == 0)
+    info["host"] = {{"kernel", std::string(u.release)}, {"machine", std::string(u.machine)}};
   info["cpus"] = sysconf(_SC_NPROCESSORS_ONLN);
 
   SoakRunResult result;
@@ -240,7 +263,8 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
       break;
     }
     const double wait_s = std::min(0.2, std::max(0.0, next_sample - now_s()));
-    const timespec ts{static_cast<time_t>(wait_s), static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
+    const timespec ts{static_cast<time_t>(wait_s),
+                      static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
     const int sig = sigtimedwait(&stop, nullptr, &ts);
     if ((sig == SIGINT || sig == SIGTERM || now_s() > deadline) && !term_sent) {
       result.interrupted = sig == SIGINT || sig == SIGTERM;

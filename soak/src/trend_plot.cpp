@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <fcntl.h>
-#include <filesystem>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 
 namespace hil::soak {
@@ -68,14 +68,16 @@ PlotResult write_trend_plot(const SoakRecord& rec, const nlohmann::json& analysi
       // Fitted line, shifted by the same base: slope is per hour.
       const double a = trend["rss_intercept_kib"].get<double>() - base;
       const double b = trend["rss_slope_kib_per_h"].get<double>() * scale / 3600.0;
-      fit = fmt::format(", \\\n     (x >= {} ? {} + {} * x : 1/0) lc {} dt 2 title '{} fit {:+.0f} KiB/h'",
-                        warmup_s / scale, a, b, k + 1, p.name,
-                        trend["rss_slope_kib_per_h"].get<double>());
+      fit = fmt::format(
+          ", \\\n     (x >= {} ? {} + {} * x : 1/0) lc {} dt 2 title '{} fit {:+.0f} KiB/h'",
+          warmup_s / scale, a, b, k + 1, p.name, trend["rss_slope_kib_per_h"].get<double>());
     }
-    rss_plot += sep + fmt::format("'trends-data/{}.dat' using 1:2 with lines lc {} lw 1.5 title '{}'{}",
-                                  p.name, k + 1, p.name, fit);
+    rss_plot +=
+        sep + fmt::format("'trends-data/{}.dat' using 1:2 with lines lc {} lw 1.5 title '{}'{}",
+                          p.name, k + 1, p.name, fit);
     fd_plot += (fd_plot.empty() ? "" : ", \\\n     ") +
-               fmt::format("'trends-data/{}.dat' using 1:3 with steps lc {} title '{}'", p.name, k + 1, p.name);
+               fmt::format("'trends-data/{}.dat' using 1:3 with steps lc {} title '{}'", p.name,
+                           k + 1, p.name);
   }
   {
     std::ofstream out(data / "seconds.dat");
@@ -83,7 +85,8 @@ PlotResult write_trend_plot(const SoakRecord& rec, const nlohmann::json& analysi
     double prev = 0;
     for (const auto& s : rec.seconds) {
       out << s.t_s / scale << ' ' << (s.wakeup_max_us > 0 ? s.wakeup_max_us : 0.1) << ' '
-          << s.overruns_total - prev << ' ' << (s.dut_latency_us > 0 ? s.dut_latency_us : 0.1) << '\n';
+          << s.overruns_total - prev << ' ' << (s.dut_latency_us > 0 ? s.dut_latency_us : 0.1)
+          << '\n';
       prev = s.overruns_total;
     }
   }
@@ -114,8 +117,9 @@ PlotResult write_trend_plot(const SoakRecord& rec, const nlohmann::json& analysi
   }
   const int rc = run_gnuplot(dir, (dir / "trends-data" / "gnuplot.log").string());
   if (rc != 0) {
-    result.message = rc == 127 ? "gnuplot not found (install gnuplot-nox); script left in trends.gp"
-                               : fmt::format("gnuplot failed ({}): see trends-data/gnuplot.log", rc);
+    result.message = rc == 127
+                         ? "gnuplot not found (install gnuplot-nox); script left in trends.gp"
+                         : fmt::format("gnuplot failed ({}): see trends-data/gnuplot.log", rc);
     return result;
   }
   result.drawn = true;

@@ -26,7 +26,7 @@ TEST(CanBusLoad, FdFramesGrowWithPayloadAndUseTheDataPhase) {
             b24.nominal_bits);  // the arbitration phase does not depend on the length
 }
 
-TEST(CanBusLoad, DefaultTrafficAtFiveHundredKilobitNeedsAboutFiftyEightPercent) {
+TEST(CanBusLoad, DefaultTrafficAtFiveHundredKilobitNeedsSixtyPercent) {
   CanTrafficConfig
       cfg;  // classic, 2 sensor channels at 1 kHz, 1 actuator at 200 Hz, 10 Hz heartbeats
   cfg.bitrate = 500000;

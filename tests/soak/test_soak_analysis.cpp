@@ -39,10 +39,11 @@ SoakRecord synthetic(double rig_leak_kib_per_h, double fd_jump_at_s = -1) {
   r.logs = {{"rig.txt", 2000, 20}, {"monitor.txt", 7200.0 * 150, 7200}};
   r.rig_exit = 0;
   r.monitor_exit = 0;
-  r.rig_report = {{"rig", {{"loop_rate_hz", 10000.0}}},
-                  {"loop", {{"cycles", 72000000.0}, {"overruns", 720.0}}},
-                  {"link", {{"frames_sent", 7200000.0}, {"frames_received", 1440000.0}, {"frames_bad", 0.0}}},
-                  {"telemetry", {{"queue_drops", 0.0}, {"publish_errors", 0.0}}}};
+  r.rig_report = {
+      {"rig", {{"loop_rate_hz", 10000.0}}},
+      {"loop", {{"cycles", 72000000.0}, {"overruns", 720.0}}},
+      {"link", {{"frames_sent", 7200000.0}, {"frames_received", 1440000.0}, {"frames_bad", 0.0}}},
+      {"telemetry", {{"queue_drops", 0.0}, {"publish_errors", 0.0}}}};
   r.duration_s = 7200;
   return r;
 }

@@ -27,10 +27,10 @@ std::string error_of(const std::string& text) {
 }  // namespace
 
 TEST(SoakConfig, ReadsEveryKey) {
-  const auto c = load_soak_config(write(
-      "[run]\nduration_s = 120\nsample_interval_s = 2\nrig_args = [\"--plant\", \"rwp\"]\n"
-      "[analysis]\nwarmup_s = 10\ninterval_s = 30\nnote = \"loaded\"\n"
-      "[thresholds]\nrss_slope_kib_per_h_max = 100\nrequire_clean_exit = false\n"));
+  const auto c = load_soak_config(
+      write("[run]\nduration_s = 120\nsample_interval_s = 2\nrig_args = [\"--plant\", \"rwp\"]\n"
+            "[analysis]\nwarmup_s = 10\ninterval_s = 30\nnote = \"loaded\"\n"
+            "[thresholds]\nrss_slope_kib_per_h_max = 100\nrequire_clean_exit = false\n"));
   EXPECT_EQ(c.run.duration_s, 120);
   EXPECT_EQ(c.run.sample_interval_s, 2);
   ASSERT_EQ(c.run.rig_args.size(), 2u);
@@ -49,7 +49,8 @@ TEST(SoakConfig, OutOfRangeNamesFileKeyAndRange) {
 }
 
 TEST(SoakConfig, UnknownKeyAndWrongTypeAreErrors) {
-  EXPECT_NE(error_of("[thresholds]\nrss_slope_max = 1\n").find("thresholds.rss_slope_max"), std::string::npos);
+  EXPECT_NE(error_of("[thresholds]\nrss_slope_max = 1\n").find("thresholds.rss_slope_max"),
+            std::string::npos);
   EXPECT_NE(error_of("[run]\nduration_s = \"long\"\n").find("run.duration_s"), std::string::npos);
   EXPECT_NE(error_of("[run]\nrig_args = [1, 2]\n").find("array of strings"), std::string::npos);
   EXPECT_NE(error_of("[run\n").find("line 1"), std::string::npos);

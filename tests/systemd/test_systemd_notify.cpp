@@ -67,12 +67,14 @@ class NotifySocket {
   bool ok_ = false;
 };
 
-bool has(const Message& m, const std::string& what) { return m.text.find(what) != std::string::npos; }
+bool has(const Message& m, const std::string& what) {
+  return m.text.find(what) != std::string::npos;
+}
 
 std::vector<std::string> rig_argv(const std::string& dir, std::vector<std::string> extra) {
-  std::vector<std::string> a{HIL_RIG, "--no-telemetry", "--link", "pty", "--dut-cmd",
-                             std::string(HIL_FW) + " --link {tty}", "--quiet", "--report-json",
-                             dir + "/rig.json"};
+  std::vector<std::string> a{HIL_RIG,   "--no-telemetry", "--link",
+                             "pty",     "--dut-cmd",      std::string(HIL_FW) + " --link {tty}",
+                             "--quiet", "--report-json",  dir + "/rig.json"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -127,14 +129,16 @@ TEST(SystemdNotify, ReadyWatchdogStallAndStopping) {
   // While stalled: no ping for 2.5 s (5 ping periods).
   std::vector<Message> during;
   sock.receive_until(during, 2500ms, [](const Message&) { return false; });
-  for (const auto& m : during) EXPECT_FALSE(has(m, "WATCHDOG=1")) << "ping while the loop is stalled";
+  for (const auto& m : during)
+    EXPECT_FALSE(has(m, "WATCHDOG=1")) << "ping while the loop is stalled";
 
   // SIGTERM: STOPPING=1, then a clean exit with a report.
   rig.signal(SIGTERM);
   std::vector<Message> stop;
   EXPECT_TRUE(sock.receive_until(stop, 10s, [](const Message& m) { return has(m, "STOPPING=1"); }));
   EXPECT_EQ(rig.wait(20s), 0) << hil::test::read_file(dir + "/rig.log");
-  EXPECT_NE(hil::test::read_file(dir + "/rig.json").find("\"interrupted\": true"), std::string::npos);
+  EXPECT_NE(hil::test::read_file(dir + "/rig.json").find("\"interrupted\": true"),
+            std::string::npos);
 }
 
 TEST(SystemdNotify, NoWatchdogWithoutWatchdogUsec) {

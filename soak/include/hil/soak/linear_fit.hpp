@@ -7,7 +7,7 @@ namespace hil::soak {
 
 struct LinearFit {
   std::size_t points = 0;
-  double slope = 0;      // y units per x unit
+  double slope = 0;  // y units per x unit
   double intercept = 0;
   double r_squared = 0;  // 0 when y is constant or there are fewer than 3 points
 };

@@ -28,7 +28,7 @@ struct SoakAnalysisConfig {
   double interval_s = 60;  // length of one row of the per-interval timing table
   // Estimated journal storage per log line beyond its text (entry object, per-entry field
   // references, indexes); see docs/deployment.md for where the figure comes from.
-  double journal_overhead_bytes_per_line = 400;
+  double journal_overhead_bytes_per_line = 800;
   std::string title = "HIL soak run";
   std::string note;  // free text copied into the report (e.g. machine load during the run)
 };

@@ -49,11 +49,15 @@ struct SoakRecord {
   nlohmann::json monitor_report;  // null likewise
   nlohmann::json run_info;        // run.json or null
   double duration_s = 0;          // longest time axis seen (resources or monitor lines)
+  double cut_at_s = -1;           // until_s of load_soak_record, or -1
 };
 
 // Reads a run directory; throws std::runtime_error naming the file when one is malformed.
-// `rig_name` selects the monitor lines ("" = the first rig seen).
-SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name = "");
+// `rig_name` selects the monitor lines ("" = the first rig seen). until_s >= 0 keeps only what
+// was recorded in the first until_s seconds (resources, monitor lines, timestamped rig log lines)
+// and drops monitor.json (it covers the whole run): for a record whose tail is unusable.
+SoakRecord load_soak_record(const std::string& dir, const std::string& rig_name = "",
+                            double until_s = -1);
 
 // Parses one per-second line of hil-monitor; false if the line is not one.
 bool parse_monitor_line(const std::string& line, std::string& rig, MonitorSecond& out);

@@ -2,9 +2,9 @@
 // Runs one soak: hil-monitor, then hil-rig (which starts hil-fw on a pty), samples the RSS and
 // open fds of all three every sample_interval_s, and leaves the record (see soak_record.hpp) in
 // the run directory. SIGINT/SIGTERM to hil-soak stop the rig early (it still writes its report).
+#include <sys/types.h>
 #include <optional>
 #include <string>
-#include <sys/types.h>
 
 #include "hil/soak/soak_config.hpp"
 
