@@ -115,8 +115,10 @@ void BM_CanEncodeDecode(benchmark::State& state, FrameType type, CanFormat forma
   count_frames(state);
 }
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_sensor_4ch, FrameType::kSensor, CanFormat::kClassic);
-BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_actuator_1ch, FrameType::kActuator, CanFormat::kClassic);
-BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_heartbeat, FrameType::kHeartbeat, CanFormat::kClassic);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_actuator_1ch, FrameType::kActuator,
+                  CanFormat::kClassic);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_heartbeat, FrameType::kHeartbeat,
+                  CanFormat::kClassic);
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_sensor_4ch, FrameType::kSensor, CanFormat::kFd);
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_actuator_1ch, FrameType::kActuator, CanFormat::kFd);
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_heartbeat, FrameType::kHeartbeat, CanFormat::kFd);

@@ -27,8 +27,6 @@
 
 namespace hil::link {
 
-
-
 class FramedLink final : public DutLink {
  public:
   static constexpr std::size_t kTxBufferBytes = 4096;

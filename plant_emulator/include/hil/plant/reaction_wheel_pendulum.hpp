@@ -118,7 +118,7 @@ class ReactionWheelPendulum final : public Plant {
   QuadratureEncoder pendulum_encoder_;
   QuadratureEncoder motor_encoder_;
   double contact_omega_rad_s_;  // sqrt(k (1/J_m + 1/J_w)), backlash only
-  BacklashState x_;  // the first state_size_ entries are the state
+  BacklashState x_;             // the first state_size_ entries are the state
   double time_s_ = 0.0;
   double time_compensation_s_ = 0.0;  // Kahan summation keeps time exact-ish over long runs
 };
