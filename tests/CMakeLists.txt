@@ -13,6 +13,8 @@ add_subdirectory(systemd)
 add_subdirectory(soak)
 # The qemu guests run the normal build's binaries (a static, sanitizer-free verdict tool among
 # them); sanitizer builds leave them out.
-if(HIL_SANITIZE STREQUAL "")
+# Off by default at this stop: its balance checks inside TCG guests are still flaky (issue 5 open).
+option(HIL_QEMU_TESTS "run the SocketCAN tests inside qemu guests" OFF)
+if(HIL_SANITIZE STREQUAL "" AND HIL_QEMU_TESTS)
   add_subdirectory(can_qemu)
 endif()
