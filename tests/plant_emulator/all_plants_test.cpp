@@ -65,11 +65,6 @@ std::vector<std::vector<double>> trajectory(Plant& plant, const std::vector<doub
 // agrees to 1e-6 of its own range over the run (relative, per state).
 TEST_P(EveryPlant, TwoSecondsAtTheDefaultStepConvergeTo1e6) {
   const auto& c = GetParam();
-  // Known failure at the end of session 1 (issue 3 left open): the second-motor robot preset does
-  // not converge to 1e-6 at its default step. Reported in the closing note; to be fixed, not
-  // hidden.
-  if (c.preset == "two_wheeled_robot_motor2.toml")
-    GTEST_SKIP() << "known failure, see issue 3 note";
   auto plant = make_plant(c.plant, kPresets / c.preset);
   const double dt = plant->nominal_step_s();
   ASSERT_GT(dt, 0.0);
