@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -99,6 +101,16 @@ int open_tty(const char* path, speed_t speed, bool& not_a_tty) noexcept {
   return fd;
 }
 
+// Unix98 pty slaves have majors 136..143 (Documentation/admin-guide/devices.txt).
+bool opened_as_pty_slave_node(const std::string& path, int fd) noexcept {
+  struct stat fd_stat {};
+  struct stat path_stat {};
+  if (::fstat(fd, &fd_stat) != 0 || !S_ISCHR(fd_stat.st_mode)) return false;
+  const unsigned dev_major = major(fd_stat.st_rdev);
+  if (dev_major < 136 || dev_major > 143) return false;
+  return ::lstat(path.c_str(), &path_stat) == 0 && !S_ISLNK(path_stat.st_mode);
+}
+
 IoStatus classify_errno(int err) noexcept {
   switch (err) {
     case EAGAIN:
@@ -119,14 +131,20 @@ IoStatus classify_errno(int err) noexcept {
 
 }  // namespace
 
-SerialPort::SerialPort(int fd, std::string path, int baud, bool pty_master) noexcept
-    : fd_(fd), path_(std::move(path)), baud_(baud), pty_master_(pty_master) {}
+SerialPort::SerialPort(int fd, std::string path, int baud, bool pty_master,
+                       bool direct_pty_slave) noexcept
+    : fd_(fd),
+      path_(std::move(path)),
+      baud_(baud),
+      pty_master_(pty_master),
+      direct_pty_slave_(direct_pty_slave) {}
 
 SerialPort::SerialPort(SerialPort&& other) noexcept
     : fd_(std::exchange(other.fd_, -1)),
       path_(std::move(other.path_)),
       baud_(other.baud_),
-      pty_master_(other.pty_master_) {}
+      pty_master_(other.pty_master_),
+      direct_pty_slave_(other.direct_pty_slave_) {}
 
 SerialPort& SerialPort::operator=(SerialPort&& other) noexcept {
   if (this != &other) {
@@ -135,6 +153,7 @@ SerialPort& SerialPort::operator=(SerialPort&& other) noexcept {
     path_ = std::move(other.path_);
     baud_ = other.baud_;
     pty_master_ = other.pty_master_;
+    direct_pty_slave_ = other.direct_pty_slave_;
   }
   return *this;
 }
@@ -157,7 +176,7 @@ SerialPort SerialPort::open_device(const std::string& path, int baud) {
                                              std::to_string(baud) + " baud";
     throw std::system_error(-fd, std::generic_category(), what);
   }
-  return SerialPort(fd, path, baud, false);
+  return SerialPort(fd, path, baud, false, opened_as_pty_slave_node(path, fd));
 }
 
 SerialPort SerialPort::create_pty_master(int baud) {
@@ -213,7 +232,7 @@ void SerialPort::close() noexcept {
 }
 
 bool SerialPort::reopen() noexcept {
-  if (pty_master_) return false;
+  if (pty_master_ || direct_pty_slave_) return false;
   close();
   speed_t speed{};
   if (!speed_for(baud_, speed)) return false;

@@ -37,7 +37,12 @@ void DutProcess::start(const std::string& command_template, const std::string& t
   sigset_t none;
   sigemptyset(&none);
   posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSCHEDULER);
+  // Its own process group, so stop() reaches the firmware even when the shell does not exec it
+  // (dash forks for compound commands): an orphaned firmware on a pty path keeps reopening
+  // /dev/pts/N, and the next rig that gets that number would be driven by it.
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(
+      &attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSCHEDULER | POSIX_SPAWN_SETPGROUP);
   sched_param sp{};
   posix_spawnattr_setschedpolicy(&attr, SCHED_OTHER);
   posix_spawnattr_setschedparam(&attr, &sp);
@@ -64,17 +69,18 @@ bool DutProcess::running() {
 
 std::string DutProcess::stop(int grace_ms) {
   if (pid_ <= 0) return "not started";
+  // The whole group: the shell and whatever it started. A group id is not reused while any
+  // member lives, so signalling it after the shell was reaped still reaches only our children.
+  const pid_t group = pid_;
+  kill(-group, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(grace_ms);
+  while (std::chrono::steady_clock::now() < deadline && (running() || kill(-group, 0) == 0)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(-group, SIGKILL);  // ESRCH when every member already exited
   if (running()) {
-    kill(pid_, SIGTERM);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(grace_ms);
-    while (running() && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    if (running()) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, &status_, 0);
-      exited_ = true;
-    }
+    waitpid(pid_, &status_, 0);
+    exited_ = true;
   }
   pid_ = -1;
   if (WIFEXITED(status_)) return "exited with status " + std::to_string(WEXITSTATUS(status_));

@@ -11,7 +11,7 @@ add_executable(test_dut_link
   test_framed_link.cpp
   test_serial_port.cpp
 )
-target_link_libraries(test_dut_link PRIVATE hil_link GTest::gtest_main)
+target_link_libraries(test_dut_link PRIVATE hil_link hil_test_process GTest::gtest_main)
 target_compile_definitions(test_dut_link PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 hil_warnings(test_dut_link)
 gtest_discover_tests(test_dut_link DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dut_link)

@@ -1,6 +1,7 @@
 #include "hil/link/framed_link.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <termios.h>
 
@@ -8,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "process.hpp"
 #include "pty_test_util.hpp"
 
 namespace hil::link {
@@ -251,27 +253,22 @@ TEST(FramedLink, DeviceSideDetectsMasterCloseAndRetriesAtMostEvery500ms) {
   EXPECT_EQ(dut.link.state(), LinkState::kDown);
 }
 
-TEST(FramedLink, DeviceSideReconnectsWhenThePathComesBack) {
+// A symlink the rig owns (--pty-link): the DUT side reopens it, and reaches the new rig once the
+// symlink points at the restarted rig's pty.
+TEST(FramedLink, DeviceSideReconnectsThroughTheRigsSymlink) {
+  const std::string link_path = hil::test::make_temp_dir() + "/dut.tty";
   auto rig = std::make_unique<Endpoint>(SerialPort::create_pty_master(115200));
-  const std::string path = rig->link.port().path();
-  Endpoint dut(SerialPort::open_device(path, 115200));
+  ASSERT_EQ(::symlink(rig->link.port().path().c_str(), link_path.c_str()), 0);
+  Endpoint dut(SerialPort::open_device(link_path, 115200));
+  EXPECT_FALSE(dut.link.port().is_direct_pty_slave());
   ASSERT_TRUE(rig->link.send(sensor(1)));
   ASSERT_TRUE(pump_until({&dut}, [&] { return dut.rx.size() == 1; }));
   rig.reset();
+  ::unlink(link_path.c_str());  // the rig removes its symlink when it exits
   ASSERT_TRUE(pump_until({&dut}, [&] { return dut.link.state() == LinkState::kDown; }));
-  // The device fd is closed, so the pty number is free: a new master normally gets it back.
-  // Other processes may grab it first; hold a few masters while looking for the same path.
-  std::vector<SerialPort> others;
-  std::unique_ptr<Endpoint> new_rig;
-  for (int i = 0; i < 16 && !new_rig; ++i) {
-    SerialPort m = SerialPort::create_pty_master(115200);
-    if (m.path() == path) {
-      new_rig = std::make_unique<Endpoint>(std::move(m));
-    } else {
-      others.push_back(std::move(m));
-    }
-  }
-  if (!new_rig) GTEST_SKIP() << path << " was taken by another process";
+  // The restarted rig: a new pty (any number) and the symlink again.
+  auto new_rig = std::make_unique<Endpoint>(SerialPort::create_pty_master(115200));
+  ASSERT_EQ(::symlink(new_rig->link.port().path().c_str(), link_path.c_str()), 0);
   ASSERT_TRUE(pump_until({&dut}, [&] { return dut.link.state() == LinkState::kUp; }));
   EXPECT_EQ(dut.link.stats().reconnects, 1U);
   EXPECT_GE(dut.link.stats().reopen_attempts, 1U);
@@ -285,6 +282,42 @@ TEST(FramedLink, DeviceSideReconnectsWhenThePathComesBack) {
   termios t{};
   ASSERT_EQ(::tcgetattr(dut.link.port().fd(), &t), 0);
   EXPECT_EQ(::cfgetospeed(&t), static_cast<speed_t>(B115200));
+  ::unlink(link_path.c_str());
+}
+
+// Opened as /dev/pts/N: when that rig goes, the number is free and the next pty on the machine
+// (another rig's, e.g. a parallel test) gets it. The DUT side must not reconnect to it.
+TEST(FramedLink, DeviceSideNeverReopensADirectPtySlavePath) {
+  auto rig = std::make_unique<Endpoint>(SerialPort::create_pty_master(115200));
+  const std::string path = rig->link.port().path();
+  Endpoint dut(SerialPort::open_device(path, 115200));
+  EXPECT_TRUE(dut.link.port().is_direct_pty_slave());
+  rig.reset();
+  ASSERT_TRUE(pump_until({&dut}, [&] { return dut.link.state() == LinkState::kDown; }));
+  // Hold masters until one gets the same number back (the lowest free index is reused).
+  std::vector<SerialPort> others;
+  std::unique_ptr<Endpoint> stranger;
+  for (int i = 0; i < 16 && !stranger; ++i) {
+    SerialPort m = SerialPort::create_pty_master(115200);
+    if (m.path() == path) {
+      stranger = std::make_unique<Endpoint>(std::move(m));
+    } else {
+      others.push_back(std::move(m));
+    }
+  }
+  if (!stranger) GTEST_SKIP() << path << " was taken by another process";
+  // Longer than several reopen slots (500 ms each).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
+  while (std::chrono::steady_clock::now() < until) {
+    dut.poll();
+    stranger->poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(dut.link.state(), LinkState::kDown);
+  EXPECT_EQ(dut.link.stats().reconnects, 0U);
+  EXPECT_FALSE(dut.link.send(actuator(1, 1)));
+  stranger->poll();
+  EXPECT_TRUE(stranger->rx.empty()) << "the stranger received frames from a stale DUT";
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "hil/link/serial_port.hpp"
+#include "process.hpp"
 
 #include <fcntl.h>
 #include <termios.h>
@@ -199,13 +200,24 @@ TEST(SerialPort, MoveTransfersTheFd) {
 
 TEST(SerialPort, ReopenDeviceAndNotAMaster) {
   SerialPort master = SerialPort::create_pty_master(115200);
-  SerialPort dev = SerialPort::open_device(master.path(), 230400);
+  const std::string link_path = hil::test::make_temp_dir() + "/dut.tty";
+  ASSERT_EQ(::symlink(master.path().c_str(), link_path.c_str()), 0);
+  SerialPort dev = SerialPort::open_device(link_path, 230400);
   EXPECT_TRUE(dev.reopen());
   EXPECT_TRUE(dev.is_open());
   const termios t = attrs(dev.fd());
   EXPECT_EQ(::cfgetospeed(&t), static_cast<speed_t>(B230400));
   EXPECT_FALSE(master.reopen());
   EXPECT_TRUE(master.is_open()) << "a failed reopen of a master must not close it";
+  ::unlink(link_path.c_str());
+}
+
+TEST(SerialPort, DirectPtySlavePathIsNeverReopened) {
+  SerialPort master = SerialPort::create_pty_master(115200);
+  SerialPort dev = SerialPort::open_device(master.path(), 115200);
+  EXPECT_TRUE(dev.is_direct_pty_slave());
+  EXPECT_FALSE(master.is_direct_pty_slave());
+  EXPECT_FALSE(dev.reopen());
 }
 
 }  // namespace

@@ -3,3 +3,8 @@ target_link_libraries(test_rig_loop_no_alloc PRIVATE hil_rig_core hil_test_alloc
 target_compile_definitions(test_rig_loop_no_alloc PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 hil_warnings(test_rig_loop_no_alloc)
 gtest_discover_tests(test_rig_loop_no_alloc DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+add_executable(test_dut_process test_dut_process.cpp)
+target_link_libraries(test_dut_process PRIVATE hil_rig_core hil_test_process GTest::gtest_main)
+hil_warnings(test_dut_process)
+gtest_discover_tests(test_dut_process DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

@@ -50,6 +50,9 @@ class SerialPort {
   int baud() const noexcept { return baud_; }
   bool is_open() const noexcept { return fd_ >= 0; }
   bool is_pty_master() const noexcept { return pty_master_; }
+  // Opened as /dev/pts/N itself (not through a symlink such as the rig's --pty-link): such a
+  // port is never reopened, see reopen().
+  bool is_direct_pty_slave() const noexcept { return direct_pty_slave_; }
 
   // One non-blocking read(2). RT-safe.
   IoResult read_some(std::span<uint8_t> buf) noexcept;
@@ -59,7 +62,10 @@ class SerialPort {
   // Closes the fd (a pty master cannot be reopened afterwards). RT-safe (bounded syscall).
   void close() noexcept;
   // Device ports only: closes and opens path() again with the same settings. Returns false if
-  // that fails (the port is then closed) or for a pty master. RT-safe: bounded non-blocking
+  // that fails (the port is then closed), for a pty master, and for a pty slave opened as
+  // /dev/pts/N: once its master has closed, that number is free and the next pty created on the
+  // machine (another rig's) gets it, so reopening would connect to a stranger. A symlink the rig
+  // owns (--pty-link) is reopened: a restarted rig re-creates it. RT-safe: bounded non-blocking
   // syscalls, no allocation.
   bool reopen() noexcept;
 
@@ -71,12 +77,14 @@ class SerialPort {
   static std::string supported_baud_rates_text();
 
  private:
-  SerialPort(int fd, std::string path, int baud, bool pty_master) noexcept;
+  SerialPort(int fd, std::string path, int baud, bool pty_master,
+             bool direct_pty_slave = false) noexcept;
 
   int fd_ = -1;
   std::string path_;
   int baud_ = 0;
   bool pty_master_ = false;
+  bool direct_pty_slave_ = false;
 };
 
 }  // namespace hil::link

@@ -14,9 +14,11 @@ class DutProcess {
   DutProcess(const DutProcess&) = delete;
   DutProcess& operator=(const DutProcess&) = delete;
 
-  // Starts `/bin/sh -c command` with {tty} substituted; throws std::runtime_error on failure.
+  // Starts `/bin/sh -c command` with {tty} substituted, in a process group of its own; throws
+  // std::runtime_error on failure.
   void start(const std::string& command_template, const std::string& tty_path);
-  // SIGTERM, then SIGKILL after the grace period; returns the exit status text.
+  // SIGTERM to the whole group, then SIGKILL after the grace period; returns the shell's exit
+  // status text.
   std::string stop(int grace_ms = 1000);
   bool running();
   pid_t pid() const { return pid_; }
