@@ -7,7 +7,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  rt-tests libsystemd-dev systemd gnuplot-nox
+  rt-tests strace libsystemd-dev systemd gnuplot-nox
   qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio
 )
 missing=()

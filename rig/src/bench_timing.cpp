@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/cyclictest_format.hpp"
 #include "hil/rt/periodic_loop.hpp"
 
 namespace hil::rig {
@@ -88,22 +90,9 @@ void run_cyclictest_segment(const BenchTimingOptions& o, double seconds, Histogr
                              "); install rt-tests and run as root (SCHED_FIFO, mlockall)");
   }
   std::ifstream in(hist);
-  std::string line;
-  int64_t max_us = -1, min_us = -1;
-  while (std::getline(in, line)) {
-    if (line.rfind("# Max Latencies:", 0) == 0) max_us = std::stoll(line.substr(16));
-    if (line.rfind("# Min Latencies:", 0) == 0) min_us = std::stoll(line.substr(16));
-    if (line.rfind("# Histogram Overflows:", 0) == 0) {
-      into.add_bin_count(Histogram::bin_count(), std::stoull(line.substr(22)));
-    }
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    int64_t bin = 0;
-    uint64_t count = 0;
-    if (ls >> bin >> count && bin >= 0) into.add_bin_count(static_cast<std::size_t>(bin), count);
-  }
+  const rt::ParsedHistogram parsed = rt::read_cyclictest_histogram(in, hist);
+  rt::add_parsed_histogram(parsed, into);
   std::remove(hist.c_str());
-  if (max_us >= 0 && min_us >= 0) into.note_extremes(min_us * 1000, max_us * 1000);
 }
 
 nlohmann::json table(const Histogram& h) {
@@ -143,6 +132,13 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
   for (const char* k : {"p50_us", "p99_us", "p999_us", "max_us"}) {
     const double c = j["cyclictest"][k].get<double>();
     j["ratio"][k] = c > 0 ? j["rig"][k].get<double>() / c : 0.0;
+  }
+  if (!o.histogram_file.empty()) {
+    // Column 0: the rig's loop, column 1: cyclictest; both in cyclictest's own format.
+    std::ofstream out(o.histogram_file);
+    const std::array columns = {rt::histogram_column(*rig), rt::histogram_column(*cyc)};
+    rt::write_cyclictest_histogram(out, columns);
+    if (!out) throw std::runtime_error("cannot write --histogram-file " + o.histogram_file);
   }
   return j;
 }

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -30,6 +31,7 @@
 #include "hil/rig/systemd_notifier.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/cyclictest_format.hpp"
 #include "hil/rt/periodic_loop.hpp"
 
 namespace fs = std::filesystem;
@@ -72,6 +74,7 @@ struct Options {
   bool require_rt = false;
   std::string overrun_policy = "catch-up";
   std::string report_json;
+  std::string histogram_file;  // the loop's wake-up latency histogram in cyclictest's format
   bool quiet = false;
   double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)
 };
@@ -346,6 +349,7 @@ int run(const Options& opt) {
   run.initial_angle_rad = params.initial_state[0];
   run.rt_notes = loop->grant().notes;
   run.rt_fully_granted = loop->grant().fully_granted();
+  run.loop_thread_id = loop->grant().thread_id;
   hil::rig::TelemetryFigures tf;
   tf.enabled = publisher != nullptr;
   tf.pushed = task->results().telemetry_pushed;
@@ -412,6 +416,14 @@ int run(const Options& opt) {
     }
   }
   if (!opt.quiet) std::cout << hil::rig::report_to_text(report) << std::flush;
+  if (!opt.histogram_file.empty()) {
+    const auto& ls = loop->stats();
+    std::ofstream out(opt.histogram_file);
+    const std::array columns = {hil::rt::histogram_column(ls.wakeup_latency, ls.overflow_cycles,
+                                                          ls.overflow_cycles_recorded)};
+    hil::rt::write_cyclictest_histogram(out, columns);
+    if (!out) throw std::runtime_error("cannot write --histogram-file " + opt.histogram_file);
+  }
   if (!opt.report_json.empty()) {
     std::ofstream out(opt.report_json);
     if (!out) throw std::runtime_error("cannot write --report-json " + opt.report_json);
@@ -497,6 +509,8 @@ int main(int argc, char** argv) {
                  "after an overrun: catch-up (run the missed periods late) or skip (drop them)")
       ->check(CLI::IsMember({"catch-up", "skip"}));
   app.add_option("--report-json", opt.report_json, "also write the report as JSON to this file");
+  app.add_option("--histogram-file", opt.histogram_file,
+                 "write the loop's wake-up latency histogram (1 us bins) in cyclictest's format");
   app.add_flag("--quiet", opt.quiet, "no text report");
   // Test hook (hidden): the loop thread stalls S seconds after its first cycle, until shutdown, so
   // that tests can check that the systemd watchdog pings stop. Never set this in a service.
@@ -521,6 +535,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--fw", bench.fw_path, "hil-fw executable (default: next to hil-rig)");
   bench_cmd->add_option("--cyclictest", bench.cyclictest, "cyclictest executable");
   bench_cmd->add_option("--report-json", bench.report_json, "also write the result as JSON");
+  bench_cmd->add_option("--histogram-file", bench.histogram_file,
+                        "write both wake-up histograms in cyclictest's format (rig = thread 0, "
+                        "cyclictest = thread 1)");
   // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
   // keys are the long option names above, e.g. dut-cmd = "hil-fw --link {tty}". See
   // config/rig-example.toml.

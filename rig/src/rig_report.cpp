@@ -39,7 +39,8 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
               {"telemetry_rate_hz", run.telemetry_rate_hz},
               {"initial_angle_deg", run.initial_angle_rad * kRadToDeg},
               {"rt_fully_granted", run.rt_fully_granted},
-              {"rt_notes", run.rt_notes}};
+              {"rt_notes", run.rt_notes},
+              {"loop_thread_id", run.loop_thread_id}};
   j["balance"] = {{"plant_started", loop.plant_started},
                   {"plant_time_s", loop.plant_time_s},
                   {"threshold_deg", loop_config.balance_threshold_rad * kRadToDeg},

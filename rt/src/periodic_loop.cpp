@@ -1,5 +1,8 @@
 #include "hil/rt/periodic_loop.hpp"
 
+#include <pthread.h>
+#include <unistd.h>
+
 #include "hil/rt/clock.hpp"
 
 namespace hil::rt {
@@ -39,6 +42,9 @@ int64_t PeriodicLoop::schedule_next(const LoopConfig& config, int64_t deadline_n
 }
 
 void PeriodicLoop::run() {
+  // Named so ps/top/trace tools (and the tests) can tell the loop thread apart.
+  pthread_setname_np(pthread_self(), "hil-loop");
+  grant_.thread_id = static_cast<long>(::gettid());
   if (config_.thread.lock_memory) {
     lock_process_memory(grant_);
   } else {
@@ -61,7 +67,12 @@ void PeriodicLoop::run() {
     info.deadline_ns = deadline;
     info.woke_ns = monotonic_ns();
     info.latency_ns = info.woke_ns - deadline;
+    const uint64_t overflow_before = stats_.wakeup_latency.overflow();
     stats_.wakeup_latency.record(info.latency_ns);
+    if (stats_.wakeup_latency.overflow() != overflow_before &&
+        stats_.overflow_cycles_recorded++ < stats_.overflow_cycles.size()) {
+      stats_.overflow_cycles[stats_.overflow_cycles_recorded - 1] = cycle;
+    }
     task_.on_cycle(info);
     const int64_t end = monotonic_ns();
     stats_.exec_time.record(end - info.woke_ns);

@@ -1,5 +1,6 @@
 add_executable(test_rig_loop_no_alloc test_rig_loop_no_alloc.cpp)
-target_link_libraries(test_rig_loop_no_alloc PRIVATE hil_rig_core hil_test_alloc_counter GTest::gtest_main)
+target_link_libraries(test_rig_loop_no_alloc PRIVATE hil_rig_core hil_test_alloc_counter
+  hil_test_lock_counter GTest::gtest_main)
 target_compile_definitions(test_rig_loop_no_alloc PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 hil_warnings(test_rig_loop_no_alloc)
 gtest_discover_tests(test_rig_loop_no_alloc DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

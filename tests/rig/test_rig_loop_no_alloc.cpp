@@ -1,12 +1,16 @@
-// The loop thread must not touch the heap after start-up. This runs the rig's real loop for 2 s
-// with every feature on — RWP plant, pty link with a DUT answering on the far side (which goes
-// silent and comes back, so the event paths run too), telemetry through the queue to DDS, events to
-// spdlog, timing statistics — and counts every malloc/free/new/delete made on the loop thread.
+// The loop thread must not touch the heap or take a lock after start-up. This runs the rig's real
+// loop for 2 s with every feature on — RWP plant, pty link with a DUT answering on the far side
+// (which goes silent and comes back, so the event paths run too), telemetry through the queue to
+// DDS, events to spdlog, timing statistics — and counts every malloc/free/new/delete and every
+// pthread mutex, rwlock, spinlock or semaphore operation made on the loop thread. A loop that takes
+// no lock at all shares none with a non-RT thread.
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <cstdio>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <variant>
 
@@ -19,6 +23,7 @@
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/periodic_loop.hpp"
+#include "lock_counter.hpp"
 
 namespace {
 
@@ -29,10 +34,14 @@ class CountingTask final : public hil::rt::CyclicTask {
   void on_start() override {
     inner_.on_start();
     hil::test::start_counting_this_thread();
+    hil::test::start_counting_locks_on_this_thread();
   }
   void on_cycle(const hil::rt::CycleInfo& info) noexcept override { inner_.on_cycle(info); }
   // The thread's own exit (std::thread frees its state) is not part of the loop.
-  void on_stop() override { hil::test::stop_counting_this_thread(); }
+  void on_stop() override {
+    hil::test::stop_counting_locks_on_this_thread();
+    hil::test::stop_counting_this_thread();
+  }
 
  private:
   hil::rt::CyclicTask& inner_;
@@ -66,7 +75,7 @@ void run_fake_dut(const std::string& tty, std::atomic<bool>& stop) {
   }
 }
 
-TEST(RigLoop, NoHeapAllocationOnTheLoopThreadWithEveryFeatureOn) {
+TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFeatureOn) {
   // The counter itself must work, or a 0 below proves nothing.
   hil::test::reset_counted_allocations();
   hil::test::start_counting_this_thread();
@@ -76,6 +85,15 @@ TEST(RigLoop, NoHeapAllocationOnTheLoopThreadWithEveryFeatureOn) {
   hil::test::stop_counting_this_thread();
   ASSERT_EQ(hil::test::counted_allocations(), 2u);  // one new, one delete
   hil::test::reset_counted_allocations();
+  if (hil::test::counts_locks()) {
+    std::mutex probe_mutex;
+    hil::test::start_counting_locks_on_this_thread();
+    probe_mutex.lock();  // through libstdc++'s inline wrapper, as any library would
+    probe_mutex.unlock();
+    hil::test::stop_counting_locks_on_this_thread();
+    ASSERT_EQ(hil::test::counted_locks(), 1u);
+  }
+  hil::test::reset_counted_locks();
 
   hil::plant::RwpParams params;
   params.initial_state = {0.0872665, 0, 0, 0};
@@ -111,6 +129,11 @@ TEST(RigLoop, NoHeapAllocationOnTheLoopThreadWithEveryFeatureOn) {
   EXPECT_EQ(hil::test::counted_allocations(), 0u)
       << (hil::test::counts_malloc() ? "malloc and operator new counted"
                                      : "operator new counted (sanitizer build)");
+  if (hil::test::counts_locks()) {
+    EXPECT_EQ(hil::test::counted_locks(), 0u) << "the loop thread took a lock";
+  } else {
+    std::printf("lock counting is off in sanitizer builds; the plain build checks it\n");
+  }
   // Every feature really ran.
   const auto& r = task->results();
   EXPECT_GT(loop->stats().cycles, 5'000u);

@@ -34,4 +34,19 @@ TEST(LatencyHistogram, EmptyIsZero) {
   EXPECT_EQ(h.max_ns(), 0);
 }
 
+// Merged overflow samples have unknown values: they must not invent a maximum or a mean beyond
+// the histogram's range (the true extremes come separately).
+TEST(LatencyHistogram, MergedOverflowCountsAtTheRangeEdgeWithoutInventingAMaximum) {
+  hil::rt::LatencyHistogram<10> h;
+  h.add_bin_count(2, 1);
+  h.add_bin_count(10, 3);  // overflow
+  EXPECT_EQ(h.count(), 4u);
+  EXPECT_EQ(h.overflow(), 3u);
+  EXPECT_EQ(h.max_ns(), 2'500) << "the overflow's values are unknown: no invented maximum";
+  EXPECT_DOUBLE_EQ(h.mean_ns(), (2'500.0 + 3 * 10'000.0) / 4);
+  h.note_extremes(2'100, 37'000);
+  EXPECT_EQ(h.max_ns(), 37'000);
+  EXPECT_EQ(h.percentile_ns(0.99), 37'000);
+}
+
 }  // namespace

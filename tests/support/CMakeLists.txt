@@ -6,3 +6,8 @@ target_include_directories(hil_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_
 add_library(hil_test_process process.cpp)
 target_include_directories(hil_test_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 hil_warnings(hil_test_process)
+
+# Interposes the pthread lock functions (see lock_counter.hpp); OBJECT for the same reason.
+add_library(hil_test_lock_counter OBJECT lock_counter.cpp)
+target_include_directories(hil_test_lock_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_test_lock_counter PUBLIC ${CMAKE_DL_LIBS})

@@ -18,6 +18,7 @@ struct BenchTimingOptions {
   std::string fw_path;       // hil-fw executable for the DUT side
   std::string cyclictest = "cyclictest";
   std::string report_json;
+  std::string histogram_file;  // cyclictest-format histogram: column 0 rig, column 1 cyclictest
 };
 
 // Runs the benchmark and returns the report; throws std::runtime_error (e.g. cyclictest missing).

@@ -17,6 +17,7 @@ struct RunDescription {
   double initial_angle_rad = 0;
   std::vector<std::string> rt_notes;
   bool rt_fully_granted = false;
+  long loop_thread_id = 0;  // kernel TID of the loop thread
 };
 
 struct TelemetryFigures {

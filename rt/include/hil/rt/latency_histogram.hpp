@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 namespace hil::rt {
 
@@ -30,18 +31,27 @@ class LatencyHistogram {
 
   // Merging histograms from elsewhere (cyclictest's histfile, another run): n samples in bin i,
   // counted at the bin's centre for the mean; the true extremes are given separately.
+  // Overflow samples (i >= Bins) go to add_overflow() at the range edge.
   void add_bin_count(std::size_t i, uint64_t n) noexcept {
     if (n == 0) return;
-    const int64_t centre = static_cast<int64_t>(i) * kBinWidthNs + kBinWidthNs / 2;
-    if (i < Bins) {
-      bins_[i] += n;
-    } else {
-      overflow_ += n;
+    if (i >= Bins) {
+      add_overflow(n, static_cast<int64_t>(Bins) * kBinWidthNs);
+      return;
     }
+    const int64_t lower = static_cast<int64_t>(i) * kBinWidthNs;
+    bins_[i] += n;
     count_ += n;
-    sum_ns_ += centre * static_cast<int64_t>(n);
-    min_ns_ = std::min(min_ns_, static_cast<int64_t>(i) * kBinWidthNs);
-    max_ns_ = std::max(max_ns_, centre);
+    sum_ns_ += (lower + kBinWidthNs / 2) * static_cast<int64_t>(n);
+    min_ns_ = std::min(min_ns_, lower);
+    max_ns_ = std::max(max_ns_, lower + kBinWidthNs / 2);
+  }
+  // n samples known only to be >= at_least_ns: counted in the overflow bin and in the mean at
+  // at_least_ns (a lower bound); min and max are left alone, the real ones come from
+  // note_extremes(), so a merged histogram never invents a maximum.
+  void add_overflow(uint64_t n, int64_t at_least_ns) noexcept {
+    overflow_ += n;
+    count_ += n;
+    sum_ns_ += at_least_ns * static_cast<int64_t>(n);
   }
   void note_extremes(int64_t min_ns, int64_t max_ns) noexcept {
     min_ns_ = std::min(min_ns_, min_ns);
@@ -66,6 +76,7 @@ class LatencyHistogram {
     return count_ ? static_cast<double>(sum_ns_) / static_cast<double>(count_) : 0.0;
   }
   uint64_t bin(std::size_t i) const noexcept { return bins_[i]; }
+  std::span<const uint64_t> bins() const noexcept { return bins_; }
   static constexpr std::size_t bin_count() noexcept { return Bins; }
 
   // Upper edge of the bin holding the p-quantile (p in [0,1]); a sample in the overflow bin reports

@@ -1,6 +1,7 @@
 #pragma once
 // One periodic real-time thread: absolute-time sleeps on CLOCK_MONOTONIC (no drift), wake-up
 // latency and execution time measured every cycle, overruns detected and handled by policy.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <thread>
@@ -53,6 +54,9 @@ struct LoopStats {
   uint64_t cycles = 0;
   uint64_t overruns = 0;         // cycles that ended after the next release
   uint64_t skipped_periods = 0;  // releases never run (skip policy, or beyond the catch-up bound)
+  // Cycle numbers of the first wake-ups beyond the histogram (cyclictest's "overflow at cycle").
+  std::array<uint64_t, 16> overflow_cycles{};
+  uint64_t overflow_cycles_recorded = 0;
 };
 
 class PeriodicLoop {

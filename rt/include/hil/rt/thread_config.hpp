@@ -40,6 +40,7 @@ struct RtGrant {
   bool affinity_granted = false;
   bool memory_locked = false;
   std::vector<std::string> notes;  // one line per item: "asked X, got Y (reason)"
+  long thread_id = 0;              // the loop thread's kernel TID (for chrt, taskset, ps, strace)
   bool fully_granted() const { return policy_granted && affinity_granted && memory_locked; }
 };
 
