@@ -1,6 +1,7 @@
 // End to end with real processes: hil-rig, hil-fw on the far side of a pty, hil-monitor over DDS.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -14,6 +15,11 @@ using nlohmann::json;
 using namespace std::chrono_literals;
 
 const std::string kDdsConfig = HIL_SOURCE_DIR "/config/dds-loopback.xml";
+
+// Unique on the shared DDS domain (another test run, a soak, a developer's rig).
+std::string unique_rig_name(const std::string& what) {
+  return "e2e-" + what + "-" + std::to_string(getpid());
+}
 
 json load_json(const std::string& path) {
   const std::string text = hil::test::read_file(path);
@@ -32,13 +38,14 @@ std::vector<json> events_of(const json& report, const std::string& kind) {
 // From 5 degrees the LQR firmware brings |theta| below 0.5 degrees within 2 s and keeps it there
 // to the end of a 10 s run; telemetry reaches the monitor at 1 kHz without a sequence gap.
 TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
+  const std::string rig_name_balance = unique_rig_name("balance");
   const std::string dir = hil::test::make_temp_dir();
   Process monitor(
-      {HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-balance", "--exit-on-end-of-run",
+      {HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", rig_name_balance, "--exit-on-end-of-run",
        "--idle-timeout", "10", "--quiet", "--report-json", dir + "/monitor.json"},
       dir + "/monitor.log");
   Process rig(
-      {HIL_RIG, "--rig-name", "e2e-balance", "--plant", "rwp", "--link", "pty", "--dut-cmd",
+      {HIL_RIG, "--rig-name", rig_name_balance, "--plant", "rwp", "--link", "pty", "--dut-cmd",
        std::string(HIL_FW) + " --link {tty}", "--duration", "10", "--initial-angle-deg", "5",
        "--dds-config", kDdsConfig, "--wait-for-monitor", "10", "--report-json", dir + "/rig.json"},
       dir + "/rig.log");
@@ -61,7 +68,7 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
 
   const json m = load_json(dir + "/monitor.json");
   SCOPED_TRACE(m.dump(2));
-  const auto& rig_m = m["rigs"]["e2e-balance"];
+  const auto& rig_m = m["rigs"][rig_name_balance];
   EXPECT_EQ(rig_m["gap_events"].get<uint64_t>(), 0u);
   EXPECT_EQ(rig_m["missing_samples"].get<uint64_t>(), 0u);
   EXPECT_EQ(rig_m["first_seq"].get<uint64_t>(), 0u);
@@ -75,11 +82,12 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
 // The firmware stops after 1 s: the pendulum falls, the rig reports the DUT silent within 100 ms,
 // nothing crashes; a new firmware process connects and frames flow again.
 TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
+  const std::string rig_name_silent = unique_rig_name("silent");
   const std::string dir = hil::test::make_temp_dir();
   const std::string tty = dir + "/dut.tty";
   Process rig(
-      {HIL_RIG, "--rig-name", "e2e-silent", "--link", "pty", "--pty-link", tty, "--duration", "6",
-       "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
+      {HIL_RIG, "--rig-name", rig_name_silent, "--link", "pty", "--pty-link", tty, "--duration",
+       "6", "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
       dir + "/rig.log");
   for (int i = 0; i < 500 && access(tty.c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(10ms);
   ASSERT_EQ(access(tty.c_str(), F_OK), 0) << hil::test::read_file(dir + "/rig.log");
@@ -119,12 +127,13 @@ TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
 // SIGTERM mid-run: the rig stops at a cycle boundary, flushes its telemetry (the monitor sees the
 // end-of-run sample and no gap), writes its final report and exits 0.
 TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
+  const std::string rig_name_sigterm = unique_rig_name("sigterm");
   const std::string dir = hil::test::make_temp_dir();
   Process monitor(
-      {HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", "e2e-sigterm", "--exit-on-end-of-run",
+      {HIL_MONITOR, "--dds-config", kDdsConfig, "--rig", rig_name_sigterm, "--exit-on-end-of-run",
        "--idle-timeout", "10", "--quiet", "--report-json", dir + "/monitor.json"},
       dir + "/monitor.log");
-  Process rig({HIL_RIG, "--rig-name", "e2e-sigterm", "--link", "pty", "--dut-cmd",
+  Process rig({HIL_RIG, "--rig-name", rig_name_sigterm, "--link", "pty", "--dut-cmd",
                std::string(HIL_FW) + " --link {tty}", "--duration", "60", "--dds-config",
                kDdsConfig, "--wait-for-monitor", "10", "--report-json", dir + "/rig.json"},
               dir + "/rig.log");
@@ -138,7 +147,7 @@ TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
   EXPECT_LT(r["balance"]["plant_time_s"].get<double>(), 59.0);
   EXPECT_GT(r["balance"]["plant_time_s"].get<double>(), 0.5);
   const json m = load_json(dir + "/monitor.json");
-  const auto& rig_m = m["rigs"]["e2e-sigterm"];
+  const auto& rig_m = m["rigs"][rig_name_sigterm];
   EXPECT_TRUE(rig_m["end_of_run"].get<bool>());
   EXPECT_EQ(rig_m["gap_events"].get<uint64_t>(), 0u);
   EXPECT_EQ(rig_m["samples_received"].get<uint64_t>(),
