@@ -1,5 +1,7 @@
 #include "hil/rig/bench_timing.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -26,6 +28,21 @@ namespace {
 
 using Histogram = rt::LatencyHistogram<10000>;
 
+// The CPU for everything that is not the loop (firmware, queue drain): given, or with --dut-cpu
+// auto (-2) the first allowed CPU other than the loop's, as isolcpus would leave it on a real
+// host. -1: not pinned.
+int resolve_dut_cpu(const BenchTimingOptions& o) {
+  if (o.dut_cpu != -2) return o.dut_cpu;
+  if (o.cpu < 0) return -1;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (c != o.cpu && CPU_ISSET(c, &set)) return c;
+  }
+  return -1;
+}
+
 // One segment of the rig's loop with every feature on; adds its wake-up latencies to `into`.
 void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& into,
                      uint64_t& overruns) {
@@ -50,7 +67,14 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   std::atomic<bool> stop{false};
   // Drain the queues as the rig's telemetry thread would (no DDS here: the loop is what is
   // measured).
+  const int side_cpu = resolve_dut_cpu(o);
   std::thread drain([&] {
+    if (side_cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(side_cpu, &set);
+      pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+    }
     monitor::TelemetrySample s;
     RigEvent e;
     while (!stop.load()) {
@@ -62,7 +86,9 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
     }
   });
   loop->start();
-  dut.start(o.fw_path + " --link {tty} --quiet", std::string(link.name()));
+  // On a bench the DUT is another board; here it is a process, kept off the loop's CPU.
+  const std::string pin = side_cpu >= 0 ? fmt::format("taskset -c {} ", side_cpu) : "";
+  dut.start(pin + o.fw_path + " --link {tty} --quiet", std::string(link.name()));
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   loop->stop();
   stop.store(true);
@@ -123,6 +149,7 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
   nlohmann::json j;
   j["config"] = {{"rate_hz", o.rate_hz},
                  {"cpu", o.cpu},
+                 {"dut_cpu", resolve_dut_cpu(o)},
                  {"seconds", 2 * segment * o.rounds},
                  {"rounds", o.rounds},
                  {"priority", o.priority}};
@@ -145,12 +172,11 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
 
 std::string bench_timing_to_text(const nlohmann::json& j) {
   std::string s = fmt::format(
-      "bench-timing: {:.0f} Hz, priority {}, cpu {}, {} rounds, {:.1f} s in all (rig and "
-      "cyclictest "
-      "alternating)\n",
+      "bench-timing: {:.0f} Hz, priority {}, cpu {} (firmware and drain on cpu {}), {} rounds, "
+      "{:.1f} s in all (rig and cyclictest alternating)\n",
       j["config"]["rate_hz"].get<double>(), j["config"]["priority"].get<int>(),
-      j["config"]["cpu"].get<int>(), j["config"]["rounds"].get<int>(),
-      j["config"]["seconds"].get<double>());
+      j["config"]["cpu"].get<int>(), j["config"]["dut_cpu"].get<int>(),
+      j["config"]["rounds"].get<int>(), j["config"]["seconds"].get<double>());
   s += fmt::format("  {:<12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n", "wake-up [us]",
                    "samples", "min", "avg", "p50", "p99", "p99.9", "max");
   for (const char* who : {"rig", "cyclictest"}) {

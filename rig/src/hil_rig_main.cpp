@@ -535,6 +535,11 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--fw", bench.fw_path, "hil-fw executable (default: next to hil-rig)");
   bench_cmd->add_option("--cyclictest", bench.cyclictest, "cyclictest executable");
   bench_cmd->add_option("--report-json", bench.report_json, "also write the result as JSON");
+  bench_cmd
+      ->add_option("--dut-cpu", bench.dut_cpu,
+                   "CPU for the firmware and the queue drain (-2: another CPU than --cpu, "
+                   "-1: not pinned)")
+      ->check(CLI::Range(-2, 1023));
   bench_cmd->add_option("--histogram-file", bench.histogram_file,
                         "write both wake-up histograms in cyclictest's format (rig = thread 0, "
                         "cyclictest = thread 1)");

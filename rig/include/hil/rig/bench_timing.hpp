@@ -11,6 +11,7 @@ namespace hil::rig {
 struct BenchTimingOptions {
   double rate_hz = 10000;
   int cpu = -1;         // -1: no pinning (then cyclictest is not pinned either)
+  int dut_cpu = -2;     // firmware + drain thread: -2 auto (another CPU than `cpu`), -1 not pinned
   double seconds = 20;  // total measuring time, split evenly between rig and cyclictest
   int rounds = 5;       // alternations
   int priority = 80;
