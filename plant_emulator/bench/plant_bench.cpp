@@ -2,6 +2,7 @@
 // the same equations as a minimal hand-written loop; prints the abstraction-overhead ratio.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -183,12 +184,14 @@ void BM_Hand_two_wheeled_robot(benchmark::State& state) {
     rk4<4>(x, kDt, f);
     t += kDt;
     s[0] = s[1] = wrap_counts(x[0] + x[1], cpr);
-    double d[4];
-    f(x, d);
-    const double sn = std::sin(x[1]), cs = std::cos(x[1]), l = p.imu_distance_m;
-    const double fx = r * d[2] - l * (d[3] * cs - x[3] * x[3] * sn);
-    const double fz = -l * (d[3] * sn + x[3] * x[3] * cs) + p.gravity_m_s2;
+    // The IMU holds its registers between samples (1 kHz): the specific force is evaluated only
+    // at a sample instant, as the plant does.
     if (t >= next_sample) {
+      double d[4];
+      f(x, d);
+      const double sn = std::sin(x[1]), cs = std::cos(x[1]), l = p.imu_distance_m;
+      const double fx = r * d[2] - l * (d[3] * cs - x[3] * x[3] * sn);
+      const double fz = -l * (d[3] * sn + x[3] * x[3] * cs) + p.gravity_m_s2;
       s[2] = reg(fx * cs + fz * sn, acc_lsb);
       s[3] = 0;
       s[4] = reg(-fx * sn + fz * cs, acc_lsb);
@@ -208,30 +211,50 @@ BENCHMARK(BM_Hand_cart_pendulum);
 BENCHMARK(BM_Plant_two_wheeled_robot);
 BENCHMARK(BM_Hand_two_wheeled_robot);
 
-// Collects the per-iteration times so that the ratios can be printed at the end.
+// Collects the CPU time per iteration of every run so that the ratios can be printed at the end:
+// the median over the repetitions (--benchmark_repetitions=N; the machine may be loaded, so
+// compare within one run and repeat), and the spread of the per-repetition ratios.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& run : runs) {
-      if (run.run_type == Run::RT_Iteration) ns_[run.benchmark_name()] = run.GetAdjustedCPUTime();
+      if (run.run_type == Run::RT_Iteration) {
+        ns_[run.run_name.function_name].push_back(run.GetAdjustedCPUTime());
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
     std::printf(
         "\nplant step incl. sensors (target <= 300 ns) and interface/hand-written ratio "
-        "(target <= 1.3):\n");
+        "(target <= 1.3), CPU time, median of %zu repetition(s):\n",
+        ns_.empty() ? std::size_t{0} : ns_.begin()->second.size());
     for (const char* plant : {"rwp", "cart_pendulum", "two_wheeled_robot"}) {
       const auto a = ns_.find(std::string("BM_Plant_") + plant);
       const auto b = ns_.find(std::string("BM_Hand_") + plant);
       if (a == ns_.end() || b == ns_.end()) continue;
-      std::printf("  %-18s %7.1f ns   hand-written %7.1f ns   ratio %.2f\n", plant, a->second,
-                  b->second, a->second / b->second);
+      // Ratio of the i-th repetitions (run one after the other unless interleaved).
+      std::vector<double> ratios;
+      for (std::size_t i = 0; i < std::min(a->second.size(), b->second.size()); ++i) {
+        ratios.push_back(a->second[i] / b->second[i]);
+      }
+      const double plant_ns = median(a->second), hand_ns = median(b->second);
+      std::printf(
+          "  %-18s %7.1f ns   hand-written %7.1f ns   ratio %.2f   (per repetition %.2f .. "
+          "%.2f)\n",
+          plant, plant_ns, hand_ns, plant_ns / hand_ns,
+          *std::min_element(ratios.begin(), ratios.end()),
+          *std::max_element(ratios.begin(), ratios.end()));
     }
   }
 
  private:
-  std::map<std::string, double> ns_;
+  static double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+  std::map<std::string, std::vector<double>> ns_;
 };
 
 }  // namespace

@@ -40,30 +40,4 @@ DcMotor::DcMotor(const DcMotorParams& params)
       inverse_inductance_(params.inductance_H > 0.0 ? 1.0 / params.inductance_H : 0.0),
       inverse_smoothing_(1.0 / params.coulomb_smoothing_rad_s) {}
 
-double DcMotor::current_A(double voltage_V, double output_speed_rad_s,
-                          bool open_circuit) const noexcept {
-  if (open_circuit) return 0.0;
-  return (voltage_V - emf_per_output_speed_ * output_speed_rad_s) * inverse_resistance_;
-}
-
-double DcMotor::current_rate_A_s(double voltage_V, double current_A,
-                                 double output_speed_rad_s) const noexcept {
-  return (voltage_V - params_.resistance_ohm * current_A -
-          emf_per_output_speed_ * output_speed_rad_s) *
-         inverse_inductance_;
-}
-
-double DcMotor::friction_torque_Nm(double output_speed_rad_s) const noexcept {
-  double friction = params_.viscous_friction_Nms * output_speed_rad_s;
-  // Skipped when ideal so that the default costs no tanh.
-  if (params_.coulomb_friction_Nm > 0.0) {
-    friction += params_.coulomb_friction_Nm * std::tanh(output_speed_rad_s * inverse_smoothing_);
-  }
-  return friction;
-}
-
-double DcMotor::output_torque_Nm(double current_A, double output_speed_rad_s) const noexcept {
-  return torque_per_current_ * current_A - friction_torque_Nm(output_speed_rad_s);
-}
-
 }  // namespace hil::plant

@@ -89,8 +89,7 @@ void Mpu6050Imu::sample(const std::array<double, 3>& specific_force_m_s2,
 
 void Mpu6050Imu::update(double time_s, const std::array<double, 3>& specific_force_m_s2,
                         const std::array<double, 3>& angular_rate_rad_s) noexcept {
-  // A small tolerance so that float time accumulation does not skip a sample instant.
-  if (time_s + 1e-9 * sample_period_s_ < next_sample_s_) return;
+  if (!sample_due(time_s)) return;
   sample(specific_force_m_s2, angular_rate_rad_s);
   next_sample_s_ = (std::floor(time_s / sample_period_s_ + 1e-9) + 1.0) * sample_period_s_;
 }

@@ -38,14 +38,6 @@ PotentiometerAdc::PotentiometerAdc(const PotentiometerAdcParams& params)
       codes_per_unit_(1.0 / quantum_),
       noise_(params.noise_seed) {}
 
-std::int32_t PotentiometerAdc::convert(double value) noexcept {
-  const double code = std::round(
-      (value + noise_.sample(params_.noise_std) - params_.value_at_zero) * codes_per_unit_);
-  if (std::isnan(code) || code <= 0.0) return 0;
-  if (code >= static_cast<double>(max_code_)) return max_code_;
-  return static_cast<std::int32_t>(code);
-}
-
 double PotentiometerAdc::value(std::int32_t code) const noexcept {
   return params_.value_at_zero + static_cast<double>(code) * quantum_;
 }

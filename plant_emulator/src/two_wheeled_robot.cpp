@@ -71,38 +71,50 @@ void TwoWheeledRobot::set_actuators(std::span<const double> duty) noexcept {
   if (!duty.empty()) hbridge_.set_duty(duty[0]);
 }
 
-double TwoWheeledRobot::wheel_drive_torque_Nm(const State& x, double voltage_V,
-                                              bool open_circuit) const noexcept {
-  const double motor_speed =
-      params_.motor_speed_relative ? x[kThetaDot] + x[kPsiDot] : x[kThetaDot];
+double TwoWheeledRobot::wheel_drive_torque_Nm(double theta_dot, double psi_dot, double current_A,
+                                              double voltage_V, bool open_circuit) const noexcept {
+  const double motor_speed = params_.motor_speed_relative ? theta_dot + psi_dot : theta_dot;
   double current = 0.0;
   if (current_state_) {
-    current = open_circuit ? 0.0 : x[kCurrent];
+    current = open_circuit ? 0.0 : current_A;
   } else {
     current = motor_.current_A(voltage_V, motor_speed, open_circuit);
   }
   return kMotors * motor_.output_torque_Nm(current, motor_speed);
 }
 
-TwoWheeledRobot::State TwoWheeledRobot::derivative(const State& x, double voltage_V,
-                                                   bool open_circuit) const noexcept {
-  const double psi = x[kPsi];
-  const double psi_dot = x[kPsiDot];
+TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(double psi, double psi_dot,
+                                                              double tau_Nm) const noexcept {
   const double s = std::sin(psi);
   const double c = std::cos(psi);
-  const double tau = wheel_drive_torque_Nm(x, voltage_V, open_circuit);
-  const double r1 = tau - b_ * s * psi_dot * psi_dot;
-  const double r2 = mgl_ * s + tau;
+  const double r1 = tau_Nm - b_ * s * psi_dot * psi_dot;
+  const double r2 = mgl_ * s + tau_Nm;
   const double bc = b_ * c;
   const double det = a_ * c_ - bc * bc;
+  return {(c_ * r1 + bc * r2) / det, (bc * r1 + a_ * r2) / det};
+}
+
+TwoWheeledRobot::State TwoWheeledRobot::derivative(const State& x, double voltage_V,
+                                                   bool open_circuit) const noexcept {
+  const double tau =
+      wheel_drive_torque_Nm(x[kThetaDot], x[kPsiDot], x[kCurrent], voltage_V, open_circuit);
+  const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], tau);
   double current_rate = 0.0;
   if (current_state_ && !open_circuit) {
-    const double motor_speed = params_.motor_speed_relative ? x[kThetaDot] + psi_dot : x[kThetaDot];
+    const double motor_speed =
+        params_.motor_speed_relative ? x[kThetaDot] + x[kPsiDot] : x[kThetaDot];
     current_rate = motor_.current_rate_A_s(voltage_V, x[kCurrent], motor_speed);
   }
   State dx;
-  dx << x[kThetaDot], psi_dot, (c_ * r1 + bc * r2) / det, (bc * r1 + a_ * r2) / det, current_rate;
+  dx << x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot, current_rate;
   return dx;
+}
+
+Eigen::Vector4d TwoWheeledRobot::mechanical_derivative(const Eigen::Vector4d& x, double voltage_V,
+                                                       bool open_circuit) const noexcept {
+  const double tau = wheel_drive_torque_Nm(x[kThetaDot], x[kPsiDot], 0.0, voltage_V, open_circuit);
+  const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], tau);
+  return {x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot};
 }
 
 bool TwoWheeledRobot::evaluate_derivative(std::span<const double> x, std::span<const double> duty,
@@ -125,16 +137,32 @@ void TwoWheeledRobot::step(double dt_s) noexcept {
   // A strong motor (Table 5) makes the back-emf damping a stiff mode (26611 1/s): RK4 is only
   // stable below h |lambda| = 2.78 and accurate well below it, so the step is divided until
   // h |lambda| <= 0.25.
-  const double substeps = std::max(1.0, std::ceil(dt_s * stiff_rate_1_s_ / 0.25));
-  const double h = dt_s / substeps;
-  for (int i = 0; i < static_cast<int>(substeps); ++i) {
-    const State k1 = derivative(x_, v, open);
-    const State k2 = derivative(x_ + (0.5 * h) * k1, v, open);
-    const State k3 = derivative(x_ + (0.5 * h) * k2, v, open);
-    const State k4 = derivative(x_ + h * k3, v, open);
-    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  if (dt_s != substep_dt_s_) {
+    substeps_ = static_cast<int>(std::max(1.0, std::ceil(dt_s * stiff_rate_1_s_ / 0.25)));
+    substep_dt_s_ = dt_s;
   }
-  if (open && current_state_) x_[kCurrent] = 0.0;
+  const double h = dt_s / substeps_;
+  if (current_state_) {
+    for (int i = 0; i < substeps_; ++i) {
+      const State k1 = derivative(x_, v, open);
+      const State k2 = derivative(x_ + (0.5 * h) * k1, v, open);
+      const State k3 = derivative(x_ + (0.5 * h) * k2, v, open);
+      const State k4 = derivative(x_ + h * k3, v, open);
+      x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    if (open) x_[kCurrent] = 0.0;
+  } else {
+    // L = 0: the same RK4 on the four mechanical states (fixed-size, no current entry).
+    Eigen::Vector4d x = x_.head<4>();
+    for (int i = 0; i < substeps_; ++i) {
+      const Eigen::Vector4d k1 = mechanical_derivative(x, v, open);
+      const Eigen::Vector4d k2 = mechanical_derivative(x + (0.5 * h) * k1, v, open);
+      const Eigen::Vector4d k3 = mechanical_derivative(x + (0.5 * h) * k2, v, open);
+      const Eigen::Vector4d k4 = mechanical_derivative(x + h * k3, v, open);
+      x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    x_.head<4>() = x;
+  }
 
   const double increment = dt_s - time_compensation_s_;
   const double new_time = time_s_ + increment;
@@ -145,16 +173,19 @@ void TwoWheeledRobot::step(double dt_s) noexcept {
 
 void TwoWheeledRobot::imu_truth(std::array<double, 3>& specific_force_m_s2,
                                 std::array<double, 3>& angular_rate_rad_s) const noexcept {
-  const State dx = derivative(x_, hbridge_.voltage_V(), hbridge_.open_circuit());
   const double psi = x_[kPsi];
   const double psi_dot = x_[kPsiDot];
-  const double psi_ddot = dx[kPsiDot];
+  const Accelerations acc =
+      accelerations(psi, psi_dot,
+                    wheel_drive_torque_Nm(x_[kThetaDot], psi_dot, x_[kCurrent],
+                                          hbridge_.voltage_V(), hbridge_.open_circuit()));
+  const double psi_ddot = acc.psi_ddot;
   const double s = std::sin(psi);
   const double c = std::cos(psi);
   const double l = params_.imu_distance_m;
   // IMU point P = (r theta - l sin psi, r + l cos psi); specific force = a_P - g_vector.
   const double fx =
-      params_.wheel_radius_m * dx[kThetaDot] - l * (psi_ddot * c - psi_dot * psi_dot * s);
+      params_.wheel_radius_m * acc.theta_ddot - l * (psi_ddot * c - psi_dot * psi_dot * s);
   const double fz = -l * (psi_ddot * s + psi_dot * psi_dot * c) + params_.gravity_m_s2;
   // Sensor axes: x = (cos psi, sin psi), z = (-sin psi, cos psi) in the world (x, z) plane.
   specific_force_m_s2 = {fx * c + fz * s, 0.0, -fx * s + fz * c};
@@ -166,9 +197,13 @@ void TwoWheeledRobot::update_sensors() noexcept {
   const double wheel_relative_rad = x_[kTheta] + x_[kPsi];
   sensors_[kLeftEncoder] = encoder_.counts(wheel_relative_rad);
   sensors_[kRightEncoder] = sensors_[kLeftEncoder];
-  std::array<double, 3> force{}, rate{};
-  imu_truth(force, rate);
-  imu_.update(time_s_, force, rate);
+  // The registers hold between the IMU's samples: the specific force (one more evaluation of the
+  // dynamics) is computed only at a sample instant.
+  if (imu_.sample_due(time_s_)) {
+    std::array<double, 3> force{}, rate{};
+    imu_truth(force, rate);
+    imu_.update(time_s_, force, rate);
+  }
   for (std::size_t axis = 0; axis < 3; ++axis) {
     sensors_[kAccelX + axis] = imu_.accel_raw()[axis];
     sensors_[kGyroX + axis] = imu_.gyro_raw()[axis];

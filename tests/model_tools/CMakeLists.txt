@@ -1,6 +1,7 @@
 # tests for model_tools (library + the hil-model executable)
 add_executable(test_model_tools
   c2d_lqr_test.cpp
+  robot_discrete_pid_test.cpp
   closed_loop_sim_test.cpp
   hil_model_process_test.cpp
   linearize_test.cpp

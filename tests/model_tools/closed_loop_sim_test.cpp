@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
+#include <utility>
 
 #include "hil/model/closed_loop_sim.hpp"
 #include "hil/plant/plant_factory.hpp"
@@ -58,6 +60,54 @@ TEST(ClosedLoopSim, RobotPaperPidFallsWithTheFirstMotor) {
   EXPECT_GT(weak.max_abs_balance_angle_rad, 1.0);  // fell
   EXPECT_TRUE(std::isfinite(paper2.max_abs_balance_angle_rad));
   EXPECT_TRUE(std::isfinite(physical2.max_abs_balance_angle_rad));
+}
+
+// The reference controller with its output applied one control period late (out[n] is written
+// at the next sample instant), as a slow DUT would.
+class OnePeriodLate final : public LoopController {
+ public:
+  explicit OnePeriodLate(std::unique_ptr<LoopController> inner) : inner_(std::move(inner)) {}
+  std::string_view name() const noexcept override { return "one period late"; }
+  double control_period_s() const noexcept override { return inner_->control_period_s(); }
+  void on_sensors(std::span<const std::int32_t> s) noexcept override { inner_->on_sensors(s); }
+  double update() noexcept override {
+    const double out = pending_;
+    pending_ = inner_->update();
+    return out;
+  }
+
+ private:
+  std::unique_ptr<LoopController> inner_;
+  double pending_ = 0.0;
+};
+
+TEST(ClosedLoopSim, RobotMotor2HoldsOnlyWhenThePidOutputIsLate) {
+  // The nonlinear plant (filter, IMU registers, 6 V clamp, battery ADC) agrees with the linear
+  // analysis of robot_discrete_pid_test.cpp: with the second motor the paper's discrete PID falls
+  // when its output is applied at the sample instant, and holds when it is applied one period
+  // later. With the first motor it falls either way.
+  SimOptions o;
+  o.duration_s = 5.0;
+  const auto run_preset = [&](const char* preset, bool late) {
+    auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
+    auto controller = make_reference_controller(*plant);
+    if (late) controller = std::make_unique<OnePeriodLate>(std::move(controller));
+    return run_closed_loop(*plant, *controller, o, nullptr);
+  };
+  for (const char* preset :
+       {"two_wheeled_robot_motor2.toml", "two_wheeled_robot_paper_motor2.toml"}) {
+    const auto at_once = run_preset(preset, false);
+    const auto late = run_preset(preset, true);
+    std::printf("%s, 5 s from 2 deg: max |psi| %.4f rad at once, %.4f rad one period late\n",
+                preset, at_once.max_abs_balance_angle_rad, late.max_abs_balance_angle_rad);
+    EXPECT_GT(at_once.max_abs_balance_angle_rad, 1.0) << preset;
+    EXPECT_LT(late.max_abs_balance_angle_rad, 0.05) << preset;
+    EXPECT_LT(std::abs(late.final_balance_angle_rad), 0.005) << preset;
+  }
+  const auto weak_late = run_preset("two_wheeled_robot.toml", true);
+  std::printf("two_wheeled_robot.toml one period late: max |psi| %.4f rad\n",
+              weak_late.max_abs_balance_angle_rad);
+  EXPECT_GT(weak_late.max_abs_balance_angle_rad, 1.0);
 }
 
 }  // namespace

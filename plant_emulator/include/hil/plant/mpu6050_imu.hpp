@@ -42,6 +42,12 @@ class Mpu6050Imu {
   // (k / sample_rate_hz) has been reached since the last sample.
   void update(double time_s, const std::array<double, 3>& specific_force_m_s2,
               const std::array<double, 3>& angular_rate_rad_s) noexcept;
+  // RT-safe. Whether update(time_s, ...) would sample: a plant evaluates the true signals only
+  // then (the registers hold in between).
+  bool sample_due(double time_s) const noexcept {
+    // A small tolerance so that float time accumulation does not skip a sample instant.
+    return !(time_s + 1e-9 * sample_period_s_ < next_sample_s_);
+  }
   // RT-safe. Samples now regardless of the sample clock.
   void sample(const std::array<double, 3>& specific_force_m_s2,
               const std::array<double, 3>& angular_rate_rad_s) noexcept;

@@ -7,6 +7,7 @@
 //
 // value_at_full may be below value_at_zero (a potentiometer wired the other way). Defaults are
 // ideal (no noise): a 12-bit converter over [-1, 1].
+#include <cmath>
 #include <cstdint>
 
 #include "hil/plant/gaussian_noise.hpp"
@@ -26,8 +27,15 @@ class PotentiometerAdc {
   // Throws std::invalid_argument naming the field and the allowed range.
   explicit PotentiometerAdc(const PotentiometerAdcParams& params = PotentiometerAdcParams{});
 
-  // RT-safe. Converts (draws one noise sample when noise_std > 0).
-  std::int32_t convert(double value) noexcept;
+  // RT-safe. Converts (draws one noise sample when noise_std > 0). Inline: the plants convert
+  // after every step.
+  std::int32_t convert(double value) noexcept {
+    const double code = std::round(
+        (value + noise_.sample(params_.noise_std) - params_.value_at_zero) * codes_per_unit_);
+    if (std::isnan(code) || code <= 0.0) return 0;
+    if (code >= static_cast<double>(max_code_)) return max_code_;
+    return static_cast<std::int32_t>(code);
+  }
   // RT-safe. The quantity a code stands for (no noise).
   double value(std::int32_t code) const noexcept;
   double quantum() const noexcept { return quantum_; }  // quantity per code (signed)

@@ -62,8 +62,13 @@ class TwoWheeledRobot final : public Plant {
                            std::span<double> dx) const noexcept override;
   double energy_J() const noexcept override { return total_energy_J(); }
 
-  // RT-safe. dx/dt at motor terminal voltage voltage_V.
+  // RT-safe. dx/dt at motor terminal voltage voltage_V (the entry kCurrent is 0 and ignored
+  // without inductance).
   State derivative(const State& x, double voltage_V, bool open_circuit) const noexcept;
+  // RT-safe. The same equations on the 4 mechanical states, for L = 0 (the current is algebraic):
+  // what step() integrates then.
+  Eigen::Vector4d mechanical_derivative(const Eigen::Vector4d& x, double voltage_V,
+                                        bool open_circuit) const noexcept;
   // RT-safe. Battery voltage (the bridge supply), e.g. as it sags.
   void set_battery_V(double battery_V) noexcept { hbridge_.set_supply_V(battery_V); }
 
@@ -79,7 +84,15 @@ class TwoWheeledRobot final : public Plant {
   const PotentiometerAdc& battery_adc() const noexcept { return battery_adc_; }
 
  private:
-  double wheel_drive_torque_Nm(const State& x, double voltage_V, bool open_circuit) const noexcept;
+  struct Accelerations {
+    double theta_ddot, psi_ddot;
+  };
+  // Torque of both motors on the wheels (its reaction on the body); current_A is the state entry,
+  // used only with inductance.
+  double wheel_drive_torque_Nm(double theta_dot, double psi_dot, double current_A, double voltage_V,
+                               bool open_circuit) const noexcept;
+  // The mass-matrix solve of the two Lagrange equations (header comment).
+  Accelerations accelerations(double psi, double psi_dot, double tau_Nm) const noexcept;
   void update_sensors() noexcept;
 
   TwoWheeledRobotParams params_;
@@ -92,6 +105,9 @@ class TwoWheeledRobot final : public Plant {
   Mpu6050Imu imu_;
   PotentiometerAdc battery_adc_;
   double stiff_rate_1_s_;  // fastest linear decay rate, for the sub-step count
+  // Sub-steps for the last dt (recomputed only when dt changes).
+  double substep_dt_s_ = 0.0;
+  int substeps_ = 1;
   std::array<std::int32_t, kSensorCount> sensors_{};
   State x_;
   double time_s_ = 0.0;
