@@ -71,8 +71,9 @@ void TwoWheeledRobot::set_actuators(std::span<const double> duty) noexcept {
   if (!duty.empty()) hbridge_.set_duty(duty[0]);
 }
 
-double TwoWheeledRobot::wheel_drive_torque_Nm(double theta_dot, double psi_dot, double current_A,
-                                              double voltage_V, bool open_circuit) const noexcept {
+inline double TwoWheeledRobot::wheel_drive_torque_Nm(double theta_dot, double psi_dot,
+                                                     double current_A, double voltage_V,
+                                                     bool open_circuit) const noexcept {
   const double motor_speed = params_.motor_speed_relative ? theta_dot + psi_dot : theta_dot;
   double current = 0.0;
   if (current_state_) {
@@ -83,8 +84,8 @@ double TwoWheeledRobot::wheel_drive_torque_Nm(double theta_dot, double psi_dot, 
   return kMotors * motor_.output_torque_Nm(current, motor_speed);
 }
 
-TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(double psi, double psi_dot,
-                                                              double tau_Nm) const noexcept {
+inline TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(double psi, double psi_dot,
+                                                                     double tau_Nm) const noexcept {
   const double s = std::sin(psi);
   const double c = std::cos(psi);
   const double r1 = tau_Nm - b_ * s * psi_dot * psi_dot;
@@ -110,8 +111,9 @@ TwoWheeledRobot::State TwoWheeledRobot::derivative(const State& x, double voltag
   return dx;
 }
 
-Eigen::Vector4d TwoWheeledRobot::mechanical_derivative(const Eigen::Vector4d& x, double voltage_V,
-                                                       bool open_circuit) const noexcept {
+inline Eigen::Vector4d TwoWheeledRobot::mechanical_derivative(const Eigen::Vector4d& x,
+                                                              double voltage_V,
+                                                              bool open_circuit) const noexcept {
   const double tau = wheel_drive_torque_Nm(x[kThetaDot], x[kPsiDot], 0.0, voltage_V, open_circuit);
   const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], tau);
   return {x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot};

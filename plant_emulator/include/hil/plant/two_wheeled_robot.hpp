@@ -65,10 +65,6 @@ class TwoWheeledRobot final : public Plant {
   // RT-safe. dx/dt at motor terminal voltage voltage_V (the entry kCurrent is 0 and ignored
   // without inductance).
   State derivative(const State& x, double voltage_V, bool open_circuit) const noexcept;
-  // RT-safe. The same equations on the 4 mechanical states, for L = 0 (the current is algebraic):
-  // what step() integrates then.
-  Eigen::Vector4d mechanical_derivative(const Eigen::Vector4d& x, double voltage_V,
-                                        bool open_circuit) const noexcept;
   // RT-safe. Battery voltage (the bridge supply), e.g. as it sags.
   void set_battery_V(double battery_V) noexcept { hbridge_.set_supply_V(battery_V); }
 
@@ -89,10 +85,15 @@ class TwoWheeledRobot final : public Plant {
   };
   // Torque of both motors on the wheels (its reaction on the body); current_A is the state entry,
   // used only with inductance.
-  double wheel_drive_torque_Nm(double theta_dot, double psi_dot, double current_A, double voltage_V,
-                               bool open_circuit) const noexcept;
+  inline double wheel_drive_torque_Nm(double theta_dot, double psi_dot, double current_A,
+                                      double voltage_V, bool open_circuit) const noexcept;
   // The mass-matrix solve of the two Lagrange equations (header comment).
-  Accelerations accelerations(double psi, double psi_dot, double tau_Nm) const noexcept;
+  inline Accelerations accelerations(double psi, double psi_dot, double tau_Nm) const noexcept;
+  // derivative() on the 4 mechanical states, for L = 0 (the current is algebraic): what step()
+  // integrates then. These three are inline (defined in the .cpp) so that they inline into
+  // step(); private, so no other translation unit uses them.
+  inline Eigen::Vector4d mechanical_derivative(const Eigen::Vector4d& x, double voltage_V,
+                                               bool open_circuit) const noexcept;
   void update_sensors() noexcept;
 
   TwoWheeledRobotParams params_;
