@@ -81,11 +81,12 @@ class OnePeriodLate final : public LoopController {
   double pending_ = 0.0;
 };
 
-TEST(ClosedLoopSim, RobotMotor2HoldsOnlyWhenThePidOutputIsLate) {
-  // The nonlinear plant (filter, IMU registers, 6 V clamp, battery ADC) agrees with the linear
-  // analysis of robot_discrete_pid_test.cpp: with the second motor the paper's discrete PID falls
-  // when its output is applied at the sample instant, and holds when it is applied one period
-  // later. With the first motor it falls either way.
+TEST(ClosedLoopSim, RobotMotor2FallsAlsoWhenThePidOutputIsLate) {
+  // The linear analysis (robot_discrete_pid_test.cpp) finds the sampled motor-2 loop stable when
+  // the PID output is applied one period late (largest |z| 0.961). The emulated loop does not
+  // follow it: with the filter, the IMU registers, the 6 V clamp (2 deg asks for 7.7 V at once)
+  // and the battery ADC the robot falls from 2 deg either way, with both motors. Pinned so that a
+  // change of this behaviour is seen; docs/models.md.
   SimOptions o;
   o.duration_s = 5.0;
   const auto run_preset = [&](const char* preset, bool late) {
@@ -94,20 +95,15 @@ TEST(ClosedLoopSim, RobotMotor2HoldsOnlyWhenThePidOutputIsLate) {
     if (late) controller = std::make_unique<OnePeriodLate>(std::move(controller));
     return run_closed_loop(*plant, *controller, o, nullptr);
   };
-  for (const char* preset :
-       {"two_wheeled_robot_motor2.toml", "two_wheeled_robot_paper_motor2.toml"}) {
+  for (const char* preset : {"two_wheeled_robot_motor2.toml", "two_wheeled_robot_paper_motor2.toml",
+                             "two_wheeled_robot.toml"}) {
     const auto at_once = run_preset(preset, false);
     const auto late = run_preset(preset, true);
     std::printf("%s, 5 s from 2 deg: max |psi| %.4f rad at once, %.4f rad one period late\n",
                 preset, at_once.max_abs_balance_angle_rad, late.max_abs_balance_angle_rad);
     EXPECT_GT(at_once.max_abs_balance_angle_rad, 1.0) << preset;
-    EXPECT_LT(late.max_abs_balance_angle_rad, 0.05) << preset;
-    EXPECT_LT(std::abs(late.final_balance_angle_rad), 0.005) << preset;
+    EXPECT_GT(late.max_abs_balance_angle_rad, 1.0) << preset;
   }
-  const auto weak_late = run_preset("two_wheeled_robot.toml", true);
-  std::printf("two_wheeled_robot.toml one period late: max |psi| %.4f rad\n",
-              weak_late.max_abs_balance_angle_rad);
-  EXPECT_GT(weak_late.max_abs_balance_angle_rad, 1.0);
 }
 
 }  // namespace
