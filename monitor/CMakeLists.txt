@@ -24,5 +24,5 @@ target_link_libraries(hil_monitor
 hil_warnings(hil_monitor)
 
 add_executable(hil-monitor app/hil_monitor_main.cpp)
-target_link_libraries(hil-monitor PRIVATE hil_monitor CLI11::CLI11 fmt::fmt)
+target_link_libraries(hil-monitor PRIVATE hil_monitor hil_rt CLI11::CLI11 fmt::fmt)
 hil_warnings(hil-monitor)

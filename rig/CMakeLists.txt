@@ -1,6 +1,7 @@
 # hil_rig_core: the rig's parts (loop task, DUT process, telemetry pump, report); hil-rig: the process.
 add_library(hil_rig_core
   src/rig_event.cpp
+  src/event_log.cpp
   src/rig_loop.cpp
   src/dut_process.cpp
   src/telemetry_pump.cpp

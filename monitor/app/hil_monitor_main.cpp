@@ -26,6 +26,7 @@
 #include "hil/monitor/telemetry_monitor.hpp"
 #include "hil/monitor/telemetry_subscriber.hpp"
 #include "hil/monitor/telemetry_topic.hpp"
+#include "hil/rt/heap_reserve.hpp"
 
 namespace {
 
@@ -75,6 +76,7 @@ struct Options {
   double idle_timeout_s = 5;
   std::string report_json;
   bool quiet = false;
+  int heap_reserve_mib = 16;
 };
 
 }  // namespace
@@ -103,7 +105,16 @@ int main(int argc, char** argv) {
       ->check(seconds_in(0.001, 86400));
   app.add_option("--report-json", opt.report_json, "write the final report as JSON to FILE");
   app.add_flag("--quiet", opt.quiet, "no per-second lines (final report only)");
+  app.add_option("--heap-reserve-mib", opt.heap_reserve_mib,
+                 "pre-touched heap kept for DDS buffers and history caches, so that RSS stays flat "
+                 "in a long run (0: none)")
+      ->check(CLI::Range(0, 1024));
   CLI11_PARSE(app, argc, argv);
+  // Before DDS starts its threads (they keep the malloc arena they start on).
+  if (opt.heap_reserve_mib > 0) {
+    fmt::print(stderr, "hil-monitor: {}\n",
+               hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
+  }
 
   // Before anything that takes time, so that SIGINT/SIGTERM always end with a report.
   install_stop_handlers();
@@ -195,7 +206,13 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     int exit_code = 0;
     if (report_file.is_open()) {
-      report_file << monitor.report_json(ended_by, elapsed_s, dds_lost).dump(2) << '\n';
+      nlohmann::json report = monitor.report_json(ended_by, elapsed_s, dds_lost);
+      const hil::rt::HeapFigures heap = hil::rt::heap_figures();
+      report["heap"] = {{"reserve_bytes", static_cast<uint64_t>(opt.heap_reserve_mib) << 20},
+                        {"heap_bytes", heap.heap_bytes},
+                        {"in_use_bytes", heap.in_use_bytes},
+                        {"mmap_bytes", heap.mmap_bytes}};
+      report_file << report.dump(2) << '\n';
       report_file.close();
       if (!report_file) {
         fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);

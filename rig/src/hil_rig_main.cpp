@@ -7,11 +7,13 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "hil/link/can_bus_load.hpp"
 #include "hil/link/can_frame_log.hpp"
@@ -30,6 +32,7 @@
 #include "hil/rig/systemd_notifier.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/heap_reserve.hpp"
 #include "hil/rt/periodic_loop.hpp"
 
 namespace fs = std::filesystem;
@@ -74,6 +77,34 @@ struct Options {
   std::string report_json;
   bool quiet = false;
   double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)
+  double debug_leak_kib_per_s = 0;  // test hook for the soak's leak check (hidden option)
+  int heap_reserve_mib = 16;
+};
+
+// The soak's leak check must be able to fail: --debug-leak-kib-per-s makes the main thread (not
+// the loop thread) allocate, touch and keep memory at a steady rate while the run lasts.
+class DebugLeak {
+ public:
+  explicit DebugLeak(double kib_per_s)
+      : kib_per_s_(kib_per_s), start_ns_(hil::rt::monotonic_ns()) {}
+  void tick() {
+    if (kib_per_s_ <= 0) return;
+    const double due_kib =
+        kib_per_s_ * static_cast<double>(hil::rt::monotonic_ns() - start_ns_) / 1e9;
+    while (static_cast<double>(leaked_kib_) + 1 <= due_kib) {
+      auto block = std::make_unique<char[]>(1024);
+      std::memset(block.get(), 0x5a, 1024);  // resident, not just reserved
+      blocks_.push_back(std::move(block));
+      ++leaked_kib_;
+    }
+  }
+  uint64_t leaked_kib() const { return leaked_kib_; }
+
+ private:
+  double kib_per_s_;
+  int64_t start_ns_;
+  uint64_t leaked_kib_ = 0;
+  std::vector<std::unique_ptr<char[]>> blocks_;
 };
 
 // Finds config/plants/<plant>.toml: in the working directory, then beside the build tree or the
@@ -105,6 +136,10 @@ sigset_t stop_signals() {
 }
 
 int run(const Options& opt) {
+  // Before DDS and the rig's threads start (threads keep the malloc arena they start on).
+  if (opt.heap_reserve_mib > 0) {
+    spdlog::info("{}", hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
+  }
   const sigset_t signals = stop_signals();
   // Threads created from here on inherit the blocked mask; only main() takes the signals.
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
@@ -307,7 +342,9 @@ int run(const Options& opt) {
           ? INT64_MAX
           : hil::rt::monotonic_ns() +
                 static_cast<int64_t>((opt.duration_s * 2 + opt.wait_for_dut_s + 10) * 1e9);
+  DebugLeak leak(opt.debug_leak_kib_per_s);
   while (!task->finished()) {
+    leak.tick();
     const int sig = sigtimedwait(&signals, nullptr, &tick);
     if (sig == SIGINT || sig == SIGTERM) {
       spdlog::warn("signal {} received: stopping at the next cycle boundary", sig);
@@ -322,6 +359,8 @@ int run(const Options& opt) {
       break;
     }
   }
+  if (leak.leaked_kib() > 0)
+    spdlog::warn("--debug-leak-kib-per-s: leaked {} KiB", leak.leaked_kib());
   notifier.notify_stopping(interrupted ? "stopping on signal" : "run finished");
   counted.release_stall();
   loop->stop();
@@ -357,6 +396,11 @@ int run(const Options& opt) {
   auto report = hil::rig::make_report(run, task->results(), loop->stats(), link->stats(), tf,
                                       pump.events(), lc);
   report["interrupted"] = interrupted;
+  const hil::rt::HeapFigures heap = hil::rt::heap_figures();
+  report["heap"] = {{"reserve_bytes", static_cast<uint64_t>(opt.heap_reserve_mib) << 20},
+                    {"heap_bytes", heap.heap_bytes},
+                    {"in_use_bytes", heap.in_use_bytes},
+                    {"mmap_bytes", heap.mmap_bytes}};
   if (can_link != nullptr) {
     if (can_log) can_log->close();
     const auto& c = can_link->can_stats();
@@ -498,11 +542,19 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"catch-up", "skip"}));
   app.add_option("--report-json", opt.report_json, "also write the report as JSON to this file");
   app.add_flag("--quiet", opt.quiet, "no text report");
+  app.add_option("--heap-reserve-mib", opt.heap_reserve_mib,
+                 "pre-touched heap kept for DDS buffers and history caches, so that RSS stays flat "
+                 "in a long run (0: none)")
+      ->check(CLI::Range(0, 1024));
   // Test hook (hidden): the loop thread stalls S seconds after its first cycle, until shutdown, so
   // that tests can check that the systemd watchdog pings stop. Never set this in a service.
   app.add_option("--debug-stall-after", opt.debug_stall_after_s)
       ->group("")
       ->check(CLI::Range(0.0, 1e7));
+  // Test hook (hidden): leak memory at this rate, so that tests can check that a soak fails on it.
+  app.add_option("--debug-leak-kib-per-s", opt.debug_leak_kib_per_s)
+      ->group("")
+      ->check(CLI::Range(0.0, 1e5));
   // hil-rig bench-timing: the rig's loop against cyclictest on the same CPU (docs/timing.md).
   hil::rig::BenchTimingOptions bench;
   CLI::App* bench_cmd = app.add_subcommand(

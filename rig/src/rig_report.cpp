@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hil::rig {
@@ -24,7 +25,7 @@ nlohmann::json histogram_json(const Histogram& h) {
 
 nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop,
                            const rt::LoopStats& timing, const link::LinkStats& link,
-                           const TelemetryFigures& telemetry, const std::vector<RigEvent>& events,
+                           const TelemetryFigures& telemetry, const RigEventLog& events,
                            const RigLoopConfig& loop_config) {
   nlohmann::json j;
   j["rig"] = {{"name", run.rig_name},
@@ -80,13 +81,21 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
                     {"published", telemetry.published},
                     {"publish_errors", telemetry.publish_errors}};
   nlohmann::json ev = nlohmann::json::array();
-  for (const auto& e : events) {
+  for (const auto& e : events.kept()) {
     ev.push_back({{"kind", to_string(e.kind)},
                   {"sim_time_s", e.sim_time_s},
                   {"time_ns", e.time_ns},
                   {"value_ms", static_cast<double>(e.value) / 1e6}});
   }
-  j["events"] = ev;
+  j["events"] = ev;  // the first and the last RigEventLog::kKeep events
+  nlohmann::json counts = nlohmann::json::object();
+  for (std::size_t k = 0; k < RigEventLog::kKinds; ++k) {
+    const auto kind = static_cast<RigEventKind>(k);
+    counts[to_string(kind)] = events.count(kind);
+  }
+  j["event_counts"] = counts;
+  j["events_total"] = events.total();
+  j["events_not_listed"] = events.dropped();
   return j;
 }
 
@@ -134,7 +143,13 @@ std::string report_to_text(const nlohmann::json& r) {
   s += fmt::format("  telemetry   : {} samples pushed, {} queue drops, {} published, {} errors\n",
                    t["pushed"].get<uint64_t>(), t["queue_drops"].get<uint64_t>(),
                    t["published"].get<uint64_t>(), t["publish_errors"].get<uint64_t>());
+  const std::size_t first_block = std::min<std::size_t>(r["events"].size(), RigEventLog::kKeep);
+  std::size_t i = 0;
   for (const auto& e : r["events"]) {
+    if (i++ == first_block && r.value("events_not_listed", uint64_t{0}) > 0) {
+      s += fmt::format("  event       : ... {} events not listed (counts: {})\n",
+                       r["events_not_listed"].get<uint64_t>(), r["event_counts"].dump());
+    }
     s += fmt::format("  event       : {} at t_sim={:.3f} s{}\n", e["kind"].get<std::string>(),
                      e["sim_time_s"].get<double>(),
                      e["value_ms"].get<double>() > 0

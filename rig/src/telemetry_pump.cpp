@@ -8,9 +8,7 @@ namespace hil::rig {
 
 TelemetryPump::TelemetryPump(TelemetryQueue& telemetry, EventQueue& events,
                              monitor::TelemetryPublisher* publisher)
-    : telemetry_(telemetry), events_(events), publisher_(publisher) {
-  events_log_.reserve(1024);
-}
+    : telemetry_(telemetry), events_(events), publisher_(publisher) {}
 
 TelemetryPump::~TelemetryPump() {
   stop();
@@ -49,7 +47,7 @@ void TelemetryPump::drain() {
   }
   RigEvent ev;
   while (events_.try_pop(ev)) {
-    events_log_.push_back(ev);
+    events_log_.add(ev);
     const auto level = ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kLinkDown ||
                                ev.kind == RigEventKind::kDutWaitTimedOut
                            ? spdlog::level::warn

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "hil/soak/linear_fit.hpp"
 
@@ -180,6 +181,15 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   // Resources.
   j["processes"] = nlohmann::json::array();
   for (const auto& p : rec.processes) j["processes"].push_back(process_trend(p, a.warmup_s));
+
+  // The processes' own heap figures at exit (hil-rig / hil-monitor --heap-reserve-mib): whether
+  // live memory stayed inside the pre-touched reserve, which keeps RSS flat.
+  j["heap"] = nlohmann::json::object();
+  for (const auto& [name, report] : {std::pair{"rig", &rig}, std::pair{"monitor", &mon}}) {
+    if (!report->is_null() && report->contains("heap") && (*report)["heap"].is_object()) {
+      j["heap"][name] = (*report)["heap"];
+    }
+  }
 
   // Loop timing.
   const MonitorSecond last = rec.seconds.empty() ? MonitorSecond{} : rec.seconds.back();
@@ -401,6 +411,17 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
         f(p["rss_first_kib"]), f(p["rss_last_kib"]), f(p["rss_min_kib"]), f(p["rss_max_kib"]),
         p["rss_slope_kib_per_h"].get<double>(), p["rss_r_squared"].get<double>(), f(p["fds_first"]),
         f(p["fds_last"]), f(p["fds_max"]));
+  }
+
+  if (j.contains("heap") && !j["heap"].empty()) {
+    s += "\nHeap at exit (glibc figures reported by the process; RSS stays flat while the heap "
+         "stays within its pre-touched reserve):\n\n| process | reserve | heap | in use at exit |\n"
+         "|---|---|---|---|\n";
+    for (const auto& [name, h] : j["heap"].items()) {
+      s += fmt::format(
+          "| {} | {} KiB | {} KiB | {} KiB |\n", name, h.value("reserve_bytes", uint64_t{0}) / 1024,
+          h.value("heap_bytes", uint64_t{0}) / 1024, h.value("in_use_bytes", uint64_t{0}) / 1024);
+    }
   }
 
   const auto& t = j["timing"];

@@ -8,3 +8,8 @@ add_executable(test_dut_process test_dut_process.cpp)
 target_link_libraries(test_dut_process PRIVATE hil_rig_core hil_test_process GTest::gtest_main)
 hil_warnings(test_dut_process)
 gtest_discover_tests(test_dut_process DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+add_executable(test_event_log test_event_log.cpp)
+target_link_libraries(test_event_log PRIVATE hil_rig_core hil_test_alloc_counter GTest::gtest_main)
+hil_warnings(test_event_log)
+gtest_discover_tests(test_event_log DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30)

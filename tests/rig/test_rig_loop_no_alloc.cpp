@@ -118,13 +118,8 @@ TEST(RigLoop, NoHeapAllocationOnTheLoopThreadWithEveryFeatureOn) {
   EXPECT_GT(r.actuator_frames, 100u);
   EXPECT_GT(r.telemetry_pushed, 1'000u);
   EXPECT_GT(publisher->published(), 1'000u);
-  bool silent = false, back = false;
-  for (const auto& e : pump.events()) {
-    silent |= e.kind == hil::rig::RigEventKind::kDutSilent;
-    back |= e.kind == hil::rig::RigEventKind::kDutBack;
-  }
-  EXPECT_TRUE(silent);
-  EXPECT_TRUE(back);
+  EXPECT_GT(pump.events().count(hil::rig::RigEventKind::kDutSilent), 0u);
+  EXPECT_GT(pump.events().count(hil::rig::RigEventKind::kDutBack), 0u);
 }
 
 }  // namespace

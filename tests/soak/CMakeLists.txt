@@ -3,7 +3,8 @@
 add_executable(test_soak test_linear_fit.cpp test_soak_record.cpp test_soak_analysis.cpp
   test_soak_config.cpp)
 target_link_libraries(test_soak PRIVATE hil_soak_core hil_test_process GTest::gtest_main)
-target_compile_definitions(test_soak PRIVATE HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(test_soak PRIVATE HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HIL_SOAK_CI_CONFIG="${CMAKE_SOURCE_DIR}/config/soak-ci.toml")
 hil_warnings(test_soak)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 30)
 
@@ -12,6 +13,7 @@ target_link_libraries(test_soak_e2e PRIVATE hil_test_process nlohmann_json::nloh
 target_compile_definitions(test_soak_e2e PRIVATE
   HIL_SOAK="$<TARGET_FILE:hil-soak>"
   HIL_SOAK_SHORT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-short.toml"
+  HIL_SOAK_LEAK_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-leak.toml"
   HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_soak_e2e hil-soak hil-rig hil-fw hil-monitor)
 hil_warnings(test_soak_e2e)

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hil/soak/soak_analysis.hpp"
+#include "hil/soak/soak_config.hpp"
 
 using namespace hil::soak;
 
@@ -119,4 +122,52 @@ TEST(SoakAnalysis, PartialRecordIsMarkedAndFailsTheCleanExitCheck) {
   const std::string md = report_markdown(a, "trends.svg");
   EXPECT_NE(md.find("partial record"), std::string::npos);
   EXPECT_NE(md.find("![trends](trends.svg)"), std::string::npos);
+}
+
+// The CI soak's own thresholds (config/soak-ci.toml) on a record shaped like its run: 300 s sampled
+// every 5 s, start-up growth inside the warm-up and page-sized (4 KiB) RSS noise afterwards. A
+// process leaking 1 MiB/h must fail the verdict; the same record without the leak must pass.
+namespace {
+
+SoakRecord ci_shaped(int leaking_process, double leak_kib_per_h) {
+  SoakRecord r = synthetic(0);
+  const double base[] = {133000, 24000, 6068};
+  for (std::size_t p = 0; p < r.processes.size(); ++p) {
+    ResourceSeries& s = r.processes[p];
+    s.t_s.clear();
+    s.rss_kib.clear();
+    s.fds.clear();
+    for (int i = 0; i <= 60; ++i) {
+      const double t = i * 5.0;
+      const double start_up = t < 40 ? 30000 * (40 - t) / 40 : 0;  // ends inside the warm-up
+      const double noise = (i % 7 == 3) ? 4 : 0;                   // a page now and then
+      const double leak = static_cast<int>(p) == leaking_process ? leak_kib_per_h * t / 3600 : 0;
+      s.t_s.push_back(t);
+      // RSS moves in whole pages.
+      s.rss_kib.push_back(4 * std::floor((base[p] - start_up + noise + leak) / 4));
+      s.fds.push_back(11);
+    }
+  }
+  r.seconds.resize(300);
+  r.duration_s = 300;
+  return r;
+}
+
+}  // namespace
+
+TEST(SoakAnalysis, CiThresholdsFailALeakOfOneMebibytePerHourInAnyProcess) {
+  const SoakConfig cfg = load_soak_config(HIL_SOAK_CI_CONFIG);
+  ASSERT_TRUE(cfg.thresholds.rss_slope_kib_per_h_max.has_value());
+  const auto flat = analyse_soak(ci_shaped(-1, 0), cfg);
+  for (const char* n : {"rig", "monitor", "firmware"}) {
+    EXPECT_EQ(check(flat, std::string(n) + " RSS slope")["result"], "pass") << flat["processes"];
+    EXPECT_EQ(check(flat, std::string(n) + " RSS growth after warm-up")["result"], "pass");
+  }
+  const char* names[] = {"rig", "monitor", "firmware"};
+  for (int p = 0; p < 3; ++p) {
+    const auto leaking = analyse_soak(ci_shaped(p, 1024), cfg);
+    EXPECT_EQ(leaking["verdict"], "fail") << names[p];
+    EXPECT_EQ(check(leaking, std::string(names[p]) + " RSS slope")["result"], "fail")
+        << leaking["processes"][p];
+  }
 }

@@ -10,8 +10,7 @@
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-// Known failure at the end of session 1 (issue 7 left open): disabled, reported in the note.
-TEST(SoakEndToEnd, DISABLED_ShortRunPassesAndWritesTheReport) {
+TEST(SoakEndToEnd, ShortRunPassesAndWritesTheReport) {
   const std::string dir = hil::test::make_temp_dir() + "/run";
   hil::test::Process soak({HIL_SOAK, "run", "--config", HIL_SOAK_SHORT_CONFIG, "--out", dir},
                           dir + ".log");
@@ -37,6 +36,37 @@ TEST(SoakEndToEnd, DISABLED_ShortRunPassesAndWritesTheReport) {
   EXPECT_NE(md.find("KiB/h"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir + "/trends.svg"));
   EXPECT_NE(hil::test::read_file(dir + "/trends.svg").find("<svg"), std::string::npos);
+}
+
+// The leak check can fail: a rig that leaks 16 KiB/s (hidden --debug-leak-kib-per-s) fails the
+// RSS slope and growth checks on its real /proc samples, and the soak exits 1.
+TEST(SoakEndToEnd, ALeakingRigFailsTheVerdict) {
+  const std::string dir = hil::test::make_temp_dir() + "/run";
+  hil::test::Process soak({HIL_SOAK, "run", "--config", HIL_SOAK_LEAK_CONFIG, "--out", dir},
+                          dir + ".log");
+  const int rc = soak.wait(200s);
+  const std::string log = hil::test::read_file(dir + ".log");
+  ASSERT_TRUE(fs::exists(dir + "/soak-report.json")) << log;
+  const auto report = nlohmann::json::parse(hil::test::read_file(dir + "/soak-report.json"));
+  EXPECT_EQ(rc, 1) << log;
+  EXPECT_EQ(report["verdict"], "fail");
+  EXPECT_EQ(report["run"]["rig_exit"], 0) << log;
+  bool slope_checked = false, growth_checked = false;
+  for (const auto& c : report["checks"]) {
+    if (c["name"] == "rig RSS slope") {
+      slope_checked = true;
+      EXPECT_EQ(c["result"], "fail") << c.dump();
+      // 16 KiB/s is 57 600 KiB/h; allow for the loaded machine's sampling jitter.
+      EXPECT_GT(c["measured"].get<double>(), 30000.0) << c.dump();
+    }
+    if (c["name"] == "rig RSS growth after warm-up") {
+      growth_checked = true;
+      EXPECT_EQ(c["result"], "fail") << c.dump();
+    }
+  }
+  EXPECT_TRUE(slope_checked && growth_checked) << report["checks"].dump(2);
+  EXPECT_NE(hil::test::read_file(dir + "/rig.txt").find("--debug-leak-kib-per-s: leaked"),
+            std::string::npos);
 }
 
 TEST(SoakEndToEnd, ReportFromARecordedUnfinishedRun) {

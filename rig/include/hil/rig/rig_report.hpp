@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "hil/link/framed_link.hpp"
-#include "hil/rig/rig_event.hpp"
+#include "hil/rig/event_log.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rt/periodic_loop.hpp"
 
@@ -26,7 +26,7 @@ struct TelemetryFigures {
 
 nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop,
                            const rt::LoopStats& timing, const link::LinkStats& link,
-                           const TelemetryFigures& telemetry, const std::vector<RigEvent>& events,
+                           const TelemetryFigures& telemetry, const RigEventLog& events,
                            const RigLoopConfig& loop_config);
 
 std::string report_to_text(const nlohmann::json& report);

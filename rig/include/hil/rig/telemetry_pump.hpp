@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hil/monitor/telemetry_publisher.hpp"
+#include "hil/rig/event_log.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rt/rt_log_drain.hpp"
 
@@ -29,7 +30,7 @@ class TelemetryPump {
   void stop();
 
   uint64_t samples_drained() const { return drained_.load(); }
-  const std::vector<RigEvent>& events() const { return events_log_; }  // after stop()
+  const RigEventLog& events() const { return events_log_; }  // after stop()
 
  private:
   void run();
@@ -42,7 +43,7 @@ class TelemetryPump {
   std::unique_ptr<rt::RtLogDrain> log_drain_;
   rt::TimingSnapshot last_timing_{};
   std::atomic<uint64_t> timing_snapshots_{0};
-  std::vector<RigEvent> events_log_;
+  RigEventLog events_log_;  // bounded: first and last events, counts per kind
   std::atomic<uint64_t> drained_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -1,0 +1,37 @@
+#include "hil/rt/heap_reserve.hpp"
+
+#include <malloc.h>
+
+#include <cstdlib>
+#include <cstring>
+
+namespace hil::rt {
+
+std::string reserve_heap(std::size_t bytes) {
+  // Every thread on the main arena: one pool to pre-touch, one high-water mark.
+  const bool arena = mallopt(M_ARENA_MAX, 1) == 1;
+  // Large blocks (Cyclone's receive buffers) from the heap, freed memory kept for reuse.
+  const bool no_mmap = mallopt(M_MMAP_MAX, 0) == 1;
+  const bool no_trim = mallopt(M_TRIM_THRESHOLD, -1) == 1;
+  if (!arena || !no_mmap || !no_trim) {
+    return "heap reserve: malloc tuning NOT available (sanitizer build?); RSS may creep up";
+  }
+  void* block = std::malloc(bytes);
+  if (block == nullptr) return "heap reserve: could not allocate " + std::to_string(bytes) + " B";
+  std::memset(block, 0, bytes);
+  asm volatile("" : : "r"(block) : "memory");  // keep the writes: the point is touching the pages
+  std::free(block);
+  return "heap reserve: " + std::to_string(bytes / 1024) +
+         " KiB touched and kept (one arena, no mmap, no trim)";
+}
+
+HeapFigures heap_figures() {
+  const struct mallinfo2 m = mallinfo2();
+  HeapFigures f;
+  f.heap_bytes = m.arena;
+  f.mmap_bytes = m.hblkhd;
+  f.in_use_bytes = m.uordblks + m.hblkhd;
+  return f;
+}
+
+}  // namespace hil::rt
