@@ -150,6 +150,12 @@ int main(int argc, char** argv) {
     std::vector<hil::monitor::ReceivedTelemetry> batch(
         hil::monitor::TelemetrySubscriber::kTakeBatch);
 
+    // Again after start-up: the reserve must be free on top of what start-up took from it.
+    if (opt.heap_reserve_mib > 0) {
+      fmt::print(stderr, "hil-monitor: after start-up: {}\n",
+                 hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
+    }
+
     constexpr int64_t kSecondNs = 1'000'000'000;
     const int64_t start_ns = monotonic_now_ns();
     const int64_t duration_ns = seconds_to_ns(opt.duration_s);

@@ -334,6 +334,12 @@ int run(const Options& opt) {
     }
   }
 
+  // Again after start-up: the reserve must be free on top of what start-up took from it.
+  if (opt.heap_reserve_mib > 0) {
+    spdlog::info("after start-up: {}",
+                 hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
+  }
+
   // Wait for the end of the run, or a signal. A second signal kills at once (default action).
   bool interrupted = false;
   const timespec tick = hil::rt::to_timespec(20'000'000);

@@ -1,9 +1,9 @@
 #include "hil/rt/heap_reserve.hpp"
 
 #include <malloc.h>
+#include <unistd.h>
 
 #include <cstdlib>
-#include <cstring>
 
 namespace hil::rt {
 
@@ -18,8 +18,12 @@ std::string reserve_heap(std::size_t bytes) {
   }
   void* block = std::malloc(bytes);
   if (block == nullptr) return "heap reserve: could not allocate " + std::to_string(bytes) + " B";
-  std::memset(block, 0, bytes);
-  asm volatile("" : : "r"(block) : "memory");  // keep the writes: the point is touching the pages
+  // A write to every page. Not memset(0): GCC turns malloc + memset(0) into calloc, and calloc
+  // skips clearing memory fresh from the kernel, so nothing would be touched.
+  const long page = sysconf(_SC_PAGESIZE);
+  const std::size_t step = page > 0 ? static_cast<std::size_t>(page) : 4096;
+  volatile unsigned char* bytes_ptr = static_cast<unsigned char*>(block);
+  for (std::size_t i = 0; i < bytes; i += step) bytes_ptr[i] = 0x5a;
   std::free(block);
   return "heap reserve: " + std::to_string(bytes / 1024) +
          " KiB touched and kept (one arena, no mmap, no trim)";

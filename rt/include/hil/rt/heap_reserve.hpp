@@ -14,7 +14,8 @@
 
 namespace hil::rt {
 
-// Call first thing in main(), before any thread exists (threads keep the arena they started on).
+// Call first thing in main(), before any thread exists (threads keep the arena they started on),
+// and again once start-up is done, so that the reserve is free on top of what start-up used.
 // Returns a line for the start-up log.
 std::string reserve_heap(std::size_t bytes);
 
