@@ -78,7 +78,7 @@ struct Options {
   bool quiet = false;
   double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)
   double debug_leak_kib_per_s = 0;  // test hook for the soak's leak check (hidden option)
-  int heap_reserve_mib = 16;
+  int heap_reserve_mib = 32;        // covers a full writer history (10 000 samples, ~1.5 KiB each)
 };
 
 // The soak's leak check must be able to fail: --debug-leak-kib-per-s makes the main thread (not
