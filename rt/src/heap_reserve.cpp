@@ -13,7 +13,10 @@ std::string reserve_heap(std::size_t bytes) {
   // Large blocks (Cyclone's receive buffers) from the heap, freed memory kept for reuse.
   const bool no_mmap = mallopt(M_MMAP_MAX, 0) == 1;
   const bool no_trim = mallopt(M_TRIM_THRESHOLD, -1) == 1;
-  if (!arena || !no_mmap || !no_trim) {
+  // Grow the heap by what is needed, not by glibc's 128 KiB padding: should live memory outgrow
+  // the reserve, RSS (mlocked in the rig) then rises by the real amount, not in 132 KiB steps.
+  const bool no_pad = mallopt(M_TOP_PAD, 0) == 1;
+  if (!arena || !no_mmap || !no_trim || !no_pad) {
     return "heap reserve: malloc tuning NOT available (sanitizer build?); RSS may creep up";
   }
   void* block = std::malloc(bytes);
@@ -26,7 +29,7 @@ std::string reserve_heap(std::size_t bytes) {
   for (std::size_t i = 0; i < bytes; i += step) bytes_ptr[i] = 0x5a;
   std::free(block);
   return "heap reserve: " + std::to_string(bytes / 1024) +
-         " KiB touched and kept (one arena, no mmap, no trim)";
+         " KiB touched and kept (one arena, no mmap, no trim, no top pad)";
 }
 
 HeapFigures heap_figures() {
