@@ -1,6 +1,8 @@
 # hil_rt: the real-time runtime (periodic loop, thread configuration, lock-free queues, statistics).
-add_library(hil_rt src/heap_reserve.cpp src/thread_config.cpp src/periodic_loop.cpp src/cyclic_executor.cpp src/rt_log.cpp
+add_library(hil_rt src/thread_config.cpp src/periodic_loop.cpp src/cyclic_executor.cpp src/rt_log.cpp
   src/rt_log_drain.cpp)
+# Heap reserve for long runs (issue 7, docs/soak.md).
+target_sources(hil_rt PRIVATE src/heap_reserve.cpp)
 target_include_directories(hil_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rt PUBLIC Threads::Threads PRIVATE spdlog::spdlog fmt::fmt)
 hil_warnings(hil_rt)
