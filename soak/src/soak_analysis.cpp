@@ -58,6 +58,20 @@ nlohmann::json process_trend(const ResourceSeries& s, double warmup_s) {
   j["rss_max_kib"] = *std::max_element(rss.begin(), rss.end());
   j["rss_growth_kib"] = rss.back() - rss.front();
   j["rss_slope_kib_per_h"] = rf.slope;
+  // Sustained growth: the lower of the slopes fitted to each half of the window. A leak grows RSS
+  // in both halves; a single bounded step (a high-water mark reached once) only in one, so it does
+  // not count as a slope (the growth check still sees it).
+  double sustained = rf.slope;
+  if (t_h.size() >= 8) {
+    const auto mid = static_cast<std::ptrdiff_t>(t_h.size() / 2);
+    const std::vector<double> t1(t_h.begin(), t_h.begin() + mid),
+        r1(rss.begin(), rss.begin() + mid);
+    const std::vector<double> t2(t_h.begin() + mid, t_h.end()), r2(rss.begin() + mid, rss.end());
+    const double s1 = fit_line(t1, r1).slope, s2 = fit_line(t2, r2).slope;
+    j["rss_slope_halves_kib_per_h"] = {s1, s2};
+    sustained = std::min(s1, s2);
+  }
+  j["rss_sustained_slope_kib_per_h"] = sustained;
   j["rss_intercept_kib"] = rf.intercept;
   j["rss_r_squared"] = rf.r_squared;
   j["fds_first"] = fds.front();
@@ -288,7 +302,8 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   for (const auto& p : j["processes"]) {
     const std::string n = p["name"].get<std::string>();
     const bool fitted = p.value("fitted", false);
-    c.max(n + " RSS slope", fitted ? p["rss_slope_kib_per_h"].get<double>() : std::nan(""),
+    c.max(n + " RSS slope",
+          fitted ? p["rss_sustained_slope_kib_per_h"].get<double>() : std::nan(""),
           t.rss_slope_kib_per_h_max, "KiB/h");
     c.max(n + " RSS growth after warm-up",
           fitted ? p["rss_growth_kib"].get<double>() : std::nan(""), t.rss_growth_kib_max, "KiB");
@@ -394,7 +409,9 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
   }
 
   s += "\n## Memory and file descriptors\n\nSlope: least squares over the samples after the "
-       "warm-up (start-up allocations are not a leak).\n\n"
+       "warm-up (start-up allocations are not a leak). Sustained: the lower of the slopes of the "
+       "two halves of that window (a leak grows in both; a single bounded step in one); the RSS "
+       "slope check uses it, the growth check sees any step.\n\n"
        "| process | samples | RSS at start | RSS first → last (after warm-up) | min / max | slope "
        "| R² | fds first → last (max) |\n"
        "|---|---|---|---|---|---|---|---|\n";
@@ -405,12 +422,12 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
       continue;
     }
     s += fmt::format(
-        "| {} | {} | {} KiB | {} → {} KiB | {} / {} KiB | {:+.1f} KiB/h | {:.2f} | {} → {} ({}) "
-        "|\n",
+        "| {} | {} | {} KiB | {} → {} KiB | {} / {} KiB | {:+.1f} KiB/h (sustained {:+.1f}) | "
+        "{:.2f} | {} → {} ({}) |\n",
         p["name"].get<std::string>(), f(p["samples_fitted"]), f(p["rss_at_start_kib"]),
         f(p["rss_first_kib"]), f(p["rss_last_kib"]), f(p["rss_min_kib"]), f(p["rss_max_kib"]),
-        p["rss_slope_kib_per_h"].get<double>(), p["rss_r_squared"].get<double>(), f(p["fds_first"]),
-        f(p["fds_last"]), f(p["fds_max"]));
+        p["rss_slope_kib_per_h"].get<double>(), p["rss_sustained_slope_kib_per_h"].get<double>(),
+        p["rss_r_squared"].get<double>(), f(p["fds_first"]), f(p["fds_last"]), f(p["fds_max"]));
   }
 
   if (j.contains("heap") && !j["heap"].empty()) {

@@ -171,3 +171,28 @@ TEST(SoakAnalysis, CiThresholdsFailALeakOfOneMebibytePerHourInAnyProcess) {
         << leaking["processes"][p];
   }
 }
+
+// One bounded step after the warm-up (a high-water mark reached once, here 100 KiB at 90 s) is not
+// a sustained slope; the growth check still reports it. A leak grows in both halves and fails.
+TEST(SoakAnalysis, ASingleStepIsNotASustainedSlopeButALeakIs) {
+  const SoakConfig cfg = load_soak_config(HIL_SOAK_CI_CONFIG);
+  SoakRecord r = ci_shaped(-1, 0);
+  for (std::size_t i = 0; i < r.processes[0].t_s.size(); ++i) {
+    if (r.processes[0].t_s[i] >= 90) r.processes[0].rss_kib[i] += 100;
+  }
+  const auto step = analyse_soak(r, cfg);
+  EXPECT_GT(step["processes"][0]["rss_slope_kib_per_h"].get<double>(), 512.0);
+  EXPECT_EQ(check(step, "rig RSS slope")["result"], "pass") << step["processes"][0];
+  EXPECT_DOUBLE_EQ(check(step, "rig RSS growth after warm-up")["measured"].get<double>(), 100.0);
+  // The same step on top of a 1 MiB/h leak: the leak still fails.
+  SoakRecord l = ci_shaped(0, 1024);
+  for (std::size_t i = 0; i < l.processes[0].t_s.size(); ++i) {
+    if (l.processes[0].t_s[i] >= 90) l.processes[0].rss_kib[i] += 100;
+  }
+  EXPECT_EQ(check(analyse_soak(l, cfg), "rig RSS slope")["result"], "fail");
+  // Larger steps fail on growth (limit 256 KiB).
+  for (std::size_t i = 0; i < r.processes[0].t_s.size(); ++i) {
+    if (r.processes[0].t_s[i] >= 200) r.processes[0].rss_kib[i] += 300;
+  }
+  EXPECT_EQ(check(analyse_soak(r, cfg), "rig RSS growth after warm-up")["result"], "fail");
+}
