@@ -178,7 +178,10 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
                               ? find_shipped_file(opt.bin_dir, "dds-loopback.xml")
                               : cfg.run.dds_config;
   std::string dut_cmd =
-      cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --link {tty}" : cfg.run.dut_cmd;
+      // A real board never gives up on a silent rig; the host firmware's 2 s default would end a
+      // soak at the first VM pause longer than that (seen on the development VM).
+      cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --link {tty} --rig-timeout 3600"
+                              : cfg.run.dut_cmd;
   if (const auto at = dut_cmd.find("{bindir}"); at != std::string::npos)
     dut_cmd.replace(at, 8, opt.bin_dir);
 

@@ -18,7 +18,7 @@ struct SoakRunConfig {
   double duration_s = 300;            // plant time the rig runs
   double sample_interval_s = 5;       // RSS / fd sampling period
   std::string dds_config;             // default: the shipped dds-loopback.xml
-  std::string dut_cmd;                // default: "<bindir>/hil-fw --link {tty}"
+  std::string dut_cmd;                // default: "<bindir>/hil-fw --link {tty} --rig-timeout 3600"
   std::vector<std::string> rig_args;  // appended to hil-rig's command line
   std::vector<std::string> monitor_args;
 };
