@@ -37,7 +37,11 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
   // Plant, pty link with the reference firmware, telemetry to DDS, RT log, stats: all on. Under
   // strace every syscall stops the thread, so the loop overruns; that exercises the overrun and
   // log paths too (no timing is asserted here).
+  // LeakSanitizer cannot run under ptrace: off for the traced processes in ASan builds (harmless
+  // otherwise); the untraced e2e tests keep it.
   Process rig({strace,
+               "-E",
+               "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1",
                "-f",
                "-qq",
                "-ff",
@@ -89,7 +93,12 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
   ASSERT_LT(first, last) << "the loop never slept: not the loop thread?";
   std::map<std::string, uint64_t> in_loop;
   for (std::size_t i = first; i <= last; ++i) ++in_loop[calls[i]];
-  const std::set<std::string> allowed = {"clock_nanosleep", "read", "write"};
+  std::set<std::string> allowed = {"clock_nanosleep", "read", "write"};
+#if defined(__SANITIZE_ADDRESS__)
+  // The ASan runtime probes memory through a pipe (pipe2 + write + close) in some of its checks:
+  // its calls, not the rig's; the plain build allows none of them.
+  allowed.insert({"pipe2", "close"});
+#endif
   std::ostringstream seen;
   for (const auto& [name, n] : in_loop) seen << name << " x" << n << "\n";
   for (const auto& [name, n] : in_loop) {

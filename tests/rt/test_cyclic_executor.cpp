@@ -34,9 +34,12 @@ CycleInfo cycle_at(uint64_t k) {
   return c;
 }
 
+// Base periods are long here on purpose: overruns are judged on the real clock, and a shared or
+// sanitizer-slowed machine stalls for far more than 100 us; only the slow task's busy wait may
+// cause one.
 TEST(CyclicExecutor, TasksRunAtTheirOwnRatesAndPhases) {
   Recorder rec;
-  auto ex = std::make_unique<CyclicExecutor>(100'000);
+  auto ex = std::make_unique<CyclicExecutor>(100'000'000);
   ex->add({"fast", 1, 0}, TaskFn::bind<&Recorder::on_fast>(&rec));
   ex->add({"slow", 10, 3}, TaskFn::bind<&Recorder::on_slow>(&rec));
   for (uint64_t k = 0; k < 40; ++k) ex->on_cycle(cycle_at(k));
@@ -48,14 +51,14 @@ TEST(CyclicExecutor, TasksRunAtTheirOwnRatesAndPhases) {
 
 TEST(CyclicExecutor, ATaskSlowerThanItsOwnPeriodCountsOverrunsPerTask) {
   Recorder rec;
-  rec.slow_busy_ns = 1'500'000;  // 1.5 ms for a task with a 1 ms period (10 x 100 us)
-  auto ex = std::make_unique<CyclicExecutor>(100'000);
+  rec.slow_busy_ns = 300'000'000;  // 300 ms for a task with a 200 ms period (10 x 20 ms)
+  auto ex = std::make_unique<CyclicExecutor>(20'000'000);
   ex->add({"fast", 1, 0}, TaskFn::bind<&Recorder::on_fast>(&rec));
   ex->add({"slow", 10, 0}, TaskFn::bind<&Recorder::on_slow>(&rec));
   for (uint64_t k = 0; k < 20; ++k) ex->on_cycle(cycle_at(k));
   EXPECT_EQ(ex->task_stats(1).overruns, 2u);
-  EXPECT_EQ(ex->task_stats(0).overruns, 0u);  // the fast task itself finished in time
-  EXPECT_GE(ex->task_stats(1).exec_time.max_ns(), 1'500'000);
+  EXPECT_EQ(ex->task_stats(0).overruns, 0u);              // the fast task itself finished in time
+  EXPECT_EQ(ex->task_stats(1).exec_time.overflow(), 2u);  // 300 ms is beyond the 10 ms histogram
 }
 
 TEST(CyclicExecutor, RejectsBadTaskDeclarations) {
