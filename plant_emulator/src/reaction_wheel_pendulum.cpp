@@ -67,20 +67,21 @@ void ReactionWheelPendulum::set_actuators(std::span<const double> duty) noexcept
   if (!duty.empty()) hbridge_.set_duty(duty[0]);
 }
 
-double ReactionWheelPendulum::motor_speed_rad_s(double theta_dot,
-                                                double wheel_speed) const noexcept {
+inline double ReactionWheelPendulum::motor_speed_rad_s(double theta_dot,
+                                                       double wheel_speed) const noexcept {
   return params_.motor_speed_relative ? wheel_speed - theta_dot : wheel_speed;
 }
 
-double ReactionWheelPendulum::current_A(double voltage_V, bool open_circuit,
-                                        double motor_speed) const noexcept {
+inline double ReactionWheelPendulum::current_A(double voltage_V, bool open_circuit,
+                                               double motor_speed) const noexcept {
   // Armature inductance is neglected (the paper gives none; L/R_a of small coreless motors is far
   // below the 5 ms control period).
   return motor_.current_A(voltage_V, motor_speed, open_circuit);
 }
 
-Eigen::Vector4d ReactionWheelPendulum::derivative(const Eigen::Vector4d& x, double voltage_V,
-                                                  bool open_circuit) const noexcept {
+inline Eigen::Vector4d ReactionWheelPendulum::rigid_derivative(const Eigen::Vector4d& x,
+                                                               double voltage_V,
+                                                               bool open_circuit) const noexcept {
   const double theta = x[kTheta];
   const double theta_dot = x[kThetaDot];
   const double wheel_speed = x[kWheelSpeed];
@@ -94,6 +95,11 @@ Eigen::Vector4d ReactionWheelPendulum::derivative(const Eigen::Vector4d& x, doub
       params_.pendulum_inertia_kgm2;
   const double wheel_accel = tau / params_.wheel_inertia_kgm2;
   return {theta_dot, theta_ddot, wheel_speed, wheel_accel};
+}
+
+Eigen::Vector4d ReactionWheelPendulum::derivative(const Eigen::Vector4d& x, double voltage_V,
+                                                  bool open_circuit) const noexcept {
+  return rigid_derivative(x, voltage_V, open_circuit);
 }
 
 ReactionWheelPendulum::BacklashState ReactionWheelPendulum::derivative_with_backlash(
@@ -209,10 +215,10 @@ void ReactionWheelPendulum::step(double dt_s) noexcept {
     for (int i = 0; i < static_cast<int>(substeps); ++i) step_with_backlash(h, v, open);
   } else {
     const Eigen::Vector4d x = x_.head<4>();
-    const Eigen::Vector4d k1 = derivative(x, v, open);
-    const Eigen::Vector4d k2 = derivative(x + (0.5 * dt_s) * k1, v, open);
-    const Eigen::Vector4d k3 = derivative(x + (0.5 * dt_s) * k2, v, open);
-    const Eigen::Vector4d k4 = derivative(x + dt_s * k3, v, open);
+    const Eigen::Vector4d k1 = rigid_derivative(x, v, open);
+    const Eigen::Vector4d k2 = rigid_derivative(x + (0.5 * dt_s) * k1, v, open);
+    const Eigen::Vector4d k3 = rigid_derivative(x + (0.5 * dt_s) * k2, v, open);
+    const Eigen::Vector4d k4 = rigid_derivative(x + dt_s * k3, v, open);
     x_.head<4>() = x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
 

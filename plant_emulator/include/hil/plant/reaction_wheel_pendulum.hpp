@@ -102,8 +102,12 @@ class ReactionWheelPendulum final : public Plant {
 
  private:
   // Speed the motor's back-emf and friction act on (wheel side of the gearbox).
-  double motor_speed_rad_s(double theta_dot, double wheel_speed) const noexcept;
-  double current_A(double voltage_V, bool open_circuit, double motor_speed) const noexcept;
+  inline double motor_speed_rad_s(double theta_dot, double wheel_speed) const noexcept;
+  inline double current_A(double voltage_V, bool open_circuit, double motor_speed) const noexcept;
+  // derivative() itself; inline (defined in the .cpp) so that the four RK4 stages of step() inline
+  // it instead of calling out of line. Private, so no other translation unit uses it.
+  inline Eigen::Vector4d rigid_derivative(const Eigen::Vector4d& x, double voltage_V,
+                                          bool open_circuit) const noexcept;
   BacklashState rk4_with_backlash(const BacklashState& x, double dt_s, double voltage_V,
                                   bool open_circuit) const noexcept;
   int contact_side(const BacklashState& x) const noexcept;  // -1, 0 (in the play), +1
