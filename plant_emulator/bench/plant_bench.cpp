@@ -225,6 +225,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
+    if (ns_.empty()) {
+      // --benchmark_report_aggregates_only hands the reporter no single repetitions.
+      std::printf(
+          "\nno per-repetition times to compare: run without "
+          "--benchmark_report_aggregates_only for the ratios\n");
+      return;
+    }
     std::printf(
         "\nplant step incl. sensors (target <= 300 ns) and interface/hand-written ratio "
         "(target <= 1.3), CPU time, median of %zu repetition(s):\n",
