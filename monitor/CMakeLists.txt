@@ -3,10 +3,19 @@
 # idlc's C generator only (no cyclonedds-cxx on Debian): telemetry.c is C99 and is compiled as C.
 # idlc_generate makes an INTERFACE library whose sources land in the target linking it; linking it
 # PRIVATE to the static hil_monitor keeps the generated code (and telemetry.h) inside hil_monitor.
-idlc_generate(TARGET hil_telemetry_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/telemetry.idl)
+idlc_generate(TARGET hil_telemetry_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/telemetry.idl
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/idl/rig_topics.idl)
 
 add_library(hil_monitor STATIC
+  src/csv_recorder.cpp
   src/dds_config.cpp
+  src/deadline_checks.cpp
+  src/deadline_checks_config.cpp
+  src/live_view.cpp
+  src/rig_directory.cpp
+  src/rig_topics_codec.cpp
+  src/rig_topics_reader.cpp
+  src/rig_topics_writer.cpp
   src/latency_histogram.cpp
   src/rig_statistics.cpp
   src/sequence_tracker.cpp
@@ -20,7 +29,7 @@ target_include_directories(hil_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hil_monitor
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE hil_telemetry_idl CycloneDDS::ddsc fmt::fmt)
+  PRIVATE hil_telemetry_idl CycloneDDS::ddsc fmt::fmt tomlplusplus::tomlplusplus)
 hil_warnings(hil_monitor)
 
 add_executable(hil-monitor app/hil_monitor_main.cpp)

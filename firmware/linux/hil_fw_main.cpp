@@ -44,6 +44,8 @@ struct Options {
   int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
   double rate_hz = 200.0;
   double exit_after_s = 0.0;   // fault: exit this long after the first control output; 0 = never
+  uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
+  uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
   double rig_timeout_s = 2.0;  // exit when the rig has been silent this long after it spoke
   // timer: control runs on the DUT's own 200 Hz clock, on the newest sensor frame (as an MCU timer
   // interrupt would); sensor: control runs when every Nth sensor frame arrives (N = divider).
@@ -102,12 +104,22 @@ int run(const Options& opt) {
   int64_t first_output_ns = 0;  // the --exit-after clock starts with the first output
 
   const bool sensor_trigger = opt.trigger == "sensor";
+  uint64_t periods = 0;  // control periods so far (for --skip-every)
   auto send_output = [&] {
+    ++periods;
+    // --skip-every N: the Nth, 2Nth, ... period computes nothing and sends nothing, as a
+    // controller that misses its timer would (dut_seq does not advance: no frame is lost).
+    if (opt.skip_every > 0 && periods % opt.skip_every == 0) return;
     hil::link::ActuatorFrame a;
     a.dut_seq = dut_seq++;
     a.sensor_seq = controller.sensor_seq_used();
     a.channel_count = 1;
     a.duty_q15[0] = hil::link::duty_to_q15(controller.update());
+    // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
+    // phase; a delay of a whole period or more also makes periods be skipped.
+    if (opt.inject_delay_us > 0) {
+      hil::rt::sleep_until_ns(monotonic_ns() + int64_t{opt.inject_delay_us} * 1000);
+    }
     link.send(a);
     if (first_output_ns == 0) first_output_ns = monotonic_ns();
   };
@@ -188,6 +200,14 @@ int main(int argc, char** argv) {
          "--exit-after", opt.exit_after_s,
          "fault injection: exit this many seconds after the first control output (0 = never)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--inject-delay-us", opt.inject_delay_us,
+                 "fault injection: send every actuator frame this many microseconds after "
+                 "computing it (a DUT that answers late; 0 = off)")
+      ->check(CLI::Range(0u, 1000000u));
+  app.add_option("--skip-every", opt.skip_every,
+                 "fault injection: every Nth control period sends no actuator frame (a DUT that "
+                 "skips periods; 0 = off, N >= 2)")
+      ->check(CLI::Range(0u, 1000000u));
   app.add_option("--rig-timeout", opt.rig_timeout_s,
                  "exit when no frame from the rig for this long, s")
       ->check(CLI::Range(0.01, 3600.0));
@@ -202,6 +222,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 99));
   app.add_flag("--quiet", opt.quiet, "no informational messages");
   CLI11_PARSE(app, argc, argv);
+  if (opt.skip_every == 1) {
+    std::fprintf(stderr, "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
+    return 2;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

@@ -1,11 +1,16 @@
-// hil-monitor: subscribes to the rig telemetry (DDS topic hil_telemetry), prints one summary line
-// per second per rig and a final report (text on stdout, JSON with --report-json).
+// hil-monitor: subscribes to the rigs' telemetry (DDS topic hil_telemetry) and their statistics,
+// events and status (rig_topics.idl); prints one summary line per second per rig (or a live
+// table, --live), evaluates the deadline checks of --checks FILE, records telemetry as CSV
+// (--record) and writes a final report (text on stdout, JSON with --report-json). docs/monitor.md.
 //
-// Exit codes: 0 normal; 1 the report could not be written; 2 DDS setup error (or bad
-// --dds-config), or --exit-on-end-of-run given and no sample received; CLI11's codes for bad
-// options.
+// Exit codes: 0 normal; 1 the report or the recording could not be written; 2 DDS setup error
+// (or bad --dds-config / --checks file), or --exit-on-end-of-run given and no sample received;
+// 3 --check and a check failed; 4 --check and nothing was checked (no statistics received);
+// CLI11's codes for bad options.
 
 #include <algorithm>
+#include <array>
+#include <thread>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -15,6 +20,9 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 // GCC 12 reports a false -Wnull-dereference in std::string code that CLI11 inlines into main
 // (CLI::detail::split); the warning is emitted at optimisation time, so a push/pop around the
 // include does not reach it.
@@ -22,7 +30,13 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "hil/monitor/csv_recorder.hpp"
 #include "hil/monitor/dds_config.hpp"
+#include "hil/monitor/deadline_checks.hpp"
+#include "hil/monitor/live_view.hpp"
+#include "hil/monitor/rig_directory.hpp"
+#include "hil/monitor/rig_topics_reader.hpp"
+#include "hil/monitor/rig_topics_writer.hpp"
 #include "hil/monitor/telemetry_monitor.hpp"
 #include "hil/monitor/telemetry_subscriber.hpp"
 #include "hil/monitor/telemetry_topic.hpp"
@@ -75,7 +89,25 @@ struct Options {
   double idle_timeout_s = 5;
   std::string report_json;
   bool quiet = false;
+  bool live = false;
+  std::string checks_file;
+  bool check = false;
+  std::string record;
+  uint64_t record_max_bytes = 100ull << 20;
 };
+
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e6;
+}
+
+std::string event_source() {
+  std::array<char, 64> host{};
+  gethostname(host.data(), host.size() - 1);
+  return fmt::format("monitor:{}:{}", std::string(host.data()).substr(0, 12), ::getpid());
+}
 
 }  // namespace
 
@@ -103,7 +135,23 @@ int main(int argc, char** argv) {
       ->check(seconds_in(0.001, 86400));
   app.add_option("--report-json", opt.report_json, "write the final report as JSON to FILE");
   app.add_flag("--quiet", opt.quiet, "no per-second lines (final report only)");
+  app.add_flag("--live", opt.live,
+               "a table of every rig, redrawn each second, instead of the per-second lines");
+  app.add_option("--checks", opt.checks_file,
+                 "deadline checks (TOML, e.g. config/monitor-checks.toml): violations are printed "
+                 "and published as events");
+  app.add_flag("--check", opt.check,
+               "exit 3 if any check of --checks failed, 4 if nothing could be checked");
+  app.add_option("--record", opt.record,
+                 "write every telemetry sample to this CSV file (rotated: FILE, FILE.1, ...)");
+  app.add_option("--record-max-bytes", opt.record_max_bytes,
+                 "start a new --record file when one would exceed this size")
+      ->check(CLI::Range(uint64_t{4096}, uint64_t{1} << 50));
   CLI11_PARSE(app, argc, argv);
+  if (opt.check && opt.checks_file.empty()) {
+    fmt::print(stderr, "hil-monitor: --check needs --checks FILE\n");
+    return 2;
+  }
 
   // Before anything that takes time, so that SIGINT/SIGTERM always end with a report.
   install_stop_handlers();
@@ -126,16 +174,95 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::unique_ptr<hil::monitor::DeadlineChecker> checker;
+  if (!opt.checks_file.empty()) {
+    try {
+      checker = std::make_unique<hil::monitor::DeadlineChecker>(
+          hil::monitor::load_checks_config(opt.checks_file));
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "hil-monitor: --checks: {}\n", e.what());
+      return 2;
+    }
+  }
+  std::unique_ptr<hil::monitor::CsvRecorder> recorder;
+  if (!opt.record.empty()) {
+    try {
+      recorder = std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "hil-monitor: {}\n", e.what());
+      return 1;
+    }
+  }
+
   std::unique_ptr<hil::monitor::TelemetrySubscriber> dds;
+  std::unique_ptr<hil::monitor::RigTopicsReader> topics;
+  std::unique_ptr<hil::monitor::RigTopicsWriter> event_writer;
   try {
     dds = std::make_unique<hil::monitor::TelemetrySubscriber>(opt.domain_id, opt.rig);
+    topics = std::make_unique<hil::monitor::RigTopicsReader>(dds->participant());
+    if (checker) {
+      event_writer =
+          std::make_unique<hil::monitor::RigTopicsWriter>(dds->participant(), "", event_source());
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "hil-monitor: DDS setup failed: {}\n", e.what());
     return 2;
   }
   hil::monitor::TelemetrySubscriber& subscriber = *dds;
+  const double cpu_start_s = cpu_seconds();
   try {
     hil::monitor::TelemetryMonitor monitor(opt.rig);
+    hil::monitor::RigDirectory directory(opt.rig);
+    std::vector<hil::monitor::TimingStatisticsSample> timing;
+    std::vector<hil::monitor::LinkStatisticsSample> links;
+    std::vector<hil::monitor::EventSample> events;
+    std::vector<hil::monitor::RigStatusSample> statuses;
+    int64_t next_topics_ns = 0;
+    const bool lines = !opt.quiet && !opt.live;
+    const auto report_violations = [&](const std::vector<hil::monitor::Violation>& vs) {
+      for (const auto& v : vs) {
+        fmt::print("hil-monitor: CHECK FAILED {}\n", v.text);
+        hil::monitor::RigInfo& info = directory.rig(v.rig);
+        ++info.check_violations;
+        info.last_violation = v.check;
+        if (event_writer) {
+          hil::monitor::EventSample e;
+          hil::monitor::set_fixed(e.rig_name, v.rig);
+          e.time_ns = monotonic_now_ns();
+          hil::monitor::set_fixed(e.kind, v.event_kind);
+          hil::monitor::set_fixed(e.check, v.check);
+          e.value = v.value;
+          e.limit = v.limit;
+          hil::monitor::set_fixed(e.text, v.text);
+          event_writer->publish(e);
+        }
+      }
+      if (!vs.empty()) std::fflush(stdout);
+    };
+    // The 1 Hz topics: taken at most every 50 ms (the telemetry wait wakes far more often).
+    const auto poll_topics = [&] {
+      statuses.clear();
+      topics->take(statuses);
+      for (const auto& st : statuses) directory.accept(st);
+      timing.clear();
+      topics->take(timing);
+      for (const auto& t : timing) {
+        if (directory.accept(t) && checker) report_violations(checker->on_timing(t));
+      }
+      links.clear();
+      topics->take(links);
+      for (const auto& l : links) {
+        if (directory.accept(l) && checker) report_violations(checker->on_link(l));
+      }
+      events.clear();
+      topics->take(events);
+      for (const auto& e : events) {
+        if (directory.accept(e) && lines && hil::monitor::view(e.source) == "rig") {
+          fmt::print("hil-monitor: event [{}] {}: {}\n", hil::monitor::view(e.rig_name),
+                     hil::monitor::view(e.kind), hil::monitor::view(e.text));
+        }
+      }
+    };
     std::vector<hil::monitor::ReceivedTelemetry> batch(
         hil::monitor::TelemetrySubscriber::kTakeBatch);
 
@@ -164,13 +291,25 @@ int main(int argc, char** argv) {
       bool got_any = false;
       for (;;) {
         const std::size_t n = subscriber.take(batch);
-        for (std::size_t i = 0; i < n; ++i) got_any = monitor.accept(batch[i]) || got_any;
+        for (std::size_t i = 0; i < n; ++i) {
+          const bool watched = monitor.accept(batch[i]);
+          if (watched && recorder) recorder->record(batch[i]);
+          got_any = watched || got_any;
+        }
         if (n < batch.size()) break;
       }
       now_ns = monotonic_now_ns();
+      if (now_ns >= next_topics_ns) {
+        poll_topics();
+        next_topics_ns = now_ns + 50'000'000;
+      }
       if (got_any) last_sample_ns = now_ns;
       if (opt.exit_on_end_of_run) {
         if (monitor.all_ended()) {
+          // The rig's last statistics and its stop event are written before its end_of_run
+          // sample reaches us only by a few ms: take them too.
+          std::this_thread::sleep_for(std::chrono::milliseconds(300));
+          poll_topics();
           ended_by = "end_of_run";
           break;
         }
@@ -180,9 +319,16 @@ int main(int argc, char** argv) {
         }
       }
       if (now_ns >= next_tick_ns) {
-        const std::vector<std::string> lines = monitor.close_second(now_ns);
-        if (!opt.quiet) {
-          for (const std::string& line : lines) fmt::print("{}\n", line);
+        const auto windows = monitor.close_windows(now_ns);
+        if (opt.live && !opt.quiet) {
+          fmt::print("{}", hil::monitor::render_live_view(
+                               windows, directory, static_cast<double>(now_ns - start_ns) / 1e9,
+                               isatty(STDOUT_FILENO) != 0));
+          std::fflush(stdout);
+        } else if (lines) {
+          for (const auto& [name, w] : windows) {
+            fmt::print("{}\n", hil::monitor::format_summary_line(name, w));
+          }
           std::fflush(stdout);
         }
         while (next_tick_ns <= now_ns) next_tick_ns += kSecondNs;
@@ -190,12 +336,49 @@ int main(int argc, char** argv) {
     }
 
     const double elapsed_s = static_cast<double>(monotonic_now_ns() - start_ns) / 1e9;
+    const double cpu_s = cpu_seconds() - cpu_start_s;
     const uint64_t dds_lost = subscriber.dds_samples_lost();
-    fmt::print("{}", monitor.report_text(ended_by, elapsed_s, dds_lost));
-    std::fflush(stdout);
     int exit_code = 0;
+    nlohmann::json recording = nullptr;
+    if (recorder) {
+      try {
+        recorder->close();
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "hil-monitor: {}\n", e.what());
+        exit_code = 1;
+      }
+      recording = {{"rows", recorder->rows()},
+                   {"files", recorder->files()},
+                   {"gap_events", recorder->gap_events()},
+                   {"missing", recorder->missing()},
+                   {"out_of_order", recorder->out_of_order()}};
+    }
+    std::string text = monitor.report_text(ended_by, elapsed_s, dds_lost);
+    for (const auto& [name, r] : directory.rigs()) {
+      text += fmt::format("  rig '{}': status {}, {} timing / {} link statistics ({} missing), {} "
+                          "events\n",
+                          name, r.status ? hil::monitor::view(r.status->state) : "unknown",
+                          r.timing_seq.received(), r.link_seq.received(),
+                          r.timing_seq.missing() + r.link_seq.missing(), r.events_total);
+    }
+    if (checker) text += checker->report_text();
+    if (recorder) {
+      text += fmt::format("  recording: {} rows in {} file(s), sequence gaps {} ({} missing)\n",
+                          recorder->rows(), recorder->files().size(), recorder->gap_events(),
+                          recorder->missing());
+    }
+    text += fmt::format("  cpu: {:.2f} s over {:.1f} s ({:.1f} % of one CPU)\n", cpu_s,
+                        elapsed_s, elapsed_s > 0 ? 100.0 * cpu_s / elapsed_s : 0.0);
+    fmt::print("{}", text);
+    std::fflush(stdout);
     if (report_file.is_open()) {
-      report_file << monitor.report_json(ended_by, elapsed_s, dds_lost).dump(2) << '\n';
+      nlohmann::json j = monitor.report_json(ended_by, elapsed_s, dds_lost);
+      j["rig_topics"] = directory.report_json();
+      j["checks"] = checker ? checker->report_json() : nlohmann::json(nullptr);
+      j["recording"] = recording;
+      j["cpu"] = {{"seconds", cpu_s},
+                  {"percent_of_one_cpu", elapsed_s > 0 ? 100.0 * cpu_s / elapsed_s : 0.0}};
+      report_file << j.dump(2) << '\n';
       report_file.close();
       if (!report_file) {
         fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);
@@ -206,6 +389,15 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "hil-monitor: no telemetry received{}\n",
                  opt.rig.empty() ? std::string() : fmt::format(" from rig '{}'", opt.rig));
       exit_code = 2;
+    }
+    if (opt.check && exit_code == 0) {
+      if (checker->intervals_checked() == 0) {
+        fmt::print(stderr, "hil-monitor: --check: nothing was checked (no rig statistics)\n");
+        exit_code = 4;
+      } else if (checker->any_failed()) {
+        fmt::print(stderr, "hil-monitor: --check: checks FAILED\n");
+        exit_code = 3;
+      }
     }
     return exit_code;
   } catch (const std::exception& e) {

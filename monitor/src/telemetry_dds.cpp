@@ -42,6 +42,22 @@ dds_entity_t create_topic(dds_entity_t participant) {
   return t;
 }
 
+dds_entity_t create_topic(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                          const char* name) {
+  const dds_entity_t t = dds_create_topic(participant, type, name, nullptr, nullptr);
+  if (t < 0) throw_dds_error((std::string("cannot create DDS topic ") + name).c_str(), t);
+  return t;
+}
+
+QosPtr make_reliable_qos(dds_durability_kind_t durability, int depth) {
+  QosPtr q(dds_create_qos());
+  if (!q) throw std::runtime_error("cannot allocate DDS QoS");
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q.get(), durability);
+  return q;
+}
+
 QosPtr make_telemetry_qos() {
   QosPtr q(dds_create_qos());
   if (!q) throw std::runtime_error("cannot allocate DDS QoS");

@@ -17,6 +17,9 @@ namespace hil::monitor::detail {
 dds_entity_t create_participant(int domain_id);
 // The telemetry topic (type hil_Telemetry) in participant.
 dds_entity_t create_topic(dds_entity_t participant);
+// Any topic of this library (rig_topics.idl) in participant.
+dds_entity_t create_topic(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                          const char* name);
 
 struct QosDeleter {
   void operator()(dds_qos_t* q) const noexcept { dds_delete_qos(q); }
@@ -24,6 +27,8 @@ struct QosDeleter {
 using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 // Reliable, volatile, keep-last kTelemetryHistoryDepth (reasons in telemetry_topic.hpp).
 QosPtr make_telemetry_qos();
+// Reliable, keep-last depth, the given durability (the other topics, rig_topics.hpp).
+QosPtr make_reliable_qos(dds_durability_kind_t durability, int depth);
 
 enum class MatchSide { kWriter, kReader };
 // Blocks until the writer's publication-matched (or the reader's subscription-matched) status

@@ -74,12 +74,19 @@ uint64_t TelemetryMonitor::received() const {
   return n;
 }
 
-std::vector<std::string> TelemetryMonitor::close_second(int64_t now_ns) {
-  std::vector<std::string> lines;
+std::vector<std::pair<std::string, WindowSummary>> TelemetryMonitor::close_windows(
+    int64_t now_ns) {
+  std::vector<std::pair<std::string, WindowSummary>> out;
   for (auto& [name, stats] : rigs_) {
     const WindowSummary w = stats.close_window(now_ns);
-    if (w.samples > 0 || !stats.end_of_run_seen()) lines.push_back(format_summary_line(name, w));
+    if (w.samples > 0 || !stats.end_of_run_seen()) out.emplace_back(name, w);
   }
+  return out;
+}
+
+std::vector<std::string> TelemetryMonitor::close_second(int64_t now_ns) {
+  std::vector<std::string> lines;
+  for (const auto& [name, w] : close_windows(now_ns)) lines.push_back(format_summary_line(name, w));
   return lines;
 }
 

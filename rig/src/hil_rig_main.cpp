@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "hil/link/frame_codec.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
+#include "hil/monitor/rig_topics_writer.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
@@ -231,9 +233,18 @@ int run(const Options& opt) {
       }
     }
   }
+  // Timing and link statistics, events and status (monitor/idl/rig_topics.idl) on the same
+  // participant; destroyed before the publisher that owns the participant.
+  std::unique_ptr<hil::monitor::RigTopicsWriter> rig_topics;
+  if (publisher) {
+    rig_topics = std::make_unique<hil::monitor::RigTopicsWriter>(publisher->participant(),
+                                                                 opt.rig_name, "rig");
+  }
   auto telemetry_queue = std::make_unique<hil::rig::TelemetryQueue>();
   auto event_queue = std::make_unique<hil::rig::EventQueue>();
+  auto link_queue = std::make_unique<hil::rig::LinkQueue>();
   hil::rig::TelemetryPump pump(*telemetry_queue, *event_queue, publisher.get());
+  pump.attach_rig_topics(rig_topics.get(), link_queue.get());
 
   auto task = std::make_unique<hil::rig::RigLoop>(lc, plant, *link, *telemetry_queue, *event_queue);
   // The loop's log records and 1 Hz timing snapshots leave through lock-free queues too.
@@ -241,6 +252,7 @@ int run(const Options& opt) {
   auto timing_queue = std::make_unique<hil::rig::TimingQueue>();
   task->attach_rt_log(rt_log.get());
   task->attach_timing_queue(timing_queue.get());
+  task->attach_link_queue(link_queue.get());
   pump.attach_rt_log(rt_log.get());
   pump.attach_timing_queue(timing_queue.get());
   hil::rt::LoopConfig loop_config;
@@ -268,6 +280,35 @@ int run(const Options& opt) {
   task->attach_loop_stats(&loop->stats());
 
   hil::rig::DutProcess dut;
+  // Status and start/stop events come from this (non-RT) thread; the writer is thread-safe.
+  const auto publish_status = [&](const char* state, bool rt_granted) {
+    if (!rig_topics) return;
+    hil::monitor::RigStatusSample st;
+    st.rig_time_ns = hil::rt::monotonic_ns();
+    hil::monitor::set_fixed(st.state, state);
+    std::array<char, 64> host{};
+    gethostname(host.data(), host.size() - 1);
+    hil::monitor::set_fixed(st.host, host.data());
+    st.pid = static_cast<int32_t>(getpid());
+    hil::monitor::set_fixed(st.plant, opt.plant);
+    hil::monitor::set_fixed(st.link, opt.link);
+    hil::monitor::set_fixed(st.link_path, link_path);
+    hil::monitor::set_fixed(st.dut_command, opt.dut_cmd);
+    st.loop_rate_hz = loop_rate_hz;
+    st.sensor_rate_hz = opt.sensor_rate_hz;
+    st.telemetry_rate_hz = opt.telemetry_rate_hz;
+    st.duration_s = opt.duration_s;
+    st.rt_fully_granted = rt_granted;
+    rig_topics->publish(st);
+  };
+  const auto publish_event = [&](const char* kind, const std::string& text) {
+    if (!rig_topics) return;
+    hil::monitor::EventSample e;
+    e.time_ns = hil::rt::monotonic_ns();
+    hil::monitor::set_fixed(e.kind, kind);
+    hil::monitor::set_fixed(e.text, text);
+    rig_topics->publish(e);
+  };
   pump.start();
   loop->start();
   for (const auto& note : loop->grant().notes) spdlog::info("rt: {}", note);
@@ -288,6 +329,10 @@ int run(const Options& opt) {
   } else {
     spdlog::info("waiting for a DUT on {}", opt.pty_link.empty() ? link_path : opt.pty_link);
   }
+  publish_status("running", loop->grant().fully_granted());
+  publish_event("rig_start", fmt::format("rig '{}' started: plant {}, link {} {}, {} Hz loop",
+                                         opt.rig_name, opt.plant, opt.link, link_path,
+                                         loop_rate_hz));
   if (notifier.enabled()) {
     const std::string status = fmt::format("rig '{}' cycling at {:.0f} Hz, link {}", opt.rig_name,
                                            loop_rate_hz, link_path);
@@ -329,6 +374,8 @@ int run(const Options& opt) {
   const int64_t end_ns = hil::rt::monotonic_ns();
   telemetry_queue->try_push(task->make_sample(end_ns, true));
   pump.stop();
+  publish_event("rig_stop", interrupted ? "stopped by a signal" : "run finished");
+  publish_status("stopped", loop->grant().fully_granted());
   if (!opt.dut_cmd.empty()) spdlog::info("DUT {}", dut.stop());
   if (!opt.pty_link.empty()) fs::remove(opt.pty_link);
 

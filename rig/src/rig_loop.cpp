@@ -49,10 +49,20 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
     ++results_.actuator_frames;
     const std::size_t n = std::min<std::size_t>(a->channel_count, plant_.actuator_count());
     for (std::size_t i = 0; i < n; ++i) duty_[i] = link::duty_from_q15(a->duty_q15[i]);
+    // Lost actuator frames: forward jumps of dut_seq (a jump backwards is a restarted DUT).
+    if (have_dut_seq_) {
+      const uint32_t d = a->dut_seq - last_dut_seq_;
+      if (d > 1 && d < (1u << 31)) actuator_lost_ += d - 1;
+    }
+    have_dut_seq_ = true;
+    last_dut_seq_ = a->dut_seq;
+    // The DUT's control period: time between consecutive actuator frames (rig receive times).
+    if (results_.actuator_frames > 1) interval_dut_period_.add(now_ns - last_actuator_ns_);
     const SentFrame& sent = sent_[a->sensor_seq % sent_.size()];
     if (sent.sent_ns >= 0 && sent.seq == a->sensor_seq) {
       last_dut_latency_ns_ = now_ns - sent.sent_ns;
       results_.dut_latency.record(last_dut_latency_ns_);
+      interval_dut_latency_.add(last_dut_latency_ns_);
     } else {
       ++results_.unmatched_actuator_frames;  // answers a frame we never sent, or one too old
     }
@@ -185,6 +195,47 @@ void RigLoop::stats_task(const rt::CycleInfo& info) noexcept {
     timing_->try_push(t);
   }
   wakeup_interval_.reset();
+  if (link_stats_ != nullptr) {
+    monitor::LinkStatisticsSample l;
+    l.rig_time_ns = info.woke_ns;
+    l.interval_ns = info.woke_ns - (last_stats_ns_ != 0 ? last_stats_ns_ : start_ns_);
+    const auto& ls = link_.stats();
+    l.frames_sent = ls.frames_sent;
+    l.frames_received = ls.frames_received;
+    l.frames_bad = ls.decode.errors();
+    l.tx_dropped = ls.tx_dropped;
+    l.hangups = ls.hangups;
+    l.sensor_frames_sent = results_.sensor_frames;
+    l.actuator_frames = results_.actuator_frames;
+    l.actuator_frames_lost = actuator_lost_;
+    l.unmatched_actuator_frames = results_.unmatched_actuator_frames;
+    l.sensor_frames_interval = results_.sensor_frames - prev_sensor_frames_;
+    l.actuator_frames_interval = results_.actuator_frames - prev_actuator_frames_;
+    l.actuator_lost_interval = actuator_lost_ - prev_actuator_lost_;
+    l.frames_bad_interval = l.frames_bad - prev_frames_bad_;
+    const auto& lat = interval_dut_latency_;
+    l.dut_latency_count = lat.count();
+    l.dut_latency_p50_ns = lat.percentile(0.50);
+    l.dut_latency_p99_ns = lat.percentile(0.99);
+    l.dut_latency_max_ns = lat.max();
+    const auto& per = interval_dut_period_;
+    l.dut_period_count = per.count();
+    l.dut_period_min_ns = per.min();
+    l.dut_period_p01_ns = per.percentile(0.01);
+    l.dut_period_p50_ns = per.percentile(0.50);
+    l.dut_period_p99_ns = per.percentile(0.99);
+    l.dut_period_max_ns = per.max();
+    l.dut_alive = dut_alive_;
+    l.link_up = link_up_;
+    link_stats_->try_push(l);
+    prev_sensor_frames_ = results_.sensor_frames;
+    prev_actuator_frames_ = results_.actuator_frames;
+    prev_actuator_lost_ = actuator_lost_;
+    prev_frames_bad_ = l.frames_bad;
+  }
+  interval_dut_latency_.reset();
+  interval_dut_period_.reset();
+  last_stats_ns_ = info.woke_ns;
 }
 
 monitor::TelemetrySample RigLoop::make_sample(int64_t now_ns, bool end_of_run) noexcept {

@@ -4,6 +4,8 @@
 
 #include <chrono>
 
+#include <fmt/format.h>
+
 namespace hil::rig {
 
 TelemetryPump::TelemetryPump(TelemetryQueue& telemetry, EventQueue& events,
@@ -37,9 +39,39 @@ void TelemetryPump::drain() {
     while (timing_->try_pop(t)) {
       last_timing_ = t;
       timing_snapshots_.fetch_add(1);
+      if (rig_topics_ != nullptr) {
+        monitor::TimingStatisticsSample m;
+        m.rig_time_ns = t.time_ns;
+        m.interval_ns = have_timing_ ? t.time_ns - prev_timing_ns_ : 0;
+        m.cycles_total = t.cycles;
+        m.overruns_total = t.overruns;
+        m.overruns_interval = t.overruns - (have_timing_ ? prev_overruns_ : 0);
+        m.skipped_periods_total = t.skipped_periods;
+        m.wakeup_p50_ns = t.wakeup_interval.p50_ns;
+        m.wakeup_p99_ns = t.wakeup_interval.p99_ns;
+        m.wakeup_max_ns = t.wakeup_interval.max_ns;
+        m.wakeup_max_total_ns = t.wakeup_total.max_ns;
+        m.telemetry_drained = drained_.load(std::memory_order_relaxed);
+        m.telemetry_queue_drops = telemetry_.drops();
+        if (publisher_ != nullptr) {
+          m.telemetry_published = publisher_->published();
+          m.telemetry_publish_errors = publisher_->errors();
+        }
+        m.snapshot_queue_drops = timing_->drops() + (link_ != nullptr ? link_->drops() : 0);
+        rig_topics_->publish(m);
+        have_timing_ = true;
+        prev_timing_ns_ = t.time_ns;
+        prev_overruns_ = t.overruns;
+      }
       spdlog::debug("timing: wake-up p99 {} us max {} us over the last second, overruns {}",
                     static_cast<double>(t.wakeup_interval.p99_ns) / 1e3,
                     static_cast<double>(t.wakeup_interval.max_ns) / 1e3, t.overruns);
+    }
+  }
+  if (link_ != nullptr) {
+    monitor::LinkStatisticsSample l;
+    while (link_->try_pop(l)) {
+      if (rig_topics_ != nullptr) rig_topics_->publish(l);
     }
   }
   monitor::TelemetrySample sample;
@@ -50,6 +82,16 @@ void TelemetryPump::drain() {
   RigEvent ev;
   while (events_.try_pop(ev)) {
     events_log_.push_back(ev);
+    if (rig_topics_ != nullptr) {
+      monitor::EventSample e;
+      e.time_ns = ev.time_ns;
+      e.sim_time_s = ev.sim_time_s;
+      monitor::set_fixed(e.kind, to_string(ev.kind));
+      e.value = static_cast<double>(ev.value) / 1e6;
+      monitor::set_fixed(e.text, fmt::format("{} at t_sim={:.3f} s", to_string(ev.kind),
+                                             ev.sim_time_s));
+      rig_topics_->publish(e);
+    }
     const auto level = ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kLinkDown ||
                                ev.kind == RigEventKind::kDutWaitTimedOut
                            ? spdlog::level::warn

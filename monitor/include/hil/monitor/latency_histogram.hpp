@@ -14,6 +14,12 @@ class LatencyHistogram {
   // RT-safe. Negative values (clock skew, cannot happen on one host) are counted as 0 and in
   // negative().
   void add(int64_t value_ns) noexcept;
+  // Empties the histogram in place (RT-safe: no temporary on the stack).
+  void reset() noexcept {
+    buckets_.fill(0);
+    count_ = negative_ = 0;
+    min_ = max_ = 0;
+  }
 
   uint64_t count() const noexcept { return count_; }
   uint64_t negative() const noexcept { return negative_; }

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -32,6 +33,8 @@ class TelemetryMonitor {
 
   // One line per rig that received samples in the window or has not ended; closes the windows.
   std::vector<std::string> close_second(int64_t now_ns);
+  // The same windows as summaries (rig, summary), for the live view; closes the windows.
+  std::vector<std::pair<std::string, WindowSummary>> close_windows(int64_t now_ns);
 
   // Final report. ended_by: why the monitor stopped ("end_of_run", "idle_timeout", "duration",
   // "signal"); elapsed_s: monitor run time; dds_samples_lost: DDS's own count.

@@ -60,6 +60,8 @@ class TelemetryPublisher {
   bool wait_for_acks(std::chrono::milliseconds timeout);
 
   const std::string& rig_name() const { return rig_name_; }
+  // The DDS participant (dds_entity_t), for the rig's other topics (RigTopicsWriter). Owned here.
+  int32_t participant() const { return participant_; }
 
  private:
   std::string rig_name_;

@@ -39,6 +39,8 @@ class TelemetrySubscriber {
   // DDS's own sample-lost count (cumulative). Overwrites in keep-last history are NOT counted
   // here: use the sequence numbers.
   uint64_t dds_samples_lost();
+  // The DDS participant (dds_entity_t), for the other topics (RigTopicsReader/Writer). Owned here.
+  int32_t participant() const { return participant_; }
 
  private:
   struct Buffers;

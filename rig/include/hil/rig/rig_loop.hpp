@@ -7,6 +7,8 @@
 #include <cstdint>
 
 #include "hil/link/dut_link.hpp"
+#include "hil/monitor/latency_histogram.hpp"
+#include "hil/monitor/rig_topics.hpp"
 #include "hil/monitor/telemetry_sample.hpp"
 #include "hil/plant/plant.hpp"
 #include "hil/rig/rig_event.hpp"
@@ -22,6 +24,8 @@ namespace hil::rig {
 using TelemetryQueue = rt::SpscQueue<monitor::TelemetrySample, 4096>;
 using EventQueue = rt::SpscQueue<RigEvent, 256>;
 using TimingQueue = rt::SpscQueue<rt::TimingSnapshot, 16>;
+// 1 Hz link statistics (DUT response time and period per interval) for the hil_link topic.
+using LinkQueue = rt::SpscQueue<monitor::LinkStatisticsSample, 16>;
 
 struct RigLoopConfig {
   double plant_step_s = 1e-4;       // one RK4 step per loop period
@@ -67,6 +71,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   // Optional outputs (set before the loop starts).
   void attach_rt_log(rt::RtLog* log) noexcept { log_ = log; }
   void attach_timing_queue(TimingQueue* queue) noexcept { timing_ = queue; }
+  void attach_link_queue(LinkQueue* queue) noexcept { link_stats_ = queue; }
 
   // Loop statistics are owned by the PeriodicLoop; the task reads them for telemetry.
   void attach_loop_stats(const rt::LoopStats* stats) noexcept { loop_stats_ = stats; }
@@ -95,6 +100,16 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   const rt::LoopStats* loop_stats_ = nullptr;
   rt::RtLog* log_ = nullptr;
   TimingQueue* timing_ = nullptr;
+  LinkQueue* link_stats_ = nullptr;
+  // Per stats interval (reset at every link snapshot): DUT response time and actuator period.
+  monitor::LatencyHistogram interval_dut_latency_, interval_dut_period_;
+  uint64_t actuator_lost_ = 0;  // gaps in the DUT's dut_seq
+  uint32_t last_dut_seq_ = 0;
+  bool have_dut_seq_ = false;
+  int64_t last_stats_ns_ = 0;
+  // Counters at the previous link snapshot.
+  uint64_t prev_sensor_frames_ = 0, prev_actuator_frames_ = 0, prev_actuator_lost_ = 0,
+           prev_frames_bad_ = 0;
   rt::LatencyHistogram<10000> wakeup_interval_;  // reset at every timing snapshot
   uint64_t timing_seq_ = 0;
   uint64_t last_overruns_ = 0;

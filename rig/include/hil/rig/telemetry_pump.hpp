@@ -6,6 +6,7 @@
 #include <thread>
 #include <vector>
 
+#include "hil/monitor/rig_topics_writer.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rt/rt_log_drain.hpp"
@@ -21,6 +22,12 @@ class TelemetryPump {
   // Optional, before start(): the loop's RT log and timing snapshots are drained here too.
   void attach_rt_log(rt::RtLog* log);
   void attach_timing_queue(TimingQueue* queue) { timing_ = queue; }
+  // Optional, before start(): publish the 1 Hz timing and link statistics and the events on the
+  // rig topics (rig_topics.hpp). link may be null.
+  void attach_rig_topics(monitor::RigTopicsWriter* writer, LinkQueue* link) {
+    rig_topics_ = writer;
+    link_ = link;
+  }
   uint64_t timing_snapshots() const { return timing_snapshots_.load(); }
   // The newest timing snapshot (valid after stop()).
   const rt::TimingSnapshot& last_timing() const { return last_timing_; }
@@ -39,6 +46,11 @@ class TelemetryPump {
   EventQueue& events_;
   monitor::TelemetryPublisher* publisher_;
   TimingQueue* timing_ = nullptr;
+  monitor::RigTopicsWriter* rig_topics_ = nullptr;
+  LinkQueue* link_ = nullptr;
+  int64_t prev_timing_ns_ = 0;
+  uint64_t prev_overruns_ = 0;
+  bool have_timing_ = false;
   std::unique_ptr<rt::RtLogDrain> log_drain_;
   rt::TimingSnapshot last_timing_{};
   std::atomic<uint64_t> timing_snapshots_{0};

@@ -1,0 +1,58 @@
+#pragma once
+// What hil-monitor knows about each rig from the topics of rig_topics.hpp: its status and
+// configuration, the newest timing and link statistics, its events, and sequence accounting per
+// topic (every sample carries a seq).
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hil/monitor/rig_topics.hpp"
+#include "hil/monitor/sequence_tracker.hpp"
+
+namespace hil::monitor {
+
+struct RigInfo {
+  std::optional<RigStatusSample> status;
+  std::optional<TimingStatisticsSample> timing;
+  std::optional<LinkStatisticsSample> link;
+  std::vector<EventSample> events;  // the newest kMaxEvents, oldest first
+  uint64_t events_total = 0;
+  SequenceTracker timing_seq, link_seq, status_seq;
+  std::map<std::string, SequenceTracker, std::less<>> event_seq;  // per event source
+  uint64_t check_violations = 0;   // filled in by the checker's caller
+  std::string last_violation;      // text of the newest violation
+};
+
+class RigDirectory {
+ public:
+  static constexpr std::size_t kMaxEvents = 1000;
+
+  // rig_filter: only that rig; empty: all rigs.
+  explicit RigDirectory(std::string rig_filter = {});
+
+  // Each returns false (and counts the sample as ignored) if it is about a rig not watched.
+  bool accept(const RigStatusSample& s);
+  bool accept(const TimingStatisticsSample& s);
+  bool accept(const LinkStatisticsSample& s);
+  bool accept(const EventSample& e);
+
+  bool watches(std::string_view rig) const { return filter_.empty() || rig == filter_; }
+  RigInfo& rig(std::string_view name);
+  const std::map<std::string, RigInfo, std::less<>>& rigs() const { return rigs_; }
+  uint64_t ignored() const { return ignored_; }
+
+  nlohmann::json report_json() const;
+
+ private:
+  std::string filter_;
+  std::map<std::string, RigInfo, std::less<>> rigs_;
+  uint64_t ignored_ = 0;
+};
+
+}  // namespace hil::monitor

@@ -1,0 +1,46 @@
+#pragma once
+// Writes the rig topics of rig_topics.hpp (timing, link, events, status) on an existing DDS
+// participant. Not RT-safe (dds_write): the rig calls it from its publisher thread and from main
+// before/after the loop runs; hil-monitor writes its check events with it. Thread-safe.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "hil/monitor/rig_topics.hpp"
+
+namespace hil::monitor {
+
+class RigTopicsWriter {
+ public:
+  // participant: a dds_entity_t owned by the caller (TelemetryPublisher::participant() or
+  // TelemetrySubscriber::participant()) that outlives this object. rig_name: put into every
+  // sample whose rig_name is empty. source: the events' source ("rig", "monitor:<host>:<pid>").
+  // Throws std::runtime_error on DDS failures.
+  RigTopicsWriter(int32_t participant, std::string rig_name, std::string source);
+  // Waits up to 1 s for readers to acknowledge what was written (the last status and events
+  // reach them when the process exits right after), then deletes the writers.
+  ~RigTopicsWriter();
+  RigTopicsWriter(const RigTopicsWriter&) = delete;
+  RigTopicsWriter& operator=(const RigTopicsWriter&) = delete;
+
+  // Each assigns the sample's seq (+1 per sample of that topic) and, if empty, rig_name. False
+  // (and counted in errors()) if dds_write fails.
+  bool publish(TimingStatisticsSample s);
+  bool publish(LinkStatisticsSample s);
+  bool publish(EventSample e);
+  bool publish(RigStatusSample s);
+
+  uint64_t errors() const { return errors_.load(std::memory_order_relaxed); }
+  uint64_t events_published() const { return event_seq_.load(std::memory_order_relaxed); }
+
+ private:
+  bool write(int32_t writer, const void* sample);
+
+  std::string rig_name_, source_;
+  int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0;  // dds_entity_t writers
+  std::atomic<uint64_t> timing_seq_{0}, link_seq_{0}, event_seq_{0}, status_seq_{0};
+  std::atomic<uint64_t> errors_{0};
+};
+
+}  // namespace hil::monitor
