@@ -7,16 +7,16 @@ namespace hil::monitor {
 namespace {
 
 // Bounded strings: both sides are char[N + 1]; the copy always ends in NUL.
-template <std::size_t N>
-void copy_string(const FixedString<N>& from, char (&to)[N + 1]) noexcept {
-  std::memcpy(to, from.data(), N + 1);
-  to[N] = '\0';
+template <std::size_t M>
+void copy_string(const std::array<char, M>& from, char (&to)[M]) noexcept {
+  std::memcpy(to, from.data(), M);
+  to[M - 1] = '\0';
 }
 
-template <std::size_t N>
-void copy_string(const char (&from)[N + 1], FixedString<N>& to) noexcept {
-  std::memcpy(to.data(), from, N + 1);
-  to[N] = '\0';
+template <std::size_t M>
+void copy_string(const char (&from)[M], std::array<char, M>& to) noexcept {
+  std::memcpy(to.data(), from, M);
+  to[M - 1] = '\0';
 }
 
 }  // namespace

@@ -10,3 +10,19 @@ target_compile_definitions(test_e2e_closed_loop PRIVATE
 add_dependencies(test_e2e_closed_loop hil-rig hil-fw hil-monitor)
 hil_warnings(test_e2e_closed_loop)
 gtest_discover_tests(test_e2e_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+# hil-monitor end to end: 30 s streams at 1 and 10 kHz, deadline checks against faulty firmware,
+# SIGKILL/restart of the monitor, two rigs in network namespaces (needs root, else skipped).
+# About 2.5 min; label "long". RUN_SERIAL: the 10 kHz stream must not compete with parallel tests.
+add_executable(test_e2e_monitor test_monitor_e2e.cpp)
+target_link_libraries(test_e2e_monitor PRIVATE hil_test_process nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(test_e2e_monitor PRIVATE
+  HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  HIL_RIG="$<TARGET_FILE:hil-rig>"
+  HIL_FW="$<TARGET_FILE:hil-fw>"
+  HIL_MONITOR="$<TARGET_FILE:hil-monitor>")
+add_dependencies(test_e2e_monitor hil-rig hil-fw hil-monitor)
+hil_warnings(test_e2e_monitor)
+gtest_discover_tests(test_e2e_monitor DISCOVERY_TIMEOUT 30
+  PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE LABELS "long;e2e;monitor;dds;process")

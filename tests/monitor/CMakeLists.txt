@@ -2,10 +2,13 @@
 
 # Unit tests, no DDS.
 add_executable(test_monitor
+  test_csv_recorder.cpp
+  test_deadline_checks.cpp
   test_latency_histogram.cpp
   test_sequence_tracker.cpp
   test_telemetry_monitor.cpp
 )
+target_compile_definitions(test_monitor PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(test_monitor PRIVATE hil_monitor hil_test_alloc_counter GTest::gtest_main)
 hil_warnings(test_monitor)
 gtest_discover_tests(test_monitor DISCOVERY_TIMEOUT 30 PROPERTIES LABELS monitor)

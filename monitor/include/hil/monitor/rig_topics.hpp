@@ -33,15 +33,16 @@ inline constexpr int kStatusHistoryDepth = 1;
 template <std::size_t N>
 using FixedString = std::array<char, N + 1>;
 
-template <std::size_t N>
-void set_fixed(FixedString<N>& to, std::string_view from) noexcept {
-  const std::size_t n = std::min(from.size(), N);
+// M = N + 1 (deducible, unlike N through the alias).
+template <std::size_t M>
+void set_fixed(std::array<char, M>& to, std::string_view from) noexcept {
+  const std::size_t n = std::min(from.size(), M - 1);
   std::copy_n(from.data(), n, to.data());
   std::fill(to.begin() + static_cast<std::ptrdiff_t>(n), to.end(), '\0');
 }
 
-template <std::size_t N>
-std::string_view view(const FixedString<N>& s) noexcept {
+template <std::size_t M>
+std::string_view view(const std::array<char, M>& s) noexcept {
   return std::string_view(s.data(), std::find(s.begin(), s.end(), '\0') - s.begin());
 }
 

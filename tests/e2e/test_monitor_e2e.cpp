@@ -1,0 +1,519 @@
+// hil-monitor end to end with real processes (hil-rig, hil-fw on a pty, hil-monitor over DDS):
+// no telemetry gaps over 30 s at 1 kHz and 10 kHz, deadline checks that catch a late and a
+// period-skipping firmware and pass a clean one, a monitor killed with SIGKILL and restarted, a
+// monitor started before and one after the rig, and two rigs in two network namespaces seen by
+// one monitor. Every rig name carries the test's pid: other rigs (a soak run, parallel tests)
+// share DDS domain 0.
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+
+namespace {
+
+using hil::test::Process;
+using hil::test::read_file;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kDdsConfig = HIL_SOURCE_DIR "/config/dds-loopback.xml";
+
+std::string unique(const std::string& tag) {
+  return tag + "-" + std::to_string(::getpid());
+}
+
+json load_json(const std::string& path) {
+  const std::string text = read_file(path);
+  if (text.empty()) throw std::runtime_error("missing or empty JSON report " + path);
+  return json::parse(text);
+}
+
+int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Checks for a shared 2-vCPU VM: the DUT timing checks as a real rig would use them (the reference
+// firmware answers within ~1 ms at 200 Hz), the loop overrun budget wide open (this machine has
+// multi-ms wake-up outliers that say nothing about the DUT).
+std::string write_checks(const std::string& dir) {
+  const std::string path = dir + "/checks.toml";
+  std::ofstream(path) << "[checks]\n"
+                         "grace_s = 2.0\n"
+                         "[loop]\n"
+                         "max_overruns_per_s = 100000\n"
+                         "[dut_response]\n"
+                         "statistic = \"p99\"\n"
+                         "deadline_ms = 3.0\n"
+                         "[dut_period]\n"
+                         "expected_ms = 5.0\n"
+                         "tolerance_ms = 1.0\n"
+                         "max_jitter_ms = 3.0\n"
+                         "[frame_loss]\n"
+                         "max_ratio = 0.01\n"
+                         "min_frames = 100\n";
+  return path;
+}
+
+std::vector<json> events_of(const json& monitor_report, const std::string& rig,
+                            const std::string& kind) {
+  std::vector<json> out;
+  const json& r = monitor_report["rig_topics"]["rigs"][rig];
+  for (const auto& e : r["events"]) {
+    if (e["kind"] == kind) out.push_back(e);
+  }
+  return out;
+}
+
+struct RunResult {
+  json rig, monitor;
+  int monitor_rc = -1;
+};
+
+// One rig with the reference firmware (fw_args appended to its command line) and one monitor
+// (extra_monitor_args appended) that exits at the rig's end of run.
+RunResult run_rig_and_monitor(const std::string& dir, const std::string& rig, double duration_s,
+                              int telemetry_rate_hz, const std::string& fw_args,
+                              const std::vector<std::string>& extra_monitor_args) {
+  std::vector<std::string> margv{HIL_MONITOR,       "--dds-config", kDdsConfig,
+                                 "--rig",           rig,           "--exit-on-end-of-run",
+                                 "--idle-timeout",  "10",          "--quiet",
+                                 "--report-json",   dir + "/monitor.json"};
+  margv.insert(margv.end(), extra_monitor_args.begin(), extra_monitor_args.end());
+  Process monitor(margv, dir + "/monitor.log");
+  Process r({HIL_RIG, "--rig-name", rig, "--link", "pty", "--dut-cmd",
+             std::string(HIL_FW) + " --link {tty} " + fw_args, "--duration",
+             std::to_string(duration_s), "--telemetry-rate-hz", std::to_string(telemetry_rate_hz),
+             "--dds-config", kDdsConfig, "--wait-for-monitor", "20", "--quiet", "--report-json",
+             dir + "/rig.json"},
+            dir + "/rig.log");
+  const auto limit = std::chrono::seconds(static_cast<int64_t>(duration_s * 3 + 60));
+  EXPECT_EQ(r.wait(limit), 0) << read_file(dir + "/rig.log");
+  RunResult out;
+  out.monitor_rc = monitor.wait(40s);
+  out.rig = load_json(dir + "/rig.json");
+  out.monitor = load_json(dir + "/monitor.json");
+  return out;
+}
+
+void expect_no_gaps(const json& m, const json& rig_report, const std::string& rig) {
+  ASSERT_TRUE(m["rigs"].contains(rig)) << m.dump(2);
+  const json& t = m["rigs"][rig];
+  EXPECT_EQ(t["gap_events"].get<uint64_t>(), 0u);
+  EXPECT_EQ(t["missing_samples"].get<uint64_t>(), 0u);
+  EXPECT_EQ(t["duplicates"].get<uint64_t>(), 0u);
+  EXPECT_EQ(t["first_seq"].get<uint64_t>(), 0u);
+  EXPECT_TRUE(t["end_of_run"].get<bool>());
+  // Every sample the loop produced arrived, plus the end-of-run sample.
+  EXPECT_EQ(t["samples_received"].get<uint64_t>(),
+            rig_report["telemetry"]["pushed"].get<uint64_t>() + 1);
+  EXPECT_EQ(rig_report["telemetry"]["queue_drops"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rig_report["telemetry"]["publish_errors"].get<uint64_t>(), 0u);
+  // The 1 Hz topics have no gaps either.
+  const json& rt = m["rig_topics"]["rigs"][rig];
+  EXPECT_EQ(rt["timing_samples"]["missing"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rt["link_samples"]["missing"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rt["event_missing"].get<uint64_t>(), 0u);
+}
+
+// Figures for the log, never asserted (shared VM).
+void print_figures(const char* tag, const json& m, const std::string& rig) {
+  const json& l = m["rigs"][rig]["latency_ns"];
+  std::array<char, 256> buf{};
+  std::snprintf(buf.data(), buf.size(),
+                "%llu samples, rig->monitor latency p50 %.1f us p99 %.1f us max %.1f us, "
+                "monitor CPU %.1f %% of one CPU",
+                static_cast<unsigned long long>(m["rigs"][rig]["samples_received"].get<uint64_t>()),
+                l["p50"].get<double>() / 1e3, l["p99"].get<double>() / 1e3,
+                l["max"].get<double>() / 1e3, m["cpu"]["percent_of_one_cpu"].get<double>());
+  ::testing::Test::RecordProperty(tag, buf.data());
+  std::printf("%s: %s\n", tag, buf.data());
+}
+
+// 30 s of plant time at 1 kHz telemetry with the clean firmware: no gap on any topic, every
+// sample in the CSV recording, and --check passes (exit 0) after judging every interval.
+TEST(MonitorE2E, Telemetry1kHzFor30sNoGapsRecordedAndCleanFirmwarePassesCheck) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("m1k");
+  const std::string csv = dir + "/t.csv";
+  const RunResult r = run_rig_and_monitor(
+      dir, rig, 30, 1000, "",
+      {"--checks", write_checks(dir), "--check", "--record", csv});
+  SCOPED_TRACE(read_file(dir + "/monitor.log"));
+  EXPECT_EQ(r.monitor_rc, 0) << r.monitor["checks"].dump(2);
+  expect_no_gaps(r.monitor, r.rig, rig);
+  EXPECT_GT(r.monitor["rigs"][rig]["samples_received"].get<uint64_t>(), 29'900u);
+  // Checks: ~28 judged intervals (30 s minus the 2 s grace), all passed.
+  EXPECT_FALSE(r.monitor["checks"]["failed"].get<bool>());
+  EXPECT_GE(r.monitor["checks"]["intervals_checked"].get<uint64_t>(), 40u);  // timing + link
+  EXPECT_GE(r.monitor["checks"]["rigs"][rig]["dut_response"]["evaluated"].get<uint64_t>(), 20u);
+  // Recording: one row per sample, no gap, one file (far below the default size limit).
+  const json& rec = r.monitor["recording"];
+  EXPECT_EQ(rec["rows"], r.monitor["rigs"][rig]["samples_received"]);
+  EXPECT_EQ(rec["gap_events"].get<uint64_t>(), 0u);
+  ASSERT_EQ(rec["files"].size(), 1u);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("rig,seq,gap_before,rig_time_ns,", 0), 0u) << header;
+  uint64_t lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, rec["rows"].get<uint64_t>());
+  // Status and events of the rig arrived over their topics.
+  const json& rt = r.monitor["rig_topics"]["rigs"][rig];
+  EXPECT_EQ(rt["status"], "stopped");
+  EXPECT_EQ(rt["config"]["telemetry_rate_hz"].get<double>(), 1000.0);
+  EXPECT_EQ(events_of(r.monitor, rig, "rig_start").size(), 1u);
+  EXPECT_EQ(events_of(r.monitor, rig, "rig_stop").size(), 1u);
+  EXPECT_EQ(events_of(r.monitor, rig, "plant_started").size(), 1u);
+  EXPECT_TRUE(events_of(r.monitor, rig, "deadline_miss").empty());
+  print_figures("telemetry_1khz", r.monitor, rig);
+  std::filesystem::remove_all(dir);
+}
+
+// 30 s at 10 kHz telemetry (every plant step), recorded with rotation: no gaps.
+TEST(MonitorE2E, Telemetry10kHzFor30sNoGapsRecordedWithRotation) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("m10k");
+  const RunResult r = run_rig_and_monitor(
+      dir, rig, 30, 10000, "",
+      {"--record", dir + "/t.csv", "--record-max-bytes", std::to_string(16 << 20)});
+  SCOPED_TRACE(read_file(dir + "/monitor.log"));
+  EXPECT_EQ(r.monitor_rc, 0);
+  expect_no_gaps(r.monitor, r.rig, rig);
+  EXPECT_GT(r.monitor["rigs"][rig]["samples_received"].get<uint64_t>(), 299'000u);
+  const json& rec = r.monitor["recording"];
+  EXPECT_EQ(rec["rows"], r.monitor["rigs"][rig]["samples_received"]);
+  EXPECT_EQ(rec["gap_events"].get<uint64_t>(), 0u);
+  EXPECT_GE(rec["files"].size(), 2u);  // ~60 MB in 16 MB files
+  print_figures("telemetry_10khz", r.monitor, rig);
+  std::filesystem::remove_all(dir);
+}
+
+// A firmware that answers 4.5 ms late: --check fails (exit 3) on dut_response, and the monitor
+// published the violation as a deadline_miss event (received back over the events topic).
+TEST(MonitorE2E, LateFirmwareFailsCheckWithDeadlineMissOnDutResponse) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("mlate");
+  const RunResult r = run_rig_and_monitor(dir, rig, 7, 1000, "--inject-delay-us 4500",
+                                          {"--checks", write_checks(dir), "--check"});
+  SCOPED_TRACE(read_file(dir + "/monitor.log"));
+  EXPECT_EQ(r.monitor_rc, 3) << r.monitor["checks"].dump(2);
+  const json& c = r.monitor["checks"]["rigs"][rig];
+  EXPECT_GT(c["dut_response"]["violations"].get<uint64_t>(), 0u) << c.dump(2);
+  EXPECT_GT(c["dut_response"]["worst"].get<double>(), 4.5);
+  bool published = false;
+  for (const auto& e : events_of(r.monitor, rig, "deadline_miss")) {
+    published = published || (e["check"] == "dut_response" &&
+                              e["source"].get<std::string>().rfind("monitor:", 0) == 0);
+  }
+  EXPECT_TRUE(published) << r.monitor["rig_topics"]["rigs"][rig]["events"].dump(2);
+  EXPECT_NE(read_file(dir + "/monitor.log").find("CHECK FAILED [" + rig + "] deadline_miss "
+                                                 "dut_response"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// A firmware that skips every 4th control period: --check fails on dut_jitter (a period of 10 ms
+// in a quarter of the intervals), published as a deadline_miss event.
+TEST(MonitorE2E, SkippingFirmwareFailsCheckWithDeadlineMissOnDutJitter) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("mskip");
+  const RunResult r = run_rig_and_monitor(dir, rig, 7, 1000, "--skip-every 4",
+                                          {"--checks", write_checks(dir), "--check"});
+  SCOPED_TRACE(read_file(dir + "/monitor.log"));
+  EXPECT_EQ(r.monitor_rc, 3) << r.monitor["checks"].dump(2);
+  const json& c = r.monitor["checks"]["rigs"][rig];
+  EXPECT_GT(c["dut_jitter"]["violations"].get<uint64_t>(), 0u) << c.dump(2);
+  EXPECT_GT(c["dut_jitter"]["worst"].get<double>(), 4.0);  // p99 period ~10 ms vs 5 ms
+  bool published = false;
+  for (const auto& e : events_of(r.monitor, rig, "deadline_miss")) {
+    published = published || e["check"] == "dut_jitter";
+  }
+  EXPECT_TRUE(published) << r.monitor["rig_topics"]["rigs"][rig]["events"].dump(2);
+  // Skipped periods are not lost frames: dut_seq does not advance when nothing is sent.
+  EXPECT_EQ(r.monitor["rig_topics"]["rigs"][rig]["last_link"]["actuator_frames_lost"], 0u);
+  std::filesystem::remove_all(dir);
+}
+
+// Overruns of the rig in [from_ns, to_ns) of its clock, from a monitor's CSV recording
+// (overruns_total of the samples; same host, same CLOCK_MONOTONIC as the test).
+uint64_t overruns_between(const std::string& csv, int64_t from_ns, int64_t to_ns) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
+  }
+  std::size_t t_col = 0, o_col = 0;
+  for (std::size_t i = 0; i < head.size(); ++i) {
+    if (head[i] == "rig_time_ns") t_col = i;
+    if (head[i] == "overruns_total") o_col = i;
+  }
+  bool have_first = false;
+  uint64_t first = 0, last = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (cells.size() <= std::max(t_col, o_col)) continue;
+    const int64_t t = std::stoll(cells[t_col]);
+    if (t < from_ns || t >= to_ns) continue;
+    const uint64_t o = std::stoull(cells[o_col]);
+    if (!have_first) first = o;
+    have_first = true;
+    last = o;
+  }
+  return last - first;
+}
+
+// A monitor killed with SIGKILL mid-run (its DDS reader vanishes without a goodbye) and a new one
+// started a second later do not disturb the rig: no link errors, no telemetry queue drops, no
+// publish errors, and the monitors started before and after the rig both see it (status is
+// transient-local). The overruns of the 3 s before and after the kill are printed, not asserted:
+// this VM has multi-ms wake-up outliers (docs/timing.md), so a threshold would test the host.
+TEST(MonitorE2E, SigkillMonitorMidRunAndRestartDoNotDisturbTheRigEarlyAndLateMonitorsSeeIt) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("mkill");
+  const auto monitor_argv = [&](const std::string& tag) {
+    return std::vector<std::string>{HIL_MONITOR,     "--dds-config", kDdsConfig,
+                                    "--rig",         rig,           "--exit-on-end-of-run",
+                                    "--idle-timeout", "10",         "--quiet",
+                                    "--record",      dir + "/" + tag + ".csv",
+                                    "--report-json", dir + "/" + tag + ".json"};
+  };
+  Process early(monitor_argv("early"), dir + "/early.log");
+  Process victim(monitor_argv("victim"), dir + "/victim.log");
+  std::this_thread::sleep_for(1s);  // both readers exist before the rig starts
+  Process r({HIL_RIG, "--rig-name", rig, "--link", "pty", "--dut-cmd",
+             std::string(HIL_FW) + " --link {tty}", "--duration", "14", "--dds-config", kDdsConfig,
+             "--wait-for-monitor", "20", "--quiet", "--report-json", dir + "/rig.json"},
+            dir + "/rig.log");
+  // Wait for the run to be under way: the victim's recording grows.
+  for (int i = 0; i < 300; ++i) {
+    std::error_code ec;
+    if (std::filesystem::file_size(dir + "/victim.csv", ec) > 200'000) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  std::this_thread::sleep_for(3s);
+  const int64_t kill_ns = monotonic_ns();
+  victim.signal(SIGKILL);
+  EXPECT_EQ(victim.wait(10s), 128 + SIGKILL);
+  std::this_thread::sleep_for(1s);
+  Process late(monitor_argv("late"), dir + "/late.log");
+  ASSERT_EQ(r.wait(90s), 0) << read_file(dir + "/rig.log");
+  ASSERT_EQ(early.wait(40s), 0) << read_file(dir + "/early.log");
+  ASSERT_EQ(late.wait(40s), 0) << read_file(dir + "/late.log");
+
+  const json rr = load_json(dir + "/rig.json");
+  SCOPED_TRACE(rr.dump(2));
+  EXPECT_EQ(rr["link"]["frames_bad"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rr["link"]["tx_dropped"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rr["link"]["hangups"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rr["telemetry"]["queue_drops"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rr["telemetry"]["publish_errors"].get<uint64_t>(), 0u);
+  EXPECT_EQ(rr["telemetry"]["published"], rr["telemetry"]["pushed"].get<uint64_t>() + 1);
+  EXPECT_TRUE(std::none_of(rr["events"].begin(), rr["events"].end(),
+                           [](const json& e) { return e["kind"] == "dut_silent"; }));
+
+  // The monitor started before the rig saw all of it.
+  const json em = load_json(dir + "/early.json");
+  expect_no_gaps(em, rr, rig);
+  // The one started after the rig (and after the kill) sees it: status and start event from the
+  // transient-local history, telemetry from its first sample on without gaps.
+  const json lm = load_json(dir + "/late.json");
+  ASSERT_TRUE(lm["rigs"].contains(rig)) << lm.dump(2);
+  const json& lt = lm["rigs"][rig];
+  EXPECT_GT(lt["first_seq"].get<uint64_t>(), 0u);
+  EXPECT_GT(lt["samples_received"].get<uint64_t>(), 3000u);
+  EXPECT_EQ(lt["gap_events"].get<uint64_t>(), 0u);
+  EXPECT_TRUE(lt["end_of_run"].get<bool>());
+  EXPECT_EQ(lm["rig_topics"]["rigs"][rig]["status"], "stopped");
+  EXPECT_EQ(lm["rig_topics"]["rigs"][rig]["config"]["duration_s"].get<double>(), 14.0);
+  EXPECT_EQ(events_of(lm, rig, "rig_start").size(), 1u);  // written before this monitor existed
+
+  const uint64_t before = overruns_between(dir + "/early.csv", kill_ns - 3'000'000'000, kill_ns);
+  const uint64_t after = overruns_between(dir + "/early.csv", kill_ns, kill_ns + 3'000'000'000);
+  const std::string note = "rig overruns in the 3 s before the SIGKILL: " + std::to_string(before) +
+                           ", in the 3 s after (kill + restart): " + std::to_string(after) +
+                           ", whole run: " + std::to_string(rr["loop"]["overruns"].get<uint64_t>());
+  ::testing::Test::RecordProperty("overruns", note);
+  std::printf("%s\n", note.c_str());
+  std::filesystem::remove_all(dir);
+}
+
+// ---- Two rigs in two network namespaces, one monitor in a third, joined by a bridge ----
+
+struct CommandResult {
+  int rc = -1;
+  std::string output;
+};
+
+CommandResult run_command(const std::string& cmd) {
+  CommandResult r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 512> buf{};
+  while (std::fgets(buf.data(), buf.size(), p) != nullptr) r.output += buf.data();
+  const int status = ::pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// Namespaces hilA-<pid>, hilB-<pid> (rigs) and hilM-<pid> (monitor, with bridge br0); veth pairs
+// from A and B into M. Removed in the destructor, whatever happened.
+class NetnsLab {
+ public:
+  NetnsLab() : tag_(std::to_string(::getpid())) {}
+  ~NetnsLab() {
+    for (const auto& ns : created_) run_command("ip netns del " + ns);
+  }
+  std::string ns(char which) const { return std::string("hil") + which + "-" + tag_; }
+
+  // "" on success, else the failing command and its output.
+  std::string build() {
+    for (const char which : {'A', 'B', 'M'}) {
+      run_command("ip netns del " + ns(which));  // a leftover of a crashed run
+      if (auto e = step("ip netns add " + ns(which)); !e.empty()) return e;
+      created_.push_back(ns(which));
+      if (auto e = step(in(which) + "ip link set lo up"); !e.empty()) return e;
+    }
+    if (auto e = step(in('M') + "ip link add br0 type bridge"); !e.empty()) return e;
+    if (auto e = step(in('M') + "ip addr add 10.77.0.1/24 dev br0"); !e.empty()) return e;
+    if (auto e = step(in('M') + "ip link set br0 up"); !e.empty()) return e;
+    for (const char which : {'A', 'B'}) {
+      const std::string peer = std::string("p") + which;
+      if (auto e = step("ip link add eth0 netns " + ns(which) + " type veth peer name " + peer +
+                        " netns " + ns('M'));
+          !e.empty()) {
+        return e;
+      }
+      if (auto e = step(in('M') + "ip link set " + peer + " master br0 up"); !e.empty()) return e;
+      if (auto e = step(in(which) + "ip addr add " + address(which) + "/24 dev eth0"); !e.empty()) {
+        return e;
+      }
+      if (auto e = step(in(which) + "ip link set eth0 up"); !e.empty()) return e;
+    }
+    // The bridge forwards once its ports are up; wait until A reaches B through it.
+    // (No ping on the machine is not fatal: DDS discovery is what the test checks.)
+    if (run_command("command -v ping").rc != 0) return "";
+    for (int i = 0; i < 50; ++i) {
+      if (run_command(in('A') + "ping -c 1 -W 1 " + address('B')).rc == 0) return "";
+      std::this_thread::sleep_for(100ms);
+    }
+    return "";
+  }
+
+  static std::string address(char which) {
+    return which == 'M' ? "10.77.0.1" : which == 'A' ? "10.77.0.2" : "10.77.0.3";
+  }
+  std::string in(char which) const { return "ip netns exec " + ns(which) + " "; }
+
+  // Cyclone config for a participant in namespace which: its interface, unicast peers = the others.
+  std::string write_dds_config(const std::string& dir, char which) const {
+    const std::string path = dir + "/dds-" + which + ".xml";
+    std::ofstream out(path);
+    out << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain Id=\"any\"><General>"
+        << "<Interfaces><NetworkInterface name=\"" << (which == 'M' ? "br0" : "eth0")
+        << "\"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+        << "<ParticipantIndex>auto</ParticipantIndex>"
+        << "<MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers>";
+    for (const char other : {'A', 'B', 'M'}) {
+      if (other != which) out << "<Peer Address=\"" << address(other) << "\"/>";
+    }
+    out << "</Peers></Discovery></Domain></CycloneDDS>\n";
+    return path;
+  }
+
+ private:
+  static std::string step(const std::string& cmd) {
+    const CommandResult r = run_command(cmd);
+    return r.rc == 0 ? std::string() : "'" + cmd + "' failed (" + std::to_string(r.rc) + "): " +
+                                           r.output;
+  }
+
+  std::string tag_;
+  std::vector<std::string> created_;
+};
+
+// Discovery over a real network path: two rigs, each in its own network namespace with its own
+// veth interface and unicast peers, and one monitor in a third namespace see each other through a
+// bridge; the monitor (watching all rigs) receives both complete streams.
+TEST(MonitorE2E, TwoRigsInTwoNetworkNamespacesAreBothSeenByOneMonitor) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root for ip netns (euid " << ::geteuid() << ")";
+  if (run_command("ip -V").rc != 0) GTEST_SKIP() << "no 'ip' command (iproute2 not installed)";
+  const CommandResult probe = run_command("ip netns add hilprobe-" + std::to_string(::getpid()));
+  if (probe.rc != 0) {
+    GTEST_SKIP() << "ip netns add is not possible here: " << probe.output;
+  }
+  run_command("ip netns del hilprobe-" + std::to_string(::getpid()));
+
+  const std::string dir = hil::test::make_temp_dir();
+  NetnsLab lab;
+  const std::string error = lab.build();
+  ASSERT_TRUE(error.empty()) << error;
+  const std::string rig_a = unique("netA"), rig_b = unique("netB");
+  Process monitor({"ip", "netns", "exec", lab.ns('M'), HIL_MONITOR, "--dds-config",
+                   lab.write_dds_config(dir, 'M'), "--exit-on-end-of-run", "--idle-timeout", "10",
+                   "--duration", "120", "--quiet", "--report-json", dir + "/monitor.json"},
+                  dir + "/monitor.log");
+  const auto rig_argv = [&](char which, const std::string& name) {
+    return std::vector<std::string>{"ip",
+                                    "netns",
+                                    "exec",
+                                    lab.ns(which),
+                                    HIL_RIG,
+                                    "--rig-name",
+                                    name,
+                                    "--link",
+                                    "pty",
+                                    "--dut-cmd",
+                                    std::string(HIL_FW) + " --link {tty}",
+                                    "--duration",
+                                    "6",
+                                    "--dds-config",
+                                    lab.write_dds_config(dir, which),
+                                    "--wait-for-monitor",
+                                    "30",
+                                    "--quiet",
+                                    "--report-json",
+                                    dir + "/rig-" + which + ".json"};
+  };
+  Process a(rig_argv('A', rig_a), dir + "/rig-A.log");
+  Process b(rig_argv('B', rig_b), dir + "/rig-B.log");
+  ASSERT_EQ(a.wait(90s), 0) << read_file(dir + "/rig-A.log");
+  ASSERT_EQ(b.wait(90s), 0) << read_file(dir + "/rig-B.log");
+  ASSERT_EQ(monitor.wait(40s), 0) << read_file(dir + "/monitor.log");
+  const json m = load_json(dir + "/monitor.json");
+  SCOPED_TRACE(m.dump(2));
+  const json ra = load_json(dir + "/rig-A.json"), rb = load_json(dir + "/rig-B.json");
+  // Both rigs waited for a reader across the bridge before starting: each stream is complete.
+  expect_no_gaps(m, ra, rig_a);
+  expect_no_gaps(m, rb, rig_b);
+  EXPECT_EQ(m["rig_topics"]["rigs"][rig_a]["status"], "stopped");
+  EXPECT_EQ(m["rig_topics"]["rigs"][rig_b]["status"], "stopped");
+  EXPECT_NE(m["rig_topics"]["rigs"][rig_a]["config"]["pid"],
+            m["rig_topics"]["rigs"][rig_b]["config"]["pid"]);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
