@@ -43,10 +43,10 @@ struct Options {
   bool can_fd = false;
   int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
   double rate_hz = 200.0;
-  double exit_after_s = 0.0;   // fault: exit this long after the first control output; 0 = never
+  double exit_after_s = 0.0;     // fault: exit this long after the first control output; 0 = never
   uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
   uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
-  double rig_timeout_s = 2.0;  // exit when the rig has been silent this long after it spoke
+  double rig_timeout_s = 2.0;    // exit when the rig has been silent this long after it spoke
   // timer: control runs on the DUT's own 200 Hz clock, on the newest sensor frame (as an MCU timer
   // interrupt would); sensor: control runs when every Nth sensor frame arrives (N = divider).
   std::string trigger = "timer";
@@ -223,7 +223,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", opt.quiet, "no informational messages");
   CLI11_PARSE(app, argc, argv);
   if (opt.skip_every == 1) {
-    std::fprintf(stderr, "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
+    std::fprintf(stderr,
+                 "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
     return 2;
   }
   std::signal(SIGINT, on_signal);

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <array>
-#include <thread>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -18,6 +17,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <sys/resource.h>
@@ -306,10 +306,20 @@ int main(int argc, char** argv) {
       if (got_any) last_sample_ns = now_ns;
       if (opt.exit_on_end_of_run) {
         if (monitor.all_ended()) {
-          // The rig's last statistics and its stop event are written before its end_of_run
-          // sample reaches us only by a few ms: take them too.
-          std::this_thread::sleep_for(std::chrono::milliseconds(300));
-          poll_topics();
+          // The rig writes its stop event and "stopped" status right after its end_of_run
+          // sample: wait (up to 3 s) for them, so the report has the rig's complete story.
+          const int64_t give_up_ns = monotonic_now_ns() + 3'000'000'000;
+          for (;;) {
+            poll_topics();
+            bool all_stopped = true;
+            for (const auto& [name, stats] : monitor.rigs()) {
+              const auto it = directory.rigs().find(name);
+              all_stopped = all_stopped && it != directory.rigs().end() && it->second.status &&
+                            hil::monitor::view(it->second.status->state) == "stopped";
+            }
+            if (all_stopped || monotonic_now_ns() > give_up_ns) break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
           ended_by = "end_of_run";
           break;
         }
@@ -355,11 +365,11 @@ int main(int argc, char** argv) {
     }
     std::string text = monitor.report_text(ended_by, elapsed_s, dds_lost);
     for (const auto& [name, r] : directory.rigs()) {
-      text += fmt::format("  rig '{}': status {}, {} timing / {} link statistics ({} missing), {} "
-                          "events\n",
-                          name, r.status ? hil::monitor::view(r.status->state) : "unknown",
-                          r.timing_seq.received(), r.link_seq.received(),
-                          r.timing_seq.missing() + r.link_seq.missing(), r.events_total);
+      text += fmt::format(
+          "  rig '{}': status {}, {} timing / {} link statistics ({} missing), {} "
+          "events\n",
+          name, r.status ? hil::monitor::view(r.status->state) : "unknown", r.timing_seq.received(),
+          r.link_seq.received(), r.timing_seq.missing() + r.link_seq.missing(), r.events_total);
     }
     if (checker) text += checker->report_text();
     if (recorder) {
@@ -367,8 +377,8 @@ int main(int argc, char** argv) {
                           recorder->rows(), recorder->files().size(), recorder->gap_events(),
                           recorder->missing());
     }
-    text += fmt::format("  cpu: {:.2f} s over {:.1f} s ({:.1f} % of one CPU)\n", cpu_s,
-                        elapsed_s, elapsed_s > 0 ? 100.0 * cpu_s / elapsed_s : 0.0);
+    text += fmt::format("  cpu: {:.2f} s over {:.1f} s ({:.1f} % of one CPU)\n", cpu_s, elapsed_s,
+                        elapsed_s > 0 ? 100.0 * cpu_s / elapsed_s : 0.0);
     fmt::print("{}", text);
     std::fflush(stdout);
     if (report_file.is_open()) {

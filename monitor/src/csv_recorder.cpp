@@ -88,8 +88,8 @@ void CsvRecorder::record(const ReceivedTelemetry& r) {
 
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
-  fmt::format_to(out, "{},{},{},{},{},{}", rig, s.seq, gap_before, s.rig_time_ns,
-                 r.receive_time_ns, s.sim_time_s);
+  fmt::format_to(out, "{},{},{},{},{},{}", rig, s.seq, gap_before, s.rig_time_ns, r.receive_time_ns,
+                 s.sim_time_s);
   for (std::size_t i = 0; i < kMaxStates; ++i) {
     if (i < s.state_count) {
       fmt::format_to(out, ",{}", s.state[i]);

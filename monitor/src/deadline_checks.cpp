@@ -27,9 +27,8 @@ bool DeadlineChecker::in_grace(RigState& r, int64_t rig_time_ns) const {
 }
 
 void DeadlineChecker::judge(RigState& r, std::string_view rig, std::string_view check,
-                            std::string_view kind, double value, double limit,
-                            int64_t rig_time_ns, std::string_view what,
-                            std::vector<Violation>& out) {
+                            std::string_view kind, double value, double limit, int64_t rig_time_ns,
+                            std::string_view what, std::vector<Violation>& out) {
   auto it = r.checks.find(check);
   if (it == r.checks.end()) it = r.checks.emplace(std::string(check), CheckState{}).first;
   CheckState& c = it->second;
@@ -92,25 +91,31 @@ std::vector<Violation> DeadlineChecker::on_link(const LinkStatisticsSample& s) {
             out);
     }
   }
-  if (config_.dut_period && s.dut_period_count > 0) {
+  if (config_.dut_period && s.actuator_frames_interval > 0 && s.interval_ns > 0) {
     const auto& c = *config_.dut_period;
     judged = true;
     if (c.tolerance_ms) {
-      const double dev = std::abs(ms(s.dut_period_p50_ns) - c.expected_ms);
-      judge(r, rig, "dut_period", "deadline_miss", dev, *c.tolerance_ms, s.rig_time_ns,
-            fmt::format("DUT period p50 {:.3f} ms is {:.3f} ms off the expected {:.3f} ms "
-                        "(tolerance {:.3f} ms)",
-                        ms(s.dut_period_p50_ns), dev, c.expected_ms, *c.tolerance_ms),
-            out);
+      // The mean period over the interval (its length / frames received): the DUT's control
+      // rate. Host noise moves single periods, hardly their mean; skipped periods raise it.
+      const double mean_ms = static_cast<double>(s.interval_ns) / 1e6 /
+                             static_cast<double>(s.actuator_frames_interval);
+      const double dev = std::abs(mean_ms - c.expected_ms);
+      judge(
+          r, rig, "dut_period", "deadline_miss", dev, *c.tolerance_ms, s.rig_time_ns,
+          fmt::format("DUT period {:.3f} ms ({} frames in {:.3f} s) is {:.3f} ms off the "
+                      "expected {:.3f} ms (tolerance {:.3f} ms)",
+                      mean_ms, s.actuator_frames_interval, static_cast<double>(s.interval_ns) / 1e9,
+                      dev, c.expected_ms, *c.tolerance_ms),
+          out);
     }
-    if (c.max_jitter_ms) {
-      const double jitter = std::max({0.0, ms(s.dut_period_p99_ns) - c.expected_ms,
-                                      c.expected_ms - ms(s.dut_period_p01_ns)});
+    if (c.max_jitter_ms && s.dut_period_count > 0) {
+      const double jitter = std::max(
+          {0.0, ms(s.dut_period_p99_ns) - c.expected_ms, c.expected_ms - ms(s.dut_period_p01_ns)});
       judge(r, rig, "dut_jitter", "deadline_miss", jitter, *c.max_jitter_ms, s.rig_time_ns,
             fmt::format("DUT period jitter {:.3f} ms > {:.3f} ms (period p1 {:.3f} / p99 {:.3f} "
                         "/ max {:.3f} ms, expected {:.3f} ms)",
-                        jitter, *c.max_jitter_ms, ms(s.dut_period_p01_ns),
-                        ms(s.dut_period_p99_ns), ms(s.dut_period_max_ns), c.expected_ms),
+                        jitter, *c.max_jitter_ms, ms(s.dut_period_p01_ns), ms(s.dut_period_p99_ns),
+                        ms(s.dut_period_max_ns), c.expected_ms),
             out);
     }
   }

@@ -44,13 +44,20 @@ std::string join(const std::set<std::string>& names) {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "string";
-    case toml::node_type::integer: return "integer";
-    case toml::node_type::floating_point: return "float";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    default: return "date/time";
+    case toml::node_type::string:
+      return "string";
+    case toml::node_type::integer:
+      return "integer";
+    case toml::node_type::floating_point:
+      return "float";
+    case toml::node_type::boolean:
+      return "boolean";
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::array:
+      return "array";
+    default:
+      return "date/time";
   }
 }
 
@@ -146,7 +153,8 @@ class Loader {
         fail(name, nullptr, "unknown section", "sections: " + join(sections));
       }
       const auto* table = node.as_table();
-      if (table == nullptr) fail(name, &node, "not a table", "[" + name + "] with keys " + join(it->second));
+      if (table == nullptr)
+        fail(name, &node, "not a table", "[" + name + "] with keys " + join(it->second));
       for (const auto& [key, value] : *table) {
         if (it->second.count(std::string(key.str())) == 0) {
           fail(fmt::format("{}.{}", name, key.str()), nullptr, "unknown key",

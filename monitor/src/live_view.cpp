@@ -25,10 +25,11 @@ std::string render_live_view(const std::vector<std::pair<std::string, WindowSumm
 
   std::string out = ansi ? "\x1b[H\x1b[2J" : "";
   out += fmt::format("hil-monitor  {:.0f} s  {} rig(s)\n", elapsed_s, names.size());
-  out += fmt::format("{:<20} {:<8} {:>8} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} "
-                     "{:>5} {}\n",
-                     "RIG", "STATE", "TLM Hz", "SEQ", "GAPS", "|x0|deg", "WAKEmax", "OVR/s",
-                     "FRAMES s/r/bad", "DUTp99", "PERp50", "PERp99", "CHK", "LAST EVENT");
+  out += fmt::format(
+      "{:<20} {:<8} {:>8} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} "
+      "{:>5} {}\n",
+      "RIG", "STATE", "TLM Hz", "SEQ", "GAPS", "|x0|deg", "WAKEmax", "OVR/s", "FRAMES s/r/bad",
+      "DUTp99", "PERp50", "PERp99", "CHK", "LAST EVENT");
   static const WindowSummary kNone{};
   for (const auto& name : names) {
     const auto wit = by_rig.find(name);

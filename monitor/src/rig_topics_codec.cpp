@@ -22,6 +22,7 @@ void copy_string(const char (&from)[M], std::array<char, M>& to) noexcept {
 }  // namespace
 
 // The scalar members, listed once per type: the same names on both sides.
+// clang-format off
 #define HIL_TIMING_FIELDS(X)                                                                  \
   X(seq) X(rig_time_ns) X(interval_ns) X(cycles_total) X(overruns_total) X(overruns_interval) \
   X(skipped_periods_total) X(wakeup_p50_ns) X(wakeup_p99_ns) X(wakeup_max_ns)                 \
@@ -45,6 +46,8 @@ void copy_string(const char (&from)[M], std::array<char, M>& to) noexcept {
   X(duration_s) X(rt_fully_granted)
 #define HIL_STATUS_STRINGS(X) \
   X(rig_name) X(state) X(host) X(plant) X(link) X(link_path) X(dut_command)
+
+// clang-format on
 
 #define HIL_COPY(f) out.f = in.f;
 #define HIL_COPY_STRING(f) copy_string(in.f, out.f);

@@ -14,7 +14,8 @@ dds_entity_t make_reader(dds_entity_t participant, const dds_topic_descriptor_t*
   const dds_entity_t topic = detail::create_topic(participant, type, name);
   const detail::QosPtr qos = detail::make_reliable_qos(durability, depth);
   const dds_entity_t r = dds_create_reader(participant, topic, qos.get(), nullptr);
-  if (r < 0) detail::throw_dds_error((std::string("cannot create DDS reader for ") + name).c_str(), r);
+  if (r < 0)
+    detail::throw_dds_error((std::string("cannot create DDS reader for ") + name).c_str(), r);
   return r;
 }
 

@@ -14,7 +14,8 @@ dds_entity_t make_writer(dds_entity_t participant, const dds_topic_descriptor_t*
   const dds_entity_t topic = detail::create_topic(participant, type, name);
   const detail::QosPtr qos = detail::make_reliable_qos(durability, depth);
   const dds_entity_t w = dds_create_writer(participant, topic, qos.get(), nullptr);
-  if (w < 0) detail::throw_dds_error((std::string("cannot create DDS writer for ") + name).c_str(), w);
+  if (w < 0)
+    detail::throw_dds_error((std::string("cannot create DDS writer for ") + name).c_str(), w);
   return w;
 }
 

@@ -74,8 +74,7 @@ uint64_t TelemetryMonitor::received() const {
   return n;
 }
 
-std::vector<std::pair<std::string, WindowSummary>> TelemetryMonitor::close_windows(
-    int64_t now_ns) {
+std::vector<std::pair<std::string, WindowSummary>> TelemetryMonitor::close_windows(int64_t now_ns) {
   std::vector<std::pair<std::string, WindowSummary>> out;
   for (auto& [name, stats] : rigs_) {
     const WindowSummary w = stats.close_window(now_ns);

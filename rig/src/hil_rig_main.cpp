@@ -330,9 +330,9 @@ int run(const Options& opt) {
     spdlog::info("waiting for a DUT on {}", opt.pty_link.empty() ? link_path : opt.pty_link);
   }
   publish_status("running", loop->grant().fully_granted());
-  publish_event("rig_start", fmt::format("rig '{}' started: plant {}, link {} {}, {} Hz loop",
-                                         opt.rig_name, opt.plant, opt.link, link_path,
-                                         loop_rate_hz));
+  publish_event("rig_start",
+                fmt::format("rig '{}' started: plant {}, link {} {}, {} Hz loop", opt.rig_name,
+                            opt.plant, opt.link, link_path, loop_rate_hz));
   if (notifier.enabled()) {
     const std::string status = fmt::format("rig '{}' cycling at {:.0f} Hz, link {}", opt.rig_name,
                                            loop_rate_hz, link_path);

@@ -88,8 +88,8 @@ void TelemetryPump::drain() {
       e.sim_time_s = ev.sim_time_s;
       monitor::set_fixed(e.kind, to_string(ev.kind));
       e.value = static_cast<double>(ev.value) / 1e6;
-      monitor::set_fixed(e.text, fmt::format("{} at t_sim={:.3f} s", to_string(ev.kind),
-                                             ev.sim_time_s));
+      monitor::set_fixed(e.text,
+                         fmt::format("{} at t_sim={:.3f} s", to_string(ev.kind), ev.sim_time_s));
       rig_topics_->publish(e);
     }
     const auto level = ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kLinkDown ||

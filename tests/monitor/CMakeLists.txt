@@ -5,6 +5,7 @@ add_executable(test_monitor
   test_csv_recorder.cpp
   test_deadline_checks.cpp
   test_latency_histogram.cpp
+  test_rig_directory.cpp
   test_sequence_tracker.cpp
   test_telemetry_monitor.cpp
 )
@@ -17,7 +18,8 @@ gtest_discover_tests(test_monitor DISCOVERY_TIMEOUT 30 PROPERTIES LABELS monitor
 set(HIL_DDS_LOOPBACK_CONFIG ${CMAKE_SOURCE_DIR}/config/dds-loopback.xml)
 
 # In-process DDS (publisher and subscriber in one process) and the config helper.
-add_executable(test_monitor_dds test_dds_config.cpp test_telemetry_roundtrip.cpp)
+add_executable(test_monitor_dds test_dds_config.cpp test_rig_topics_roundtrip.cpp
+  test_telemetry_roundtrip.cpp)
 target_compile_definitions(test_monitor_dds PRIVATE
   HIL_DDS_LOOPBACK_CONFIG="${HIL_DDS_LOOPBACK_CONFIG}")
 target_link_libraries(test_monitor_dds PRIVATE hil_monitor GTest::gtest_main)

@@ -51,10 +51,9 @@ ReceivedTelemetry sample(const char* rig, uint64_t seq) {
 class CsvRecorderTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("csv-" + std::to_string(::getpid()) + "-" +
-                                                     ::testing::UnitTest::GetInstance()
-                                                         ->current_test_info()
-                                                         ->name());
+    dir_ = std::filesystem::temp_directory_path() /
+           ("csv-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }

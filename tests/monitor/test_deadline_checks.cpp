@@ -174,25 +174,31 @@ TEST(DeadlineChecker, NoAnswerAfterTheFirstIsADeadlineMissButNotBeforeIt) {
   EXPECT_EQ(v[0].check, "dut_response");
 }
 
-TEST(DeadlineChecker, SkippedPeriodsAreJitterAndAShiftedPeriodIsOffTolerance) {
+TEST(DeadlineChecker, SkippedPeriodsRaiseTheMeanPeriodAndTheJitter) {
   DeadlineChecker c(all_checks());
   c.on_link(link_sample("r", 0));
+  // Every 4th period skipped: 150 frames in 1 s (mean 6.67 ms), a quarter of the gaps 10 ms.
   LinkStatisticsSample skip = link_sample("r", 3 * kSecond);
-  skip.dut_period_p99_ns = 10'000'000;  // every Nth period missing: 2 periods between frames
+  skip.actuator_frames_interval = 150;
+  skip.dut_period_p99_ns = 10'000'000;
   skip.dut_period_max_ns = 10'050'000;
   auto v = c.on_link(skip);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].check, "dut_period");
+  EXPECT_NEAR(v[0].value, 1000.0 / 150.0 - 5.0, 1e-9);
+  EXPECT_EQ(v[1].check, "dut_jitter");
+  EXPECT_DOUBLE_EQ(v[1].value, 5.0);
+  // One host outlier in the interval (max 12 ms) moves neither the mean nor p99.
+  LinkStatisticsSample outlier = link_sample("r", 4 * kSecond);
+  outlier.dut_period_max_ns = 12'000'000;
+  EXPECT_TRUE(c.on_link(outlier).empty());
+  // A DUT running early (p1 at 2 ms) is jitter too.
+  LinkStatisticsSample early = link_sample("r", 5 * kSecond);
+  early.dut_period_p01_ns = 2'000'000;
+  v = c.on_link(early);
   ASSERT_EQ(v.size(), 1u);
   EXPECT_EQ(v[0].check, "dut_jitter");
-  EXPECT_DOUBLE_EQ(v[0].value, 5.0);
-  LinkStatisticsSample slow = link_sample("r", 4 * kSecond);
-  slow.dut_period_p01_ns = 5'900'000;
-  slow.dut_period_p50_ns = 6'000'000;
-  slow.dut_period_p99_ns = 6'100'000;
-  v = c.on_link(slow);
-  ASSERT_EQ(v.size(), 2u);  // p50 1 ms off (tolerance 0.5) and p99 1.1 ms late (jitter ok: 1.1)
-  EXPECT_EQ(v[0].check, "dut_period");
-  EXPECT_DOUBLE_EQ(v[0].value, 1.0);
-  EXPECT_EQ(v[1].check, "dut_jitter");
+  EXPECT_DOUBLE_EQ(v[0].value, 3.0);
 }
 
 TEST(DeadlineChecker, FrameLossIsAFaultAndSmallIntervalsAreNotJudged) {
@@ -207,6 +213,7 @@ TEST(DeadlineChecker, FrameLossIsAFaultAndSmallIntervalsAreNotJudged) {
   EXPECT_EQ(v[0].event_kind, "fault");
   EXPECT_NEAR(v[0].value, 5.0 / 205.0, 1e-12);
   LinkStatisticsSample few = link_sample("r", 4 * kSecond);
+  few.interval_ns = kSecond / 4;  // 50 frames in 250 ms: the period is fine
   few.actuator_frames_interval = 50;
   few.actuator_lost_interval = 40;
   few.frames_bad_interval = 0;

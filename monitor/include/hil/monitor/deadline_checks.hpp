@@ -33,7 +33,7 @@ struct ChecksConfig {
   // [dut_period]: time between consecutive actuator frames.
   struct DutPeriod {
     double expected_ms = 0;
-    std::optional<double> tolerance_ms;   // |p50 - expected| <= tolerance
+    std::optional<double> tolerance_ms;   // |mean period - expected| <= tolerance
     std::optional<double> max_jitter_ms;  // max(p99 - expected, expected - p1) <= max_jitter
   };
   std::optional<DutPeriod> dut_period;

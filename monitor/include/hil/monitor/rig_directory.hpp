@@ -25,8 +25,8 @@ struct RigInfo {
   uint64_t events_total = 0;
   SequenceTracker timing_seq, link_seq, status_seq;
   std::map<std::string, SequenceTracker, std::less<>> event_seq;  // per event source
-  uint64_t check_violations = 0;   // filled in by the checker's caller
-  std::string last_violation;      // text of the newest violation
+  uint64_t check_violations = 0;  // filled in by the checker's caller
+  std::string last_violation;     // text of the newest violation
 };
 
 class RigDirectory {

@@ -21,7 +21,10 @@
 
 namespace hil::rig {
 
-using TelemetryQueue = rt::SpscQueue<monitor::TelemetrySample, 4096>;
+// 32768 samples: 3.3 s at 10 kHz telemetry (32 s at 1 kHz) before the loop has to drop, for a
+// publisher thread that a loaded host starves (measured here: over 1 s at load average 10; 4096
+// would drop at 10 kHz then). About 7 MB, allocated and locked once.
+using TelemetryQueue = rt::SpscQueue<monitor::TelemetrySample, 32768>;
 using EventQueue = rt::SpscQueue<RigEvent, 256>;
 using TimingQueue = rt::SpscQueue<rt::TimingSnapshot, 16>;
 // 1 Hz link statistics (DUT response time and period per interval) for the hil_link topic.
