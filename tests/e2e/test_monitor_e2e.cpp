@@ -322,13 +322,14 @@ TEST(MonitorE2E, SigkillMonitorMidRunAndRestartDoNotDisturbTheRigEarlyAndLateMon
              std::string(HIL_FW) + " --link {tty}", "--duration", "14", "--dds-config", kDdsConfig,
              "--wait-for-monitor", "20", "--quiet", "--report-json", dir + "/rig.json"},
             dir + "/rig.log");
-  // Wait for the run to be under way: the victim's recording grows.
+  // Wait for the run to be under way: the victim's recording reaches the disk (its 1 MB buffer
+  // is full after ~5 s of telemetry), then kill it mid-run.
   for (int i = 0; i < 300; ++i) {
     std::error_code ec;
-    if (std::filesystem::file_size(dir + "/victim.csv", ec) > 200'000) break;
+    if (std::filesystem::file_size(dir + "/victim.csv", ec) > 0 && !ec) break;
     std::this_thread::sleep_for(50ms);
   }
-  std::this_thread::sleep_for(3s);
+  std::this_thread::sleep_for(1s);
   const int64_t kill_ns = monotonic_ns();
   victim.signal(SIGKILL);
   EXPECT_EQ(victim.wait(10s), 128 + SIGKILL);
