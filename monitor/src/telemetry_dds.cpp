@@ -55,6 +55,13 @@ QosPtr make_reliable_qos(dds_durability_kind_t durability, int depth) {
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q.get(), durability);
+  // Cyclone keeps what a transient-local writer replays to late readers per its durability-service
+  // history (default keep-last 1), not per the history QoS: without this a late monitor got only
+  // the newest event of a rig (measured, RigTopicsRoundTrip).
+  if (durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
+    dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
   return q;
 }
 

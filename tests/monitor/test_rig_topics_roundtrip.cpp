@@ -142,8 +142,8 @@ TEST(RigTopicsRoundTrip, EveryFieldOfEveryTopicAndLateJoinersGetStatusAndEvents)
   t.snapshot_queue_drops = 15;
   ASSERT_TRUE(writer.publish(t));
   LinkStatisticsSample l;
-  uint64_t v = 100;
-  for (uint64_t* f : counters(l)) *f = v++;
+  uint64_t next = 100;
+  for (uint64_t* f : counters(l)) *f = next++;
   l.rig_time_ns = 1;
   l.interval_ns = 2;
   l.dut_latency_p50_ns = 3;
@@ -171,8 +171,8 @@ TEST(RigTopicsRoundTrip, EveryFieldOfEveryTopicAndLateJoinersGetStatusAndEvents)
   EXPECT_EQ(view(g.rig_name), rig);
   EXPECT_EQ(g.seq, 0u);
   LinkStatisticsSample copy = g;
-  v = 100;
-  for (uint64_t* f : counters(copy)) EXPECT_EQ(*f, v++);
+  next = 100;
+  for (uint64_t* f : counters(copy)) EXPECT_EQ(*f, next++);
   EXPECT_EQ(g.dut_latency_p50_ns, 3);
   EXPECT_EQ(g.dut_latency_p99_ns, 4);
   EXPECT_EQ(g.dut_latency_max_ns, 5);
