@@ -42,6 +42,29 @@ dds_entity_t create_topic(dds_entity_t participant) {
   return t;
 }
 
+dds_entity_t create_topic(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                          const char* name) {
+  const dds_entity_t t = dds_create_topic(participant, type, name, nullptr, nullptr);
+  if (t < 0) throw_dds_error((std::string("cannot create DDS topic ") + name).c_str(), t);
+  return t;
+}
+
+QosPtr make_reliable_qos(dds_durability_kind_t durability, int depth) {
+  QosPtr q(dds_create_qos());
+  if (!q) throw std::runtime_error("cannot allocate DDS QoS");
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q.get(), durability);
+  // Cyclone keeps what a transient-local writer replays to late readers per its durability-service
+  // history (default keep-last 1), not per the history QoS: without this a late monitor got only
+  // the newest event of a rig (measured, RigTopicsRoundTrip).
+  if (durability == DDS_DURABILITY_TRANSIENT_LOCAL) {
+    dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
+  return q;
+}
+
 QosPtr make_telemetry_qos() {
   QosPtr q(dds_create_qos());
   if (!q) throw std::runtime_error("cannot allocate DDS QoS");
