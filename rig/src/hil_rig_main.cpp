@@ -72,6 +72,7 @@ struct Options {
   std::string dds_config;
   bool no_telemetry = false;
   int priority = 80;
+  int publisher_priority = 0;  // SCHED_FIFO of the telemetry publisher thread, 0 = SCHED_OTHER
   std::string policy = "fifo";
   int cpu_dma_latency_us = -1;
   int cpu = -1;
@@ -346,7 +347,18 @@ int run(const Options& opt) {
     hil::monitor::set_fixed(e.text, text);
     rig_topics->publish(e);
   };
-  pump.start();
+  pump.set_fifo_priority(opt.publisher_priority);
+  const std::string pump_grant = pump.start();
+  if (opt.publisher_priority > 0) {
+    if (pump_grant.empty()) {
+      spdlog::info("rt: telemetry publisher thread at SCHED_FIFO {}", opt.publisher_priority);
+    } else {
+      spdlog::warn(
+          "rt: telemetry publisher thread SCHED_FIFO {} not granted ({}); it runs at "
+          "SCHED_OTHER",
+          opt.publisher_priority, pump_grant);
+    }
+  }
   loop->start();
   for (const auto& note : loop->grant().notes) spdlog::info("rt: {}", note);
   if (!loop->grant().fully_granted()) {
@@ -591,6 +603,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-telemetry", opt.no_telemetry, "do not publish telemetry over DDS");
   app.add_option("--priority", opt.priority, "SCHED_FIFO priority of the loop thread")
       ->check(CLI::Range(1, 99));
+  app.add_option("--publisher-priority", opt.publisher_priority,
+                 "SCHED_FIFO priority of the telemetry publisher thread, below --priority "
+                 "(0 = SCHED_OTHER; for 10 kHz telemetry on a loaded host, docs/monitor.md)")
+      ->check(CLI::Range(0, 98));
   app.add_option("--policy", opt.policy,
                  "loop thread policy: fifo, rr, deadline (runtime = period/2) or other")
       ->check(CLI::IsMember({"fifo", "rr", "deadline", "other"}));
@@ -678,6 +694,14 @@ int main(int argc, char** argv) {
   }
   if (opt.link == "serial" && opt.device.empty()) {
     std::cerr << "hil-rig: --link serial needs --device PATH\n";
+    return 2;
+  }
+  // Under SCHED_DEADLINE the loop outranks every FIFO thread; with OTHER there is no order.
+  if (opt.publisher_priority > 0 && (opt.policy == "fifo" || opt.policy == "rr") &&
+      opt.publisher_priority >= opt.priority) {
+    std::cerr << "hil-rig: --publisher-priority " << opt.publisher_priority
+              << " must be below the loop's --priority " << opt.priority << " (allowed 0.."
+              << opt.priority - 1 << ")\n";
     return 2;
   }
   try {

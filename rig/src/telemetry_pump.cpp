@@ -2,7 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <chrono>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -16,9 +20,14 @@ TelemetryPump::~TelemetryPump() {
   stop();
 }
 
-void TelemetryPump::start() {
+std::string TelemetryPump::start() {
   stop_.store(false);
   thread_ = std::thread([this] { run(); });
+  if (fifo_priority_ <= 0) return "";
+  sched_param sp{};
+  sp.sched_priority = fifo_priority_;
+  const int rc = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp);
+  return rc == 0 ? std::string() : std::string(std::strerror(rc));
 }
 
 void TelemetryPump::stop() {

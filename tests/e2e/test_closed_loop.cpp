@@ -154,4 +154,19 @@ TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
             r["telemetry"]["pushed"].get<uint64_t>() + 1);
 }
 
+// A publisher thread at or above the loop's priority could delay the loop: refused before
+// anything starts, naming the option and the allowed range.
+TEST(ClosedLoop, PublisherPriorityAtTheLoopsPriorityIsRefused) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process r({HIL_RIG, "--rig-name", unique_rig_name("pubprio"), "--link", "pty", "--priority", "50",
+             "--publisher-priority", "50", "--no-telemetry", "--duration", "1"},
+            dir + "/rig.log");
+  EXPECT_EQ(r.wait(20s), 2);
+  const std::string log = hil::test::read_file(dir + "/rig.log");
+  EXPECT_NE(log.find("--publisher-priority 50 must be below the loop's --priority 50 (allowed "
+                     "0..49)"),
+            std::string::npos)
+      << log;
+}
+
 }  // namespace

@@ -96,18 +96,33 @@ struct RunResult {
 // (extra_monitor_args appended) that exits at the rig's end of run.
 RunResult run_rig_and_monitor(const std::string& dir, const std::string& rig, double duration_s,
                               int telemetry_rate_hz, const std::string& fw_args,
-                              const std::vector<std::string>& extra_monitor_args) {
+                              const std::vector<std::string>& extra_monitor_args,
+                              const std::vector<std::string>& extra_rig_args = {}) {
   std::vector<std::string> margv{HIL_MONITOR, "--dds-config",         kDdsConfig,           "--rig",
                                  rig,         "--exit-on-end-of-run", "--idle-timeout",     "10",
                                  "--quiet",   "--report-json",        dir + "/monitor.json"};
   margv.insert(margv.end(), extra_monitor_args.begin(), extra_monitor_args.end());
   Process monitor(margv, dir + "/monitor.log");
-  Process r(
-      {HIL_RIG, "--rig-name", rig, "--link", "pty", "--dut-cmd",
-       std::string(HIL_FW) + " --link {tty} " + fw_args, "--duration", std::to_string(duration_s),
-       "--telemetry-rate-hz", std::to_string(telemetry_rate_hz), "--dds-config", kDdsConfig,
-       "--wait-for-monitor", "20", "--quiet", "--report-json", dir + "/rig.json"},
-      dir + "/rig.log");
+  std::vector<std::string> rargv{HIL_RIG,
+                                 "--rig-name",
+                                 rig,
+                                 "--link",
+                                 "pty",
+                                 "--dut-cmd",
+                                 std::string(HIL_FW) + " --link {tty} " + fw_args,
+                                 "--duration",
+                                 std::to_string(duration_s),
+                                 "--telemetry-rate-hz",
+                                 std::to_string(telemetry_rate_hz),
+                                 "--dds-config",
+                                 kDdsConfig,
+                                 "--wait-for-monitor",
+                                 "20",
+                                 "--quiet",
+                                 "--report-json",
+                                 dir + "/rig.json"};
+  rargv.insert(rargv.end(), extra_rig_args.begin(), extra_rig_args.end());
+  Process r(rargv, dir + "/rig.log");
   const auto limit = std::chrono::seconds(static_cast<int64_t>(duration_s * 3 + 60));
   EXPECT_EQ(r.wait(limit), 0) << read_file(dir + "/rig.log");
   RunResult out;
@@ -208,19 +223,17 @@ TEST(MonitorE2E, Telemetry1kHzFor30sNoGapsRecordedAndCleanFirmwarePassesCheck) {
   std::filesystem::remove_all(dir);
 }
 
-// 30 s at 10 kHz telemetry (every plant step), recorded with rotation: no gaps.
-// DISABLED (not passing on the development VM, see docs/monitor.md "Known limits"): with two
-// other 10 kHz SCHED_FIFO rigs of other sessions on the 2 vCPUs, the rig's publisher thread
-// (SCHED_OTHER) drained only about half of the 10 000 samples/s (150 742 of 320 000 dropped at
-// the loop's queue, latency p50 6.6 s); once 6 323 dropped and 75 000 more lost in DDS. The
-// 3 s hil-telemetry-burst test at 10 kHz (no rig) passes. Run it with
-// --gtest_also_run_disabled_tests on a host without competing real-time load.
-TEST(MonitorE2E, DISABLED_Telemetry10kHzFor30sNoGapsRecordedWithRotation) {
+// 30 s at 10 kHz telemetry (every plant step), recorded with rotation: no gaps. The publisher
+// thread runs at SCHED_FIFO 10 (--publisher-priority, below the loop's 80): at SCHED_OTHER it
+// drained only about half of the 10 000 samples/s on this VM when other real-time rigs shared it
+// (docs/monitor.md, "Known limits").
+TEST(MonitorE2E, Telemetry10kHzFor30sNoGapsRecordedWithRotation) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string rig = unique("m10k");
   const RunResult r = run_rig_and_monitor(
       dir, rig, 30, 10000, "",
-      {"--record", dir + "/t.csv", "--record-max-bytes", std::to_string(16 << 20)});
+      {"--record", dir + "/t.csv", "--record-max-bytes", std::to_string(16 << 20)},
+      {"--publisher-priority", "10"});
   SCOPED_TRACE(read_file(dir + "/monitor.log"));
   EXPECT_EQ(r.monitor_rc, 0);
   expect_no_gaps(r.monitor, r.rig, rig);

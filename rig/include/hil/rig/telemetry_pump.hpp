@@ -3,6 +3,7 @@
 // It is the only consumer of both queues; the loop thread is the only producer.
 #include <atomic>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -32,7 +33,13 @@ class TelemetryPump {
   uint64_t timing_snapshots() const { return timing_snapshots_.load(); }
   // The newest timing snapshot (valid after stop()).
   const rt::TimingSnapshot& last_timing() const { return last_timing_; }
-  void start();
+  // Optional, before start(): run the publisher thread at SCHED_FIFO priority (0: SCHED_OTHER,
+  // the default). Below the loop's priority, so it never delays the loop; above the host's
+  // ordinary work, so 10 kHz telemetry keeps draining on a loaded machine.
+  void set_fifo_priority(int priority) { fifo_priority_ = priority; }
+  // Starts the thread; with a priority set, returns "" when it was granted, otherwise the reason
+  // (the thread then runs at SCHED_OTHER).
+  std::string start();
   // Drains both queues completely, then joins.
   void stop();
 
@@ -58,6 +65,7 @@ class TelemetryPump {
   RigEventLog events_log_;  // bounded: first and last events, counts per kind
   std::atomic<uint64_t> drained_{0};
   std::atomic<bool> stop_{false};
+  int fifo_priority_ = 0;
   std::thread thread_;
 };
 
