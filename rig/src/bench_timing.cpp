@@ -45,7 +45,7 @@ int resolve_dut_cpu(const BenchTimingOptions& o) {
 
 // One segment of the rig's loop with every feature on; adds its wake-up latencies to `into`.
 void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& into,
-                     uint64_t& overruns) {
+                     uint64_t& overruns, uint64_t& skipped_periods) {
   auto params = plant::load_rwp_params(o.plant_config);
   params.rate_hz = o.rate_hz;
   plant::ReactionWheelPendulum plant(params);
@@ -61,6 +61,8 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   cfg.period_ns = static_cast<int64_t>(std::llround(1e9 / o.rate_hz));
   cfg.thread.priority = o.priority;
   cfg.thread.cpu = o.cpu;
+  cfg.overrun_policy =
+      o.overrun_policy == "catch-up" ? rt::OverrunPolicy::kCatchUp : rt::OverrunPolicy::kSkip;
   auto loop = std::make_unique<rt::PeriodicLoop>(cfg, *task);
   task->attach_loop_stats(&loop->stats());
   DutProcess dut;
@@ -99,6 +101,7 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   into.add_bin_count(Histogram::bin_count(), h.overflow());
   into.note_extremes(h.min_ns(), h.max_ns());
   overruns += loop->stats().overruns;
+  skipped_periods += loop->stats().skipped_periods;
 }
 
 // cyclictest with the same priority, interval and CPU; parses its --histfile (1 µs bins).
@@ -137,13 +140,17 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
   if (o.rounds < 1 || o.seconds <= 0 || o.rate_hz <= 0) {
     throw std::runtime_error("bench-timing: --rounds >= 1, --seconds > 0, --rate-hz > 0");
   }
+  if (o.overrun_policy != "skip" && o.overrun_policy != "catch-up") {
+    throw std::runtime_error("bench-timing: --overrun-policy '" + o.overrun_policy +
+                             "'; allowed: skip, catch-up");
+  }
   auto rig = std::make_unique<Histogram>();
   auto cyc = std::make_unique<Histogram>();
-  uint64_t overruns = 0;
+  uint64_t overruns = 0, skipped_periods = 0;
   // cyclictest takes whole seconds; both sides get the same segment length.
   const double segment = std::max(1.0, std::round(o.seconds / (2.0 * o.rounds)));
   for (int r = 0; r < o.rounds; ++r) {
-    run_rig_segment(o, segment, *rig, overruns);
+    run_rig_segment(o, segment, *rig, overruns, skipped_periods);
     run_cyclictest_segment(o, segment, *cyc);
   }
   nlohmann::json j;
@@ -152,9 +159,11 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
                  {"dut_cpu", resolve_dut_cpu(o)},
                  {"seconds", 2 * segment * o.rounds},
                  {"rounds", o.rounds},
-                 {"priority", o.priority}};
+                 {"priority", o.priority},
+                 {"rig_overrun_policy", o.overrun_policy}};
   j["rig"] = table(*rig);
   j["rig"]["overruns"] = overruns;
+  j["rig"]["skipped_periods"] = skipped_periods;
   j["cyclictest"] = table(*cyc);
   for (const char* k : {"p50_us", "p99_us", "p999_us", "max_us"}) {
     const double c = j["cyclictest"][k].get<double>();
@@ -173,10 +182,11 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
 std::string bench_timing_to_text(const nlohmann::json& j) {
   std::string s = fmt::format(
       "bench-timing: {:.0f} Hz, priority {}, cpu {} (firmware and drain on cpu {}), {} rounds, "
-      "{:.1f} s in all (rig and cyclictest alternating)\n",
+      "{:.1f} s in all (rig and cyclictest alternating); rig overrun policy {}\n",
       j["config"]["rate_hz"].get<double>(), j["config"]["priority"].get<int>(),
       j["config"]["cpu"].get<int>(), j["config"]["dut_cpu"].get<int>(),
-      j["config"]["rounds"].get<int>(), j["config"]["seconds"].get<double>());
+      j["config"]["rounds"].get<int>(), j["config"]["seconds"].get<double>(),
+      j["config"]["rig_overrun_policy"].get<std::string>());
   s += fmt::format("  {:<12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n", "wake-up [us]",
                    "samples", "min", "avg", "p50", "p99", "p99.9", "max");
   for (const char* who : {"rig", "cyclictest"}) {
@@ -187,6 +197,8 @@ std::string bench_timing_to_text(const nlohmann::json& j) {
                     t["avg_us"].get<double>(), t["p50_us"].get<double>(), t["p99_us"].get<double>(),
                     t["p999_us"].get<double>(), t["max_us"].get<double>());
   }
+  s += fmt::format("  rig: {} overruns, {} periods skipped\n", j["rig"]["overruns"].get<uint64_t>(),
+                   j["rig"]["skipped_periods"].get<uint64_t>());
   s += fmt::format("  ratio rig/cyclictest: p50 {:.2f}, p99 {:.2f}, p99.9 {:.2f}, max {:.2f}\n",
                    j["ratio"]["p50_us"].get<double>(), j["ratio"]["p99_us"].get<double>(),
                    j["ratio"]["p999_us"].get<double>(), j["ratio"]["max_us"].get<double>());

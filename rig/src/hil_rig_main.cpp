@@ -598,6 +598,11 @@ int main(int argc, char** argv) {
                    "CPU for the firmware and the queue drain (-2: another CPU than --cpu, "
                    "-1: not pinned)")
       ->check(CLI::Range(-2, 1023));
+  bench_cmd
+      ->add_option("--overrun-policy", bench.overrun_policy,
+                   "rig loop after an overrun: skip (as cyclictest: one sample per stall) or "
+                   "catch-up (the rig's default: every missed cycle recorded late)")
+      ->check(CLI::IsMember({"skip", "catch-up"}));
   bench_cmd->add_option("--histogram-file", bench.histogram_file,
                         "write both wake-up histograms in cyclictest's format (rig = thread 0, "
                         "cyclictest = thread 1)");

@@ -26,6 +26,10 @@ TEST(BenchTiming, RigAndCyclictestTablesMatchTheHistogramFile) {
   for (const char* k : {"p50_us", "p99_us", "p999_us", "max_us"}) {
     EXPECT_GT(j["ratio"][k].get<double>(), 0.0) << k;
   }
+  // Like for like by default: the rig's loop skips missed periods after an overrun, as
+  // cyclictest does.
+  EXPECT_EQ(j["config"]["rig_overrun_policy"], "skip");
+  EXPECT_TRUE(j["rig"]["skipped_periods"].is_number_unsigned());
   for (std::size_t col = 0; col < 2; ++col) {
     const char* who = col == 0 ? "rig" : "cyclictest";
     std::ifstream hin(dir + "/both.hist");

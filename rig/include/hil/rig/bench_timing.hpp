@@ -20,6 +20,12 @@ struct BenchTimingOptions {
   std::string cyclictest = "cyclictest";
   std::string report_json;
   std::string histogram_file;  // cyclictest-format histogram: column 0 rig, column 1 cyclictest
+  // The rig loop's policy after an overrun. "skip" (default) is what cyclictest does — after a
+  // late wake-up it waits for the next release still in the future, one sample per stall — so
+  // the two histograms count the same events. "catch-up" (the rig's own default, so that plant
+  // time never skips) runs the missed cycles back to back and records each one's lateness: a
+  // stall of k periods then adds k late samples where cyclictest adds 1.
+  std::string overrun_policy = "skip";
 };
 
 // Runs the benchmark and returns the report; throws std::runtime_error (e.g. cyclictest missing).
