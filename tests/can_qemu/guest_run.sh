@@ -90,4 +90,32 @@ r3=$?
 [ $rc -eq 0 ] || cat $out/s3_rig.log
 result "errors + cangen flood (CAN FD, vcan1)" $r3
 
+# 5. bus-off and interface down/up on vcan2 while the loop runs. vcan has no controller, so the
+#    bus-off and restart notifications are injected as the error frames a controller driver sends
+#    (CAN_ERR_FLAG | CAN_ERR_BUSOFF, then CAN_ERR_RESTARTED): the rig decodes and counts them and
+#    stops, then resumes, sending. Then the interface really goes down for 0.3 s and comes back up:
+#    the rig's socket gets ENETDOWN, the link is reported down, and it resumes once the interface
+#    is up again (checked every 100 ms). The loop keeps running throughout.
+ip link add dev vcan2 type vcan && ip link set vcan2 up
+(
+  sleep 3
+  cansend vcan2 20000040#0000000000000000     # error frame: bus-off
+  sleep 0.2
+  cansend vcan2 20000100#0000000000000000     # error frame: controller restarted
+  sleep 2
+  ip link set vcan2 down; sleep 0.3; ip link set vcan2 up
+) &
+inj=$!
+$S/hil-rig --link can --can-iface vcan2 --can-bitrate 500000 --duration 12 $cfg \
+  --dut-cmd "$fw --link can:{tty}" --report-json $out/s5.json > $out/s5_rig.log 2>&1
+rc=$?
+wait $inj
+grep -E "warn|bus-off|down|up" $out/s5_rig.log | head -20
+[ $rc -eq 0 ] && $S/hil-can-check json $out/s5.json interrupted==0 balance.plant_time_s\>=11.99 \
+  can.bus_off==1 can.restarts==1 can.error_frames==2 can.netdown\>=1 link.hangups\>=2 \
+  link.reconnects\>=2 balance.max_abs_angle_window_deg\<0.5 dut_latency.count\>1500
+r5=$?
+[ $rc -eq 0 ] || cat $out/s5_rig.log
+result "bus-off + interface down/up (vcan2)" $r5
+
 exit $failed
