@@ -13,8 +13,9 @@ add_subdirectory(systemd)
 add_subdirectory(soak)
 # The qemu guests run the normal build's binaries (a static, sanitizer-free verdict tool among
 # them); sanitizer builds leave them out.
-# Off by default at this stop: its balance checks inside TCG guests are still flaky (issue 5 open).
-option(HIL_QEMU_TESTS "run the SocketCAN tests inside qemu guests" OFF)
+# On by default, so the README's test command (and CI) runs them; about 2.5 minutes, plus the
+# kernel packages' download the first time. -DHIL_QEMU_TESTS=OFF leaves them out.
+option(HIL_QEMU_TESTS "run the SocketCAN tests inside qemu guests" ON)
 if(HIL_SANITIZE STREQUAL "" AND HIL_QEMU_TESTS)
   add_subdirectory(can_qemu)
 endif()

@@ -17,6 +17,16 @@ cd /tmp
 cfg="--plant-config $S/rwp_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 --initial-angle-deg 5 --wait-for-dut 10 --no-telemetry --quiet --priority 20 --overrun-policy skip --on-dut-silent hold"
 fw="$S/hil-fw --priority 10"
 balanced="balance.last_time_above_threshold_s<2 balance.max_abs_angle_window_deg<0.5 balance.plant_time_s>=5.99 interrupted==0"
+# The injectors start once the rig's plant runs (its log says so), not after a fixed sleep: rig
+# start-up (heap reserve, mlockall) takes a guest-dependent time, and frames sent before the rig's
+# socket exists are not counted, while one the rig takes for the DUT's starts the plant early.
+wait_started() {  # rig log file
+  i=0
+  while ! grep -q "event plant_started" "$1" 2>/dev/null; do
+    i=$((i+1)); [ $i -gt 300 ] && { echo "HIL guest: rig in $1 never started its plant"; return 1; }
+    sleep 0.1
+  done
+}
 result() {  # name rc
   if [ "$2" -eq 0 ]; then echo "=== $1: PASS"; else echo "=== $1: FAIL"; failed=1; fi
 }
@@ -65,6 +75,7 @@ result "can0 <-> can1 SJA1000 at 500 kbit/s" $r2
 #    cangen flood from a third sender while the loop runs.
 ip link add dev vcan1 type vcan && ip link set vcan1 mtu 72 && ip link set vcan1 up
 (
+  wait_started $out/s3_rig.log || exit 1
   sleep 1
   i=0; while [ $i -lt 10 ]; do cansend vcan1 10A#0102030405060708; i=$((i+1)); done   # reserved ID
   i=0; while [ $i -lt 10 ]; do cansend vcan1 104#0102; i=$((i+1)); done               # actuator, 2 bytes
@@ -95,9 +106,13 @@ result "errors + cangen flood (CAN FD, vcan1)" $r3
 #    (CAN_ERR_FLAG | CAN_ERR_BUSOFF, then CAN_ERR_RESTARTED): the rig decodes and counts them and
 #    stops, then resumes, sending. Then the interface really goes down for 0.3 s and comes back up:
 #    the rig's socket gets ENETDOWN, the link is reported down, and it resumes once the interface
-#    is up again (checked every 100 ms). The loop keeps running throughout.
+#    is up again (checked every 100 ms). The loop keeps running throughout. Balance is not judged:
+#    the DUT shares vcan2 and is cut off too, and ~0.4 s without control is 2.6 time constants
+#    of the pendulum's unstable pole (6.4 rad/s); the firmware then also sees one encoder delta
+#    spanning the whole gap as a speed. What is judged is that the DUT's answers resume.
 ip link add dev vcan2 type vcan && ip link set vcan2 up
 (
+  wait_started $out/s5_rig.log || exit 1
   sleep 3
   cansend vcan2 20000040#0000000000000000     # error frame: bus-off
   sleep 0.2
@@ -113,7 +128,7 @@ wait $inj
 grep -E "warn|bus-off|down|up" $out/s5_rig.log | head -20
 [ $rc -eq 0 ] && $S/hil-can-check json $out/s5.json interrupted==0 balance.plant_time_s\>=11.99 \
   can.bus_off==1 can.restarts==1 can.error_frames==2 can.netdown\>=1 link.hangups\>=2 \
-  link.reconnects\>=2 balance.max_abs_angle_window_deg\<0.5 dut_latency.count\>1500
+  link.reconnects\>=2 dut_latency.count\>1500
 r5=$?
 [ $rc -eq 0 ] || cat $out/s5_rig.log
 result "bus-off + interface down/up (vcan2)" $r5

@@ -2,7 +2,7 @@
 # The CAN tests on real Linux SocketCAN: boots Debian's kernels (generic and PREEMPT_RT) under
 # qemu-system-x86_64 (TCG) with a busybox initramfs and runs guest_run.sh inside (docs/can.md).
 #
-#   run_can_qemu.sh --bin-dir BUILD/bin --work DIR [--kernels "generic rt"] [--source DIR]
+#   run_can_qemu.sh --bin-dir BUILD/bin --work DIR [--kernels "generic rt"] [--source DIR] [--icount SHIFT|off]
 #
 # Verdict: qemu's exit code through isa-debug-exit (guest writes 0 -> qemu exits 1 = pass) AND
 # the completion line "HIL-CAN-QEMU: ALL DONE" on the console; then python-can reads the logs on
@@ -14,12 +14,14 @@ source_dir="$(cd "$here/../.." && pwd)"
 bin_dir=""
 work=""
 kernels="generic rt"
+icount_shift=3
 while (($#)); do
   case "$1" in
     --bin-dir) bin_dir="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     --kernels) kernels="$2"; shift 2 ;;
     --source) source_dir="$2"; shift 2 ;;
+    --icount) icount_shift="$2"; shift 2 ;;
     *) echo "run_can_qemu.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -148,16 +150,17 @@ rm -rf "$share" && mkdir -p "$share"
 install -m 0755 "$bin_dir/hil-rig" "$bin_dir/hil-fw" "$bin_dir/hil-can-check" "$here/guest_run.sh" "$share/"
 install -m 0644 "$here/rwp_qemu.toml" "$share/"
 
-python_check() {  # $1 out dir: python-can reads both logs of the vcan scenario
-  python3 - "$1" <<'EOF'
+python_check() {  # $1 out dir: python-can reads both logs of the vcan scenario (Debian's python3-can, so
+                  # /usr/bin/python3 rather than whatever python3 comes first in PATH)
+  /usr/bin/python3 - "$1" <<'EOF'
 import glob, sys
 import can
 out = sys.argv[1]
-rig = list(can.CANutilsLogReader(out + "/s1_rig_can.log"))
+rig = list(can.CanutilsLogReader(out + "/s1_rig_can.log"))
 dump_files = glob.glob(out + "/s1_candump/candump-*.log")
 if not dump_files:
     sys.exit("python-can check: no candump log in " + out)
-dump = [m for m in can.CANutilsLogReader(dump_files[0]) if 0x100 <= m.arbitration_id < 0x110 and not m.is_error_frame]
+dump = [m for m in can.CanutilsLogReader(dump_files[0]) if 0x100 <= m.arbitration_id < 0x110 and not m.is_error_frame]
 rig = [m for m in rig if not m.is_error_frame]
 if not rig:
     sys.exit("python-can check: empty rig log")
@@ -172,9 +175,24 @@ last = max(m.timestamp for m in rig)
 extra = [m for lst in by_id.values() for m in lst]
 if any(m.timestamp < last - 0.05 for m in extra):
     sys.exit("python-can check: candump has messages the rig did not log")
-print(f"python-can check: ok, {len(rig)} messages read by can.CANutilsLogReader agree with candump -l")
+print(f"python-can check: ok, {len(rig)} messages read by can.CanutilsLogReader agree with candump -l")
 EOF
 }
+
+# --- the guest's clock ---------------------------------------------------------------------------
+# Under plain TCG the guest's clocks follow the host's wall clock, so every host stall (another
+# job on a shared CI machine) is a stall of the rig's loop inside the guest, and the pendulum can
+# fall. With -icount the guest's time is its instruction count (2^shift ns per instruction) and,
+# with sleep=off, jumps ahead when every vCPU is idle: guest timing no longer depends on the
+# host's load, only on the work the guest does. "--icount off" gives the wall-clock behaviour.
+# qemu 7.2 with -icount hangs bringing up a second CPU ("x86: Booting SMP configuration"), so an
+# icount guest has one vCPU (the rig's loop and the firmware then share it, as on a single-core
+# controller host).
+if [ "$icount_shift" = off ]; then
+  clock_args=(-smp 2)
+else
+  clock_args=(-icount "shift=$icount_shift,sleep=off" -smp 1)
+fi
 
 # --- boot each kernel --------------------------------------------------------------------------
 overall=0
@@ -187,7 +205,7 @@ for flavour in $kernels; do
   log "booting $flavour kernel $kver ($(basename "$kimage")), console in $console"
   t0=$(date +%s)
   set +e
-  timeout 400 qemu-system-x86_64 -accel tcg -smp 2 -m 768 -nographic -no-reboot \
+  timeout 400 qemu-system-x86_64 -accel tcg "${clock_args[@]}" -m 768 -nographic -no-reboot \
     -kernel "$kimage" -initrd "$initrd" \
     -append "console=ttyS0 panic=-1 quiet loglevel=4 hil_flavour=$flavour" \
     -virtfs "local,path=$share,mount_tag=host0,security_model=none,id=host0" \

@@ -2,7 +2,7 @@
 // candump-format log (`(sec.usec) can0 123#DEADBEEF`, `123##1<data>` for CAN FD) of every CAN
 // message a CanLink sends and receives. The loop thread only copies a record into a lock-free
 // queue (push, RT-safe); a writer thread formats and writes the file. The file is readable by
-// canplayer and python-can (can.CANutilsLogReader).
+// canplayer and python-can (can.CanutilsLogReader).
 #include <array>
 #include <atomic>
 #include <cstdint>
