@@ -61,8 +61,7 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   cfg.period_ns = static_cast<int64_t>(std::llround(1e9 / o.rate_hz));
   cfg.thread.priority = o.priority;
   cfg.thread.cpu = o.cpu;
-  cfg.overrun_policy =
-      o.overrun_policy == "catch-up" ? rt::OverrunPolicy::kCatchUp : rt::OverrunPolicy::kSkip;
+  cfg.overrun_policy = o.overrun_policy;
   auto loop = std::make_unique<rt::PeriodicLoop>(cfg, *task);
   task->attach_loop_stats(&loop->stats());
   DutProcess dut;
@@ -140,10 +139,6 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
   if (o.rounds < 1 || o.seconds <= 0 || o.rate_hz <= 0) {
     throw std::runtime_error("bench-timing: --rounds >= 1, --seconds > 0, --rate-hz > 0");
   }
-  if (o.overrun_policy != "skip" && o.overrun_policy != "catch-up") {
-    throw std::runtime_error("bench-timing: --overrun-policy '" + o.overrun_policy +
-                             "'; allowed: skip, catch-up");
-  }
   auto rig = std::make_unique<Histogram>();
   auto cyc = std::make_unique<Histogram>();
   uint64_t overruns = 0, skipped_periods = 0;
@@ -160,7 +155,7 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
                  {"seconds", 2 * segment * o.rounds},
                  {"rounds", o.rounds},
                  {"priority", o.priority},
-                 {"rig_overrun_policy", o.overrun_policy}};
+                 {"rig_overrun_policy", rt::to_string(o.overrun_policy)}};
   j["rig"] = table(*rig);
   j["rig"]["overruns"] = overruns;
   j["rig"]["skipped_periods"] = skipped_periods;

@@ -77,7 +77,7 @@ struct Options {
   int cpu_dma_latency_us = -1;
   int cpu = -1;
   bool require_rt = false;
-  std::string overrun_policy = "catch-up";
+  hil::rt::OverrunPolicy overrun_policy = hil::rt::OverrunPolicy::kCatchUp;
   std::string report_json;
   std::string histogram_file;  // the loop's wake-up latency histogram in cyclictest's format
   bool quiet = false;
@@ -295,8 +295,7 @@ int run(const Options& opt) {
   pump.attach_timing_queue(timing_queue.get());
   hil::rt::LoopConfig loop_config;
   loop_config.period_ns = static_cast<int64_t>(std::llround(1e9 / loop_rate_hz));
-  loop_config.overrun_policy = opt.overrun_policy == "skip" ? hil::rt::OverrunPolicy::kSkip
-                                                            : hil::rt::OverrunPolicy::kCatchUp;
+  loop_config.overrun_policy = opt.overrun_policy;
   loop_config.thread.priority = opt.priority;
   loop_config.thread.policy = opt.policy == "rr"         ? hil::rt::SchedPolicy::kRr
                               : opt.policy == "deadline" ? hil::rt::SchedPolicy::kDeadline
@@ -540,6 +539,18 @@ int run(const Options& opt) {
   return 0;
 }
 
+// --overrun-policy NAME: checked against the policies' names (the error lists them), then
+// stored as the policy itself.
+void add_overrun_policy_option(CLI::App& app, hil::rt::OverrunPolicy& target,
+                               const std::string& description) {
+  const auto& names = hil::rt::overrun_policy_names();
+  app.add_option_function<std::string>(
+         "--overrun-policy",
+         [&target, &names](const std::string& name) { target = names.at(name); },
+         description + " [default: " + hil::rt::to_string(target) + "]")
+      ->check(CLI::IsMember(names));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -617,9 +628,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-1, 1023));
   app.add_flag("--require-rt", opt.require_rt,
                "refuse to run unless SCHED_FIFO, affinity and mlockall are granted");
-  app.add_option("--overrun-policy", opt.overrun_policy,
-                 "after an overrun: catch-up (run the missed periods late) or skip (drop them)")
-      ->check(CLI::IsMember({"catch-up", "skip"}));
+  add_overrun_policy_option(
+      app, opt.overrun_policy,
+      "after an overrun: catch-up (run the missed periods late) or skip (drop them)");
   app.add_option("--report-json", opt.report_json, "also write the report as JSON to this file");
   app.add_option("--histogram-file", opt.histogram_file,
                  "write the loop's wake-up latency histogram (1 us bins) in cyclictest's format");
@@ -660,11 +671,10 @@ int main(int argc, char** argv) {
                    "CPU for the firmware and the queue drain (-2: another CPU than --cpu, "
                    "-1: not pinned)")
       ->check(CLI::Range(-2, 1023));
-  bench_cmd
-      ->add_option("--overrun-policy", bench.overrun_policy,
-                   "rig loop after an overrun: skip (as cyclictest: one sample per stall) or "
-                   "catch-up (the rig's default: every missed cycle recorded late)")
-      ->check(CLI::IsMember({"skip", "catch-up"}));
+  add_overrun_policy_option(*bench_cmd, bench.overrun_policy,
+                            "rig loop after an overrun: skip (as cyclictest: one sample per "
+                            "stall) or catch-up (the rig's default: every missed cycle recorded "
+                            "late)");
   bench_cmd->add_option("--histogram-file", bench.histogram_file,
                         "write both wake-up histograms in cyclictest's format (rig = thread 0, "
                         "cyclictest = thread 1)");

@@ -7,6 +7,16 @@
 
 namespace hil::rt {
 
+const char* to_string(OverrunPolicy policy) noexcept {
+  return policy == OverrunPolicy::kSkip ? "skip" : "catch-up";
+}
+
+const std::map<std::string, OverrunPolicy>& overrun_policy_names() {
+  static const std::map<std::string, OverrunPolicy> names = {{"skip", OverrunPolicy::kSkip},
+                                                             {"catch-up", OverrunPolicy::kCatchUp}};
+  return names;
+}
+
 PeriodicLoop::PeriodicLoop(LoopConfig config, CyclicTask& task) : config_(config), task_(task) {}
 
 PeriodicLoop::~PeriodicLoop() {

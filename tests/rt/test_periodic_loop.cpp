@@ -132,4 +132,14 @@ TEST(PeriodicLoop, RealRunCountsAnInjectedOverrun) {
   EXPECT_EQ(loop->stats().cycles, task.cycles.load());
 }
 
+// The command lines' spellings and the reports' names are one table: each name maps to its
+// policy and back, and there is a name for every policy.
+TEST(PeriodicLoop, OverrunPolicyNamesRoundTrip) {
+  const auto& names = hil::rt::overrun_policy_names();
+  ASSERT_EQ(names.size(), 2u);
+  for (const auto& [name, policy] : names) EXPECT_EQ(name, hil::rt::to_string(policy));
+  EXPECT_EQ(names.at("skip"), OverrunPolicy::kSkip);
+  EXPECT_EQ(names.at("catch-up"), OverrunPolicy::kCatchUp);
+}
+
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hil/rt/periodic_loop.hpp"
+
 namespace hil::rig {
 
 struct BenchTimingOptions {
@@ -25,7 +27,7 @@ struct BenchTimingOptions {
   // the two histograms count the same events. "catch-up" (the rig's own default, so that plant
   // time never skips) runs the missed cycles back to back and records each one's lateness: a
   // stall of k periods then adds k late samples where cyclictest adds 1.
-  std::string overrun_policy = "skip";
+  rt::OverrunPolicy overrun_policy = rt::OverrunPolicy::kSkip;
 };
 
 // Runs the benchmark and returns the report; throws std::runtime_error (e.g. cyclictest missing).

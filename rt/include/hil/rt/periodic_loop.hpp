@@ -4,6 +4,8 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <thread>
 
 #include "hil/rt/latency_histogram.hpp"
@@ -18,6 +20,11 @@ enum class OverrunPolicy {
   kCatchUp,  // run them back to back, late, until the loop is back on schedule (bounded)
 };
 // Both keep the phase: deadlines always stay on the grid start + k * period.
+
+// The policies' names on command lines and in reports ("skip", "catch-up"). The map is what
+// CLI11's CheckedTransformer takes, so every option that sets a policy spells it the same way.
+const char* to_string(OverrunPolicy policy) noexcept;
+const std::map<std::string, OverrunPolicy>& overrun_policy_names();
 
 struct CycleInfo {
   uint64_t cycle = 0;         // index of this cycle (cycles actually run)
