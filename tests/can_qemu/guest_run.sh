@@ -108,8 +108,9 @@ result "errors + cangen flood (CAN FD, vcan1)" $r3
 #    the rig's socket gets ENETDOWN, the link is reported down, and it resumes once the interface
 #    is up again (checked every 100 ms). The loop keeps running throughout. Balance is not judged:
 #    the DUT shares vcan2 and is cut off too, and ~0.4 s without control is 2.6 time constants
-#    of the pendulum's unstable pole (6.4 rad/s); the firmware then also sees one encoder delta
-#    spanning the whole gap as a speed. What is judged is that the DUT's answers resume.
+#    of the pendulum's unstable pole (6.4 rad/s): it falls, also with a firmware that
+#    differentiates over the real sample spacing (tried). What is judged is that the DUT's answers
+#    resume.
 ip link add dev vcan2 type vcan && ip link set vcan2 up
 (
   wait_started $out/s5_rig.log || exit 1

@@ -21,8 +21,8 @@ enum class OverrunPolicy {
 };
 // Both keep the phase: deadlines always stay on the grid start + k * period.
 
-// The policies' names on command lines and in reports ("skip", "catch-up"). The map is what
-// CLI11's CheckedTransformer takes, so every option that sets a policy spells it the same way.
+// The policies' names on command lines and in reports ("skip", "catch-up"): one table, so every
+// option that sets a policy accepts and prints the same spellings.
 const char* to_string(OverrunPolicy policy) noexcept;
 const std::map<std::string, OverrunPolicy>& overrun_policy_names();
 
