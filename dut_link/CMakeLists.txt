@@ -8,6 +8,7 @@ add_library(hil_link
   src/frame_codec.cpp
   src/framed_link.cpp
   src/frames.cpp
+  src/make_link.cpp
   src/serial_port.cpp
 )
 target_include_directories(hil_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

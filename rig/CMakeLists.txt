@@ -7,11 +7,17 @@ add_library(hil_rig_core
   src/telemetry_pump.cpp
   src/rig_report.cpp
   src/bench_timing.cpp
+  src/bench_timing_cli.cpp
+  src/can_report.cpp
+  src/link_load.cpp
+  src/rig_app.cpp
+  src/rig_loop_wiring.cpp
+  src/rig_options.cpp
   src/cycle_counter_task.cpp
   src/systemd_notifier.cpp)
 target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_link hil_monitor
-  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
+  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt CLI11::CLI11)
 # sd_notify (READY / WATCHDOG / STOPPING) for Type=notify units: see docs/deployment.md.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)

@@ -19,6 +19,7 @@
 #include "hil/plant/reaction_wheel_pendulum.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
+#include "hil/rig/rig_loop_wiring.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/cyclictest_format.hpp"
 #include "hil/rt/periodic_loop.hpp"
@@ -50,20 +51,17 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   params.rate_hz = o.rate_hz;
   plant::ReactionWheelPendulum plant(params);
   link::FramedLink link(link::SerialPort::create_pty_master(921600));
-  auto telemetry = std::make_unique<TelemetryQueue>();
-  auto events = std::make_unique<EventQueue>();
   RigLoopConfig lc;
   lc.plant_step_s = 1.0 / o.rate_hz;
   lc.sensor_divider = static_cast<uint32_t>(std::max(1.0, std::round(o.rate_hz / 1000.0)));
   lc.telemetry_divider = lc.sensor_divider;
-  auto task = std::make_unique<RigLoop>(lc, plant, link, *telemetry, *events);
+  RigLoopWiring wiring(lc, plant, link);
   rt::LoopConfig cfg;
   cfg.period_ns = static_cast<int64_t>(std::llround(1e9 / o.rate_hz));
   cfg.thread.priority = o.priority;
   cfg.thread.cpu = o.cpu;
   cfg.overrun_policy = o.overrun_policy;
-  auto loop = std::make_unique<rt::PeriodicLoop>(cfg, *task);
-  task->attach_loop_stats(&loop->stats());
+  rt::PeriodicLoop* loop = &wiring.make_loop(cfg);
   DutProcess dut;
   std::atomic<bool> stop{false};
   // Drain the queues as the rig's telemetry thread would (no DDS here: the loop is what is
@@ -79,9 +77,9 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
     monitor::TelemetrySample s;
     RigEvent e;
     while (!stop.load()) {
-      while (telemetry->try_pop(s)) {
+      while (wiring.telemetry_queue().try_pop(s)) {
       }
-      while (events->try_pop(e)) {
+      while (wiring.event_queue().try_pop(e)) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }

@@ -125,7 +125,8 @@ TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
 }
 
 // SIGTERM mid-run: the rig stops at a cycle boundary, flushes its telemetry (the monitor sees the
-// end-of-run sample and no gap), writes its final report and exits 0.
+// end-of-run sample and no gap), writes its final report and exits 130: a run cut short has not
+// passed (docs: exit codes).
 TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
   const std::string rig_name_sigterm = unique_rig_name("sigterm");
   const std::string dir = hil::test::make_temp_dir();
@@ -140,7 +141,7 @@ TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
   // Wait until the run is under way (the monitor's first samples), then 1.5 s more.
   std::this_thread::sleep_for(4s);
   rig.signal(SIGTERM);
-  ASSERT_EQ(rig.wait(20s), 0) << hil::test::read_file(dir + "/rig.log");
+  ASSERT_EQ(rig.wait(20s), 130) << hil::test::read_file(dir + "/rig.log");
   ASSERT_EQ(monitor.wait(20s), 0) << hil::test::read_file(dir + "/monitor.log");
   const json r = load_json(dir + "/rig.json");
   EXPECT_TRUE(r["interrupted"].get<bool>());

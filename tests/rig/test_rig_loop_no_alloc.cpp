@@ -20,6 +20,7 @@
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
 #include "hil/rig/rig_loop.hpp"
+#include "hil/rig/rig_loop_wiring.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/periodic_loop.hpp"
@@ -102,29 +103,28 @@ TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFeatureOn) {
 
   hil::monitor::TelemetryPublisher::use_dds_config(HIL_SOURCE_DIR "/config/dds-loopback.xml");
   auto publisher = std::make_unique<hil::monitor::TelemetryPublisher>("alloc-test");
-  auto telemetry = std::make_unique<hil::rig::TelemetryQueue>();
-  auto events = std::make_unique<hil::rig::EventQueue>();
-  hil::rig::TelemetryPump pump(*telemetry, *events, publisher.get());
-
   hil::rig::RigLoopConfig cfg;
   cfg.wait_for_dut_ns = 0;
   cfg.dut_timeout_ns = 50'000'000;
-  auto task = std::make_unique<hil::rig::RigLoop>(cfg, plant, link, *telemetry, *events);
-  CountingTask counting(*task);
+  // The rig's own wiring: every queue (telemetry, events, RT log, timing, link statistics) is
+  // attached and drained by the pump, as in hil-rig.
+  hil::rig::RigLoopWiring wiring(cfg, plant, link);
+  auto pump = wiring.make_pump(publisher.get());
+  CountingTask counting(wiring.task());
   hil::rt::LoopConfig lc;
   lc.period_ns = 100'000;
-  auto loop = std::make_unique<hil::rt::PeriodicLoop>(lc, counting);
-  task->attach_loop_stats(&loop->stats());
+  hil::rt::PeriodicLoop* loop = &wiring.make_loop(lc, counting);
+  hil::rig::RigLoop* task = &wiring.task();
 
   std::atomic<bool> stop_dut{false};
-  pump.start();
+  pump->start();
   loop->start();
   std::thread dut([&] { run_fake_dut(link.port().path(), stop_dut); });
   std::this_thread::sleep_for(std::chrono::seconds(2));
   loop->stop();
   stop_dut.store(true);
   dut.join();
-  pump.stop();
+  pump->stop();
 
   EXPECT_EQ(hil::test::counted_allocations(), 0u)
       << (hil::test::counts_malloc() ? "malloc and operator new counted"
@@ -141,8 +141,8 @@ TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFeatureOn) {
   EXPECT_GT(r.actuator_frames, 100u);
   EXPECT_GT(r.telemetry_pushed, 1'000u);
   EXPECT_GT(publisher->published(), 1'000u);
-  EXPECT_GT(pump.events().count(hil::rig::RigEventKind::kDutSilent), 0u);
-  EXPECT_GT(pump.events().count(hil::rig::RigEventKind::kDutBack), 0u);
+  EXPECT_GT(pump->events().count(hil::rig::RigEventKind::kDutSilent), 0u);
+  EXPECT_GT(pump->events().count(hil::rig::RigEventKind::kDutBack), 0u);
 }
 
 }  // namespace

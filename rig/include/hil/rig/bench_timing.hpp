@@ -35,3 +35,17 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& options);
 std::string bench_timing_to_text(const nlohmann::json& report);
 
 }  // namespace hil::rig
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace hil::rig {
+
+// Declares `bench-timing` and its options on `app` (defaults shown in --help).
+CLI::App* add_bench_timing_command(CLI::App& app, BenchTimingOptions& options);
+// Runs it with the plant preset given (or found) for the rig; prints the tables. Returns the exit
+// code (hil/rt/exit_codes.hpp).
+int bench_timing_main(BenchTimingOptions options, const std::string& plant_config);
+
+}  // namespace hil::rig

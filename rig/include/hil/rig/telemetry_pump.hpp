@@ -25,11 +25,9 @@ class TelemetryPump {
   void attach_rt_log(rt::RtLog* log);
   void attach_timing_queue(TimingQueue* queue) { timing_ = queue; }
   // Optional, before start(): publish the 1 Hz timing and link statistics and the events on the
-  // rig topics (rig_topics.hpp). link may be null.
-  void attach_rig_topics(monitor::RigTopicsWriter* writer, LinkQueue* link) {
-    rig_topics_ = writer;
-    link_ = link;
-  }
+  // rig topics (rig_topics.hpp); the link statistics come from `queue`.
+  void attach_rig_topics(monitor::RigTopicsWriter* writer) { rig_topics_ = writer; }
+  void attach_link_queue(LinkQueue* queue) { link_ = queue; }
   uint64_t timing_snapshots() const { return timing_snapshots_.load(); }
   // The newest timing snapshot (valid after stop()).
   const rt::TimingSnapshot& last_timing() const { return last_timing_; }

@@ -1,0 +1,82 @@
+#pragma once
+// The rig process as one object: it owns the plant, the link, DDS, the loop and its queues, the
+// telemetry pump, the systemd notifier and the DUT process, and starts and stops them in one
+// order. hil-rig's main() parses options, runs a RigApp and writes what it reports.
+#include <signal.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hil/link/make_link.hpp"
+#include "hil/monitor/rig_topics_writer.hpp"
+#include "hil/monitor/telemetry_publisher.hpp"
+#include "hil/plant/plant.hpp"
+#include "hil/rig/cycle_counter_task.hpp"
+#include "hil/rig/dut_process.hpp"
+#include "hil/rig/rig_loop_wiring.hpp"
+#include "hil/rig/rig_options.hpp"
+#include "hil/rig/systemd_notifier.hpp"
+#include "hil/rig/telemetry_pump.hpp"
+#include "hil/rt/thread_config.hpp"
+
+namespace hil::rig {
+
+// Finds config/plants/<plant>.toml: in the working directory, then beside the build tree or the
+// installed binary (<prefix>/bin/../share/hil-rig/...). Throws naming where it looked.
+std::string find_plant_config(const std::string& plant);
+
+// How the run ended.
+enum class RunEnd { kFinished, kInterrupted, kTimedOut };
+
+class RigApp {
+ public:
+  // Set-up (nothing runs yet): the heap reserve, plant, link, DDS participant, queues and loop.
+  // Throws on a bad configuration or an unavailable device, naming it.
+  explicit RigApp(RigOptions options);
+  ~RigApp();
+  RigApp(const RigApp&) = delete;
+  RigApp& operator=(const RigApp&) = delete;
+
+  // Starts the publisher thread, then the loop, then the DUT, then tells systemd. Returns "" or
+  // why the run must not go on (--require-rt and the real-time configuration was not granted; the
+  // threads are stopped again).
+  std::string start();
+  // Until the loop finishes the run, a SIGINT/SIGTERM in `signals` arrives (blocked in every
+  // thread), or the run takes far longer than it should.
+  RunEnd wait(const sigset_t& signals);
+  // Stops in reverse order (loop, pump, DUT) and returns the report (JSON; docs/config.md).
+  nlohmann::json stop(RunEnd end);
+
+  // After stop(): the loop's wake-up latency histogram in cyclictest's format.
+  void write_histogram(const std::string& path) const;
+
+ private:
+  void open_telemetry();
+  void configure_loop();
+  void publish_status(const char* state);
+  void publish_event(const char* kind, const std::string& text);
+  nlohmann::json make_run_report(RunEnd end);
+
+  RigOptions opt_;
+  std::string plant_config_;
+  std::unique_ptr<plant::Plant> plant_;
+  double loop_rate_hz_ = 0;
+  double initial_angle_rad_ = 0;  // state()[0] at set-up, for the report
+  link::OpenLink link_;
+  std::string link_path_;
+  bool pty_link_created_ = false;
+  RigLoopConfig loop_config_;
+  std::unique_ptr<monitor::TelemetryPublisher> publisher_;
+  // Destroyed before the publisher that owns the participant.
+  std::unique_ptr<monitor::RigTopicsWriter> rig_topics_;
+  std::unique_ptr<RigLoopWiring> wiring_;
+  std::unique_ptr<TelemetryPump> pump_;
+  std::unique_ptr<CycleCounterTask> counted_;
+  std::unique_ptr<SystemdNotifier> notifier_;
+  rt::CpuDmaLatencyHold dma_latency_;
+  DutProcess dut_;
+  bool started_ = false, stopped_ = false;
+};
+
+}  // namespace hil::rig

@@ -1,0 +1,74 @@
+// `hil-rig bench-timing`: its options and its main; the measurement is in bench_timing.cpp.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <spdlog/spdlog.h>
+
+#include "hil/rig/bench_timing.hpp"
+#include "hil/rig/rig_app.hpp"
+#include "hil/rig/rig_options.hpp"
+#include "hil/rt/exit_codes.hpp"
+
+namespace hil::rig {
+
+CLI::App* add_bench_timing_command(CLI::App& app, BenchTimingOptions& bench) {
+  CLI::App* cmd = app.add_subcommand(
+      "bench-timing",
+      "run the rig's loop and cyclictest alternately with the same settings; print both");
+  cmd->option_defaults()->always_capture_default();
+  cmd->add_option("--rate-hz", bench.rate_hz, "loop rate, Hz")->check(CLI::Range(100.0, 100000.0));
+  cmd->add_option("--cpu", bench.cpu, "CPU for both (-1 = no pinning)")
+      ->check(CLI::Range(-1, 1023));
+  cmd->add_option("--seconds", bench.seconds, "total measuring time, s")
+      ->check(CLI::Range(1.0, 86400.0));
+  cmd->add_option("--rounds", bench.rounds, "alternations rig/cyclictest")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--priority", bench.priority, "SCHED_FIFO priority for both")
+      ->check(CLI::Range(1, 99));
+  cmd->add_option("--fw", bench.fw_path, "hil-fw executable (default: next to hil-rig)");
+  cmd->add_option("--cyclictest", bench.cyclictest, "cyclictest executable");
+  cmd->add_option("--report-json", bench.report_json, "also write the result as JSON");
+  cmd->add_option("--dut-cpu", bench.dut_cpu,
+                  "CPU for the firmware and the queue drain (-2: another CPU than --cpu, "
+                  "-1: not pinned)")
+      ->check(CLI::Range(-2, 1023));
+  add_overrun_policy_option(*cmd, bench.overrun_policy,
+                            "rig loop after an overrun: skip (as cyclictest: one sample per "
+                            "stall) or catch-up (the rig's default: every missed cycle recorded "
+                            "late)");
+  cmd->add_option("--histogram-file", bench.histogram_file,
+                  "write both wake-up histograms in cyclictest's format (rig = thread 0, "
+                  "cyclictest = thread 1)");
+  return cmd;
+}
+
+int bench_timing_main(BenchTimingOptions bench, const std::string& plant_config) {
+  try {
+    bench.plant_config = plant_config.empty() ? find_plant_config("rwp") : plant_config;
+    if (bench.fw_path.empty()) {
+      bench.fw_path =
+          (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "hil-fw").string();
+    }
+    // Checked before the measurement, so a bad path does not cost the run.
+    std::ofstream report_out;
+    if (!bench.report_json.empty()) {
+      report_out.open(bench.report_json);
+      if (!report_out) throw std::runtime_error("cannot open --report-json " + bench.report_json);
+    }
+    const auto report = run_bench_timing(bench);
+    std::cout << bench_timing_to_text(report);
+    if (report_out.is_open()) {
+      report_out << report.dump(2) << "\n";
+      report_out.close();
+      if (!report_out) throw std::runtime_error("cannot write --report-json " + bench.report_json);
+    }
+    return rt::kExitOk;
+  } catch (const std::exception& e) {
+    spdlog::error("bench-timing: {}", e.what());
+    return rt::kExitRuntimeError;
+  }
+}
+
+}  // namespace hil::rig

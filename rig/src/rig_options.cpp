@@ -1,0 +1,160 @@
+#include "hil/rig/rig_options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "hil/link/link_cli.hpp"
+#include "hil/plant/plant_factory.hpp"
+
+namespace hil::rig {
+namespace {
+
+// A number in [lo, hi]; unlike CLI::Range it refuses NaN (every comparison with NaN is false).
+CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](const std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < lo || v > hi) {
+          return fmt::format("'{}' is not a number in [{}, {}]", text, lo, hi);
+        }
+        return "";
+      },
+      fmt::format("in [{} - {}]", lo, hi));
+}
+
+void add_link_and_can_options(CLI::App& app, RigOptions& o) {
+  link::add_link_options(app, o.link,
+                         {link::LinkKind::kPty, link::LinkKind::kSerial, link::LinkKind::kCan});
+  app.add_option("--can-bitrate", o.can_bitrate,
+                 "--link can: the bus's bitrate, bit/s, for the bus-load estimate")
+      ->check(CLI::Range(10000u, 1000000u));
+  app.add_option("--can-data-bitrate", o.can_data_bitrate,
+                 "--link can --can-fd: data-phase bitrate, bit/s (0 = no bit-rate switch)")
+      ->check(CLI::Range(0u, 12000000u));
+  app.add_option("--can-dut-rate-hz", o.can_dut_rate_hz,
+                 "--link can: the DUT's actuator frame rate, Hz, for the bus-load estimate")
+      ->check(finite_range(0.0, 100000.0));
+  app.add_option("--dut-cmd", o.dut_cmd,
+                 "command that starts the DUT; {tty} becomes the link path (--link can: the "
+                 "interface name)");
+  app.add_option("--pty-link", o.pty_link,
+                 "create this symlink to the pty slave (for a DUT started elsewhere)");
+}
+
+void add_run_options(CLI::App& app, RigOptions& o) {
+  app.add_option("--duration", o.duration_s, "plant time to run, s (0 = until SIGINT/SIGTERM)")
+      ->check(finite_range(0.0, 1e7));
+  app.add_option("--wait-for-dut", o.wait_for_dut_s,
+                 "hold the plant until the DUT answers, at most this long, s (0 = start at once)")
+      ->check(finite_range(0.0, 3600.0));
+  app.add_option("--wait-for-monitor", o.wait_for_monitor_s,
+                 "wait up to this long for a telemetry reader before starting, s")
+      ->check(finite_range(0.0, 3600.0));
+  app.add_option("--sensor-rate-hz", o.sensor_rate_hz,
+                 "sensor frame rate, Hz (divides the plant rate)")
+      ->check(finite_range(1e-3, 1e6));
+  app.add_option("--telemetry-rate-hz", o.telemetry_rate_hz,
+                 "telemetry rate, Hz (divides the plant rate)")
+      ->check(finite_range(1e-3, 1e6));
+  app.add_option("--dut-timeout-ms", o.dut_timeout_ms,
+                 "no actuator frame for this long = DUT silent, ms")
+      ->check(finite_range(1.0, 60000.0));
+  app.add_option("--on-dut-silent", o.on_dut_silent, "PWM when the DUT is silent: zero or hold")
+      ->check(CLI::IsMember({"zero", "hold"}));
+}
+
+void add_rt_options(CLI::App& app, RigOptions& o) {
+  app.add_option("--priority", o.priority, "SCHED_FIFO priority of the loop thread")
+      ->check(CLI::Range(1, 99));
+  app.add_option("--publisher-priority", o.publisher_priority,
+                 "SCHED_FIFO priority of the telemetry publisher thread, below --priority "
+                 "(0 = SCHED_OTHER; for 10 kHz telemetry on a loaded host, docs/monitor.md)")
+      ->check(CLI::Range(0, 98));
+  app.add_option("--policy", o.policy,
+                 "loop thread policy: fifo, rr, deadline (runtime = period/2) or other")
+      ->check(CLI::IsMember({"fifo", "rr", "deadline", "other"}));
+  app.add_option("--cpu-dma-latency-us", o.cpu_dma_latency_us,
+                 "hold /dev/cpu_dma_latency at this value during the run (-1 = don't)")
+      ->check(CLI::Range(-1, 100000));
+  app.add_option("--cpu", o.cpu, "pin the loop thread to this CPU (-1 = no pinning)")
+      ->check(CLI::Range(-1, 1023));
+  app.add_flag("--require-rt", o.require_rt,
+               "refuse to run unless SCHED_FIFO, affinity and mlockall are granted");
+  add_overrun_policy_option(
+      app, o.overrun_policy,
+      "after an overrun: catch-up (run the missed periods late) or skip (drop them)");
+  app.add_option("--heap-reserve-mib", o.heap_reserve_mib,
+                 "pre-touched heap kept for DDS buffers and history caches, so that RSS stays flat "
+                 "in a long run (0: none)")
+      ->check(CLI::Range(0, 1024));
+}
+
+void add_output_options(CLI::App& app, RigOptions& o) {
+  app.add_option("--dds-config", o.dds_config,
+                 "Cyclone DDS XML configuration (sets CYCLONEDDS_URI)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--no-telemetry", o.no_telemetry, "do not publish telemetry over DDS");
+  app.add_option("--report-json", o.report_json, "also write the report as JSON to this file");
+  app.add_option("--histogram-file", o.histogram_file,
+                 "write the loop's wake-up latency histogram (1 us bins) in cyclictest's format");
+  app.add_flag("--quiet", o.quiet, "no text report");
+  // Test hooks (hidden): the loop thread stalls S seconds after its first cycle, until shutdown,
+  // so that tests can check that the systemd watchdog pings stop; and a leak at a steady rate,
+  // so that tests can check that a soak fails on it. Never set these in a service.
+  app.add_option("--debug-stall-after", o.debug_stall_after_s)
+      ->group("")
+      ->check(finite_range(0.0, 1e7));
+  app.add_option("--debug-leak-kib-per-s", o.debug_leak_kib_per_s)
+      ->group("")
+      ->check(finite_range(0.0, 1e5));
+}
+
+}  // namespace
+
+void add_overrun_policy_option(CLI::App& app, rt::OverrunPolicy& target,
+                               const std::string& description) {
+  const auto& names = rt::overrun_policy_names();
+  app.add_option_function<std::string>(
+         "--overrun-policy",
+         [&target, &names](const std::string& name) { target = names.at(name); },
+         description + " [default: " + rt::to_string(target) + "]")
+      ->check(CLI::IsMember(names));
+}
+
+void add_rig_options(CLI::App& app, RigOptions& o) {
+  app.option_defaults()->always_capture_default();
+  app.add_option("--rig-name", o.rig_name, "name of this rig on the DDS domain");
+  std::vector<std::string> plants;
+  for (const auto name : plant::plant_names()) plants.emplace_back(name);
+  app.add_option("--plant", o.plant, "plant model")->check(CLI::IsMember(plants));
+  app.add_option("--plant-config", o.plant_config,
+                 "plant TOML (default config/plants/<plant>.toml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--initial-angle-deg", o.initial_angle_deg,
+                 "override the initial angle from upright, deg")
+      ->check(finite_range(-180.0, 180.0));
+  add_link_and_can_options(app, o);
+  add_run_options(app, o);
+  add_rt_options(app, o);
+  add_output_options(app, o);
+}
+
+std::string check_rig_options(const RigOptions& o) {
+  if (o.link.kind == link::LinkKind::kSerial && o.link.device.empty()) {
+    return "--link serial needs --device PATH";
+  }
+  // Under SCHED_DEADLINE the loop outranks every FIFO thread; with OTHER there is no order.
+  if (o.publisher_priority > 0 && (o.policy == "fifo" || o.policy == "rr") &&
+      o.publisher_priority >= o.priority) {
+    return fmt::format(
+        "--publisher-priority {} must be below the loop's --priority {} (allowed 0..{})",
+        o.publisher_priority, o.priority, o.priority - 1);
+  }
+  return "";
+}
+
+}  // namespace hil::rig
