@@ -4,6 +4,8 @@
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -32,7 +34,10 @@ std::ofstream open_output(const std::string& path, const char* option) {
   std::ofstream out;
   if (path.empty()) return out;
   out.open(path);
-  if (!out) throw std::runtime_error(std::string("cannot open ") + option + " " + path);
+  if (!out) {
+    throw std::runtime_error(std::string("cannot open ") + option + " " + path + ": " +
+                             std::strerror(errno));
+  }
   return out;
 }
 
@@ -95,7 +100,8 @@ int main(int argc, char** argv) {
     if (config != nullptr && config->count() > 0 && e.get_exit_code() != 0) {
       std::cerr << "hil-rig: in --config " << config->as<std::string>() << ": ";
     }
-    return app.exit(e);
+    // CLI11's own codes (105-114) all mean a bad option: one code for them (exit_codes.hpp).
+    return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;
   }
   if (*bench_cmd) return hil::rig::bench_timing_main(bench, opt.plant_config);
   if (const std::string error = hil::rig::check_rig_options(opt); !error.empty()) {
