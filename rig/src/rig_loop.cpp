@@ -9,13 +9,14 @@
 namespace hil::rig {
 
 RigLoop::RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::DutLink& link,
-                 TelemetryQueue& telemetry, EventQueue& events)
+                 TelemetryQueue& telemetry, EventQueue& events, rt::Clock clock)
     : rt::CyclicExecutor(static_cast<int64_t>(std::llround(config.plant_step_s * 1e9))),
       cfg_(config),
       plant_(plant),
       link_(link),
       telemetry_(telemetry),
-      events_(events) {
+      events_(events),
+      clock_(clock) {
   const auto every = [&](int64_t period_ns) {
     return static_cast<uint32_t>(std::max<int64_t>(1, period_ns / base_period_ns()));
   };
@@ -31,7 +32,7 @@ RigLoop::RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::DutLink
 }
 
 void RigLoop::on_start() {
-  start_ns_ = rt::monotonic_ns();
+  start_ns_ = clock_.now_ns();
   results_.plant_started = cfg_.wait_for_dut_ns <= 0;
   if (results_.plant_started) {
     emit(RigEventKind::kPlantStarted, start_ns_);
@@ -130,11 +131,11 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
       results_.max_abs_angle_window_rad = std::max(results_.max_abs_angle_window_rad, angle);
     }
   }
-  window_exec_max_ns_ = std::max(window_exec_max_ns_, rt::monotonic_ns() - now);
+  window_exec_max_ns_ = std::max(window_exec_max_ns_, clock_.now_ns() - now);
 }
 
 void RigLoop::sensor_task(const rt::CycleInfo&) noexcept {
-  const int64_t now = rt::monotonic_ns();
+  const int64_t now = clock_.now_ns();
   link::SensorFrame s;
   s.seq = sensor_seq_++;
   s.rig_time_ns = now;
@@ -146,7 +147,7 @@ void RigLoop::sensor_task(const rt::CycleInfo&) noexcept {
 }
 
 void RigLoop::telemetry_task(const rt::CycleInfo&) noexcept {
-  window_exec_max_ns_ = std::max(window_exec_max_ns_, rt::monotonic_ns() - cycle_woke_ns_);
+  window_exec_max_ns_ = std::max(window_exec_max_ns_, clock_.now_ns() - cycle_woke_ns_);
   if (telemetry_.try_push(make_sample(cycle_woke_ns_, false))) ++results_.telemetry_pushed;
   window_latency_max_ns_ = 0;
   window_exec_max_ns_ = 0;

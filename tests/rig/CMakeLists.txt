@@ -14,3 +14,9 @@ add_executable(test_event_log test_event_log.cpp)
 target_link_libraries(test_event_log PRIVATE hil_rig_core hil_test_alloc_counter GTest::gtest_main)
 hil_warnings(test_event_log)
 gtest_discover_tests(test_event_log DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30)
+
+# RigLoop cycle by cycle on a fake clock, fake DUT link and fake plant (no thread, no wall clock).
+add_executable(test_rig_loop test_rig_loop.cpp)
+target_link_libraries(test_rig_loop PRIVATE hil_rig_core hil_test_fakes GTest::gtest_main)
+hil_warnings(test_rig_loop)
+gtest_discover_tests(test_rig_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

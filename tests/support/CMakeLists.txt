@@ -11,3 +11,8 @@ hil_warnings(hil_test_process)
 add_library(hil_test_lock_counter OBJECT lock_counter.cpp)
 target_include_directories(hil_test_lock_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_test_lock_counter PUBLIC ${CMAKE_DL_LIBS})
+
+# Header-only fakes (fake_clock.hpp).
+add_library(hil_test_fakes INTERFACE)
+target_include_directories(hil_test_fakes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_test_fakes INTERFACE hil_rt)

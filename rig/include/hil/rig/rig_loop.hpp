@@ -12,6 +12,7 @@
 #include "hil/monitor/telemetry_sample.hpp"
 #include "hil/plant/plant.hpp"
 #include "hil/rig/rig_event.hpp"
+#include "hil/rt/clock.hpp"
 #include "hil/rt/cyclic_executor.hpp"
 #include "hil/rt/latency_histogram.hpp"
 #include "hil/rt/periodic_loop.hpp"
@@ -67,8 +68,10 @@ struct RigLoopResults {
 //   stats      1 Hz         : export a timing snapshot (wake-up latency, per-task execution)
 class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
  public:
+  // clock: every time the loop takes itself (start, sensor send times, execution times); tests
+  // pass a fake one. The cycle times come from the CycleInfo.
   RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::DutLink& link,
-          TelemetryQueue& telemetry, EventQueue& events);
+          TelemetryQueue& telemetry, EventQueue& events, rt::Clock clock = {});
 
   void on_start() override;
   // Optional outputs (set before the loop starts).
@@ -100,6 +103,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   link::DutLink& link_;
   TelemetryQueue& telemetry_;
   EventQueue& events_;
+  rt::Clock clock_;
   const rt::LoopStats* loop_stats_ = nullptr;
   rt::RtLog* log_ = nullptr;
   TimingQueue* timing_ = nullptr;

@@ -24,6 +24,16 @@ inline timespec to_timespec(int64_t ns) noexcept {
   return ts;
 }
 
+// A time source a real-time class reads instead of calling monotonic_ns() itself, so tests can
+// drive it with a fake clock. A plain function pointer and context: no allocation, no virtual
+// call, and the default is CLOCK_MONOTONIC.
+struct Clock {
+  using NowFn = int64_t (*)(const void* context) noexcept;
+  NowFn now_fn = [](const void*) noexcept { return monotonic_ns(); };
+  const void* context = nullptr;
+  int64_t now_ns() const noexcept { return now_fn(context); }
+};
+
 // Sleeps until an absolute CLOCK_MONOTONIC time; restarts after signals (EINTR).
 inline void sleep_until_ns(int64_t deadline_ns) noexcept {
   const timespec ts = to_timespec(deadline_ns);
