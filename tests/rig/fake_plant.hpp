@@ -1,12 +1,14 @@
 #pragma once
 // A plant with no physics, for rig loop tests: one actuator, one encoder, and a state that only
 // counts steps, so a test can tell from the plant alone how often and with which duty it ran.
+// Optionally each step takes fake time (advances a FakeClock), so execution times are not 0.
 #include <array>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
 #include <string_view>
 
+#include "fake_clock.hpp"
 #include "hil/plant/plant.hpp"
 
 namespace hil::test {
@@ -26,6 +28,7 @@ class FakePlant final : public plant::Plant {
     x_[0] += 1;
     time_s_ += dt_s;
     last_step_duty_ = duty_;
+    if (clock_ != nullptr) clock_->advance_ns(step_cost_ns_);
   }
   // The encoder reads the step count, so a sensor frame says which step it was sampled after.
   void read_sensors(std::span<int32_t> counts) const noexcept override {
@@ -45,12 +48,18 @@ class FakePlant final : public plant::Plant {
   double duty() const noexcept { return duty_; }                      // as last set
   double last_step_duty() const noexcept { return last_step_duty_; }  // held during the last step
   void set_angle_rad(double angle_rad) noexcept { x_[1] = angle_rad; }
+  void charge_steps_to(FakeClock* clock, int64_t step_cost_ns) noexcept {
+    clock_ = clock;
+    step_cost_ns_ = step_cost_ns;
+  }
 
  private:
   static constexpr std::array<std::string_view, 2> names_{"steps", "angle_rad"};
   std::array<double, 2> x_{};
   double time_s_ = 0;
   double duty_ = 0, last_step_duty_ = 0;
+  FakeClock* clock_ = nullptr;
+  int64_t step_cost_ns_ = 0;
 };
 
 }  // namespace hil::test

@@ -294,6 +294,33 @@ TEST(RigLoop, DutLatencyIsReceiveTimeMinusSendTimeOfTheNamedSensorFrame) {
   EXPECT_EQ(stats[1].dut_period_max_ns, (sent1_ns + 3'456'789) - (sent2_ns + 1'234'567));
 }
 
+TEST(RigLoop, SendTimesAndExecutionTimesAreReadFromTheInjectedClock) {
+  RigLoopConfig cfg = no_wait();
+  auto rig = make_rig(cfg);
+  rig->plant.charge_steps_to(&rig->clock, 7'000);  // a plant step takes 7 µs of fake time ...
+  rig->run_to(4);
+  rig->plant.charge_steps_to(&rig->clock, 3'000);  // ... then 3 µs
+  rig->run_to(11);
+  // Sensor frames are stamped when sampled, after the step; not with the cycle's wake-up time.
+  const auto sensors = rig->link.sent_of_type<SensorFrame>();
+  ASSERT_EQ(sensors.size(), 2u);
+  EXPECT_EQ(sensors[1].first, LoopRig::time_of(10) + 3'000);
+  EXPECT_EQ(sensors[1].second.rig_time_ns, LoopRig::time_of(10) + 3'000);
+  // Telemetry at cycles 1 and 11: the longest cycle since the previous sample (cycles 2..4).
+  const auto samples = rig->take_telemetry();
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[0].exec_time_max_ns, 7'000);
+  EXPECT_EQ(samples[1].rig_time_ns, LoopRig::time_of(11));
+  EXPECT_EQ(samples[1].exec_time_max_ns, 7'000);
+  // The answer's latency counts from the stamped send time.
+  rig->link.deliver_at(LoopRig::time_of(15), answer(0, 1));
+  rig->run_to(21);
+  const auto later = rig->take_telemetry();
+  ASSERT_EQ(later.size(), 1u);
+  EXPECT_EQ(later[0].exec_time_max_ns, 3'000);
+  EXPECT_EQ(later[0].dut_latency_last_ns, LoopRig::time_of(15) - sensors[1].first);
+}
+
 TEST(RigLoop, SensorFramesAndTelemetryOnTheirDividersAndPhases) {
   RigLoopConfig cfg = no_wait();
   cfg.sensor_divider = 4;     // cycles 0, 4, 8, ...
