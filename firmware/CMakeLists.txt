@@ -4,7 +4,8 @@ add_library(hil_fw_core core/src/rwp_lqr_controller.cpp core/src/cart_pendulum_c
 target_include_directories(hil_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 hil_warnings(hil_fw_core)
 
-# hil-fw: the host build, the core behind a Linux serial-link HAL.
+# hil-fw: the host build, the core behind a Linux serial-link HAL; the plant registry picks the
+# controller and configures it from the plant's preset.
 add_executable(hil-fw linux/hil_fw_main.cpp)
-target_link_libraries(hil-fw PRIVATE hil_fw_core hil_link hil_rt CLI11::CLI11)
+target_link_libraries(hil-fw PRIVATE hil_fw_core hil_plant_registry hil_link hil_rt CLI11::CLI11)
 hil_warnings(hil-fw)

@@ -9,7 +9,7 @@ add_library(hil_model
   src/transfer_function.cpp
 )
 target_include_directories(hil_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hil_model PUBLIC hil_plant hil_fw_core Eigen3::Eigen)
+target_link_libraries(hil_model PUBLIC hil_plant hil_plant_registry hil_fw_core Eigen3::Eigen)
 hil_warnings(hil_model)
 
 add_executable(hil-model src/hil_model_main.cpp)

@@ -10,7 +10,7 @@ add_library(hil_plant
   src/gaussian_noise.cpp
   src/h_bridge.cpp
   src/mpu6050_imu.cpp
-  src/plant_factory.cpp
+  src/plant_ports.cpp
   src/potentiometer_adc.cpp
   src/quadrature_encoder.cpp
   src/reaction_wheel_pendulum.cpp
@@ -22,8 +22,11 @@ add_library(hil_plant
 add_library(hil::plant ALIAS hil_plant)
 target_include_directories(hil_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen types appear in public headers; TOML parsing is an implementation detail.
-target_link_libraries(hil_plant PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+# hil_link only for its header hil/link/ports.hpp (the declared ports).
+target_link_libraries(hil_plant PUBLIC Eigen3::Eigen hil_link PRIVATE tomlplusplus::tomlplusplus)
 hil_warnings(hil_plant)
+
+add_subdirectory(registry)
 
 # hil-plant-bench: one plant step (incl. sensors) per plant, and the same equations hand-written.
 find_package(benchmark REQUIRED)

@@ -10,7 +10,7 @@ add_library(hil_rig_core
   src/cycle_counter_task.cpp
   src/systemd_notifier.cpp)
 target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_link hil_monitor
+target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_plant_registry hil_link hil_monitor
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
 # sd_notify (READY / WATCHDOG / STOPPING) for Type=notify units: see docs/deployment.md.
 find_package(PkgConfig REQUIRED)

@@ -1,20 +1,27 @@
 // hil-fw: the reference DUT, host build. The portable controller core (firmware/core) runs behind a
-// Linux "HAL": a serial link (a tty, or the pty slave the rig hands over as {tty}) and a 200 Hz
-// timer. Fault options let tests make it misbehave on purpose.
+// Linux "HAL": a serial link (a tty, or the pty slave the rig hands over as {tty}) and a timer at
+// the controller's rate (200 Hz for rwp). The plant registry picks the controller (--plant) and
+// configures it from the plant's preset (--plant-config). Fault options let tests make it
+// misbehave on purpose.
 #include <poll.h>
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <string>
 #include <variant>
+#include <vector>
 
-#include "hil/fw/rwp_lqr_controller.hpp"
+#include "hil/fw/controller.hpp"
 #include "hil/link/can_link.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/thread_config.hpp"
 
@@ -42,8 +49,10 @@ struct Options {
   uint32_t can_id_base = hil::link::kCanIdBaseDefault;
   bool can_fd = false;
   int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
-  double rate_hz = 200.0;
-  double exit_after_s = 0.0;     // fault: exit this long after the first control output; 0 = never
+  std::string plant = "rwp";
+  std::string plant_config;   // default: config/plants/<the plant's preset>, found as hil-rig does
+  double rate_hz = 0.0;       // control rate; 0 = the controller's own (rwp: 200 Hz)
+  double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
   uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
   uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
   double rig_timeout_s = 2.0;    // exit when the rig has been silent this long after it spoke
@@ -89,11 +98,18 @@ int run(const Options& opt) {
   // The fd to wait on; a serial device's fd changes when it is reopened after a hang-up.
   const auto wait_fd = [&] { return can != nullptr ? can->fd() : serial->port().fd(); };
 
-  hil::fw::RwpControllerConfig cfg;
-  cfg.control_period_s = 1.0 / opt.rate_hz;
-  hil::fw::RwpLqrController controller(cfg);
+  // The plant's reference controller, configured from its preset (encoder resolution, ADC
+  // calibration); the plant object is only read for its parameters.
+  const auto& entry = hil::plant::find_plant(opt.plant);
+  const std::filesystem::path preset = opt.plant_config.empty()
+                                           ? hil::plant::find_default_preset(entry)
+                                           : std::filesystem::path(opt.plant_config);
+  const auto plant = entry.make(preset);
+  const auto controller_owner =
+      entry.make_controller(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
+  hil::fw::Controller& controller = *controller_owner;
 
-  const int64_t period_ns = static_cast<int64_t>(std::llround(1e9 / opt.rate_hz));
+  const int64_t period_ns = static_cast<int64_t>(std::llround(1e9 * controller.control_period_s()));
   const int64_t start_ns = monotonic_ns();
   const int64_t heartbeat_period_ns = 100'000'000;
   int64_t next_tick = start_ns + period_ns;
@@ -113,8 +129,10 @@ int run(const Options& opt) {
     hil::link::ActuatorFrame a;
     a.dut_seq = dut_seq++;
     a.sensor_seq = controller.sensor_seq_used();
-    a.channel_count = 1;
-    a.duty_q15[0] = hil::link::duty_to_q15(controller.update());
+    std::array<double, hil::link::kMaxChannels> duty{};
+    const std::size_t n = controller.compute(duty);
+    a.channel_count = static_cast<uint8_t>(n);
+    for (std::size_t i = 0; i < n; ++i) a.duty_q15[i] = hil::link::duty_to_q15(duty[i]);
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
     // phase; a delay of a whole period or more also makes periods be skipped.
     if (opt.inject_delay_us > 0) {
@@ -125,9 +143,9 @@ int run(const Options& opt) {
   };
   auto on_frame = [&](const hil::link::Frame& frame) {
     if (const auto* s = std::get_if<hil::link::SensorFrame>(&frame)) {
-      if (s->channel_count >= 2) {
-        controller.on_sensor(s->seq, s->counts[0], s->counts[1]);
-        if (sensor_trigger && s->seq % opt.sensor_divider == 0) send_output();
+      controller.on_sensor(s->seq, std::span<const int32_t>(s->counts.data(), s->channel_count));
+      if (controller.has_sensor() && sensor_trigger && s->seq % opt.sensor_divider == 0) {
+        send_output();
       }
     }
     last_rig_frame_ns = monotonic_ns();
@@ -143,7 +161,7 @@ int run(const Options& opt) {
     }
     if (now >= next_tick) {
       if (!sensor_trigger && controller.has_sensor()) send_output();
-      // Keep the phase of the 200 Hz timer, like a hardware timer interrupt would.
+      // Keep the phase of the control timer, like a hardware timer interrupt would.
       do next_tick += period_ns;
       while (next_tick <= now);
     }
@@ -184,8 +202,15 @@ int run(const Options& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hil-fw: reference DUT firmware (reaction-wheel pendulum LQR), host build"};
+  CLI::App app{"hil-fw: reference DUT firmware (the plant's reference controller), host build"};
   Options opt;
+  const std::vector<std::string> plants(hil::plant::plant_names().begin(),
+                                        hil::plant::plant_names().end());
+  app.add_option("--plant", opt.plant, "plant whose reference controller runs (default rwp)")
+      ->check(CLI::IsMember(plants));
+  app.add_option("--plant-config", opt.plant_config,
+                 "plant TOML the controller is configured from (default "
+                 "config/plants/<plant>.toml)");
   app.add_option("--link", opt.link_path,
                  "serial device or pty slave path, or can:IFACE for SocketCAN")
       ->required();
@@ -195,7 +220,8 @@ int main(int argc, char** argv) {
   app.add_flag("--can-fd", opt.can_fd,
                "with --link can:IFACE: send CAN FD frames (interface MTU 72)");
   app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
-  app.add_option("--rate-hz", opt.rate_hz, "control rate in Hz")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--rate-hz", opt.rate_hz, "control rate in Hz (default: the controller's own)")
+      ->check(CLI::Range(1.0, 10000.0));
   app.add_option(
          "--exit-after", opt.exit_after_s,
          "fault injection: exit this many seconds after the first control output (0 = never)")
@@ -212,8 +238,8 @@ int main(int argc, char** argv) {
                  "exit when no frame from the rig for this long, s")
       ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--trigger", opt.trigger,
-                 "what starts a control period: timer (own 200 Hz clock) or sensor (every Nth "
-                 "sensor frame)")
+                 "what starts a control period: timer (own clock at the control rate) or sensor "
+                 "(every Nth sensor frame)")
       ->check(CLI::IsMember({"timer", "sensor"}));
   app.add_option("--sensor-divider", opt.sensor_divider,
                  "with --trigger sensor: run on every Nth sensor frame")

@@ -20,7 +20,7 @@
 #include "hil/model/linearize.hpp"
 #include "hil/model/state_space.hpp"
 #include "hil/model/transfer_function.hpp"
-#include "hil/plant/plant_factory.hpp"
+#include "hil/plant/registry.hpp"
 
 namespace {
 
@@ -74,9 +74,28 @@ std::string poly_text(const std::vector<double>& c, const char* var) {
   return out.str();
 }
 
+std::string plant_choices() {
+  std::string s;
+  for (const auto name : hil::plant::plant_names())
+    s += (s.empty() ? "" : " | ") + std::string(name);
+  return s;
+}
+
 void add_plant_options(CLI::App* app, PlantSource& p) {
-  app->add_option("--plant", p.plant, "plant name: rwp | cart_pendulum | two_wheeled_robot");
-  app->add_option("--preset", p.preset, "TOML preset of the plant");
+  std::vector<std::string> names(hil::plant::plant_names().begin(),
+                                 hil::plant::plant_names().end());
+  app->add_option("--plant", p.plant, "plant name: " + plant_choices())
+      ->check(CLI::IsMember(names));
+  app->add_option("--plant-config", p.preset, "TOML preset of the plant (as hil-rig's)");
+  // The old spelling: still accepted, with a note (hidden from --help).
+  app->add_option_function<std::string>(
+         "--preset",
+         [&p](const std::string& file) {
+           std::fprintf(stderr, "hil-model: note: --preset is deprecated; use --plant-config\n");
+           p.preset = file;
+         },
+         "")
+      ->group("");
   app->add_option("--x0", p.x0, "operating point state, comma separated (default: zeros)");
   app->add_option("--u0", p.u0, "operating point duty (default: 0)");
   app->add_option("--states", p.states,
@@ -112,7 +131,7 @@ std::vector<double> to_std(const Eigen::VectorXd& v) {
 }
 
 Linearised linearise_plant(const PlantSource& src) {
-  if (src.preset.empty()) throw std::invalid_argument("--plant needs --preset FILE");
+  if (src.preset.empty()) throw std::invalid_argument("--plant needs --plant-config FILE");
   const auto plant = hil::plant::make_plant(src.plant, src.preset);
   const std::size_t n = plant->state().size();
   std::vector<double> x0(n, 0.0), u0(plant->input_count(), 0.0);
@@ -196,7 +215,7 @@ StateSpace system_from(const MatrixSource& m, const PlantSource& p, const std::s
                                 to_std(hil::model::parse_vector(m.den, "--den")));
   }
   if (m.A.empty() || m.B.empty()) {
-    throw std::invalid_argument("give --A and --B, --num and --den, or --plant and --preset");
+    throw std::invalid_argument("give --A and --B, --num and --den, or --plant and --plant-config");
   }
   StateSpace sys;
   sys.A = hil::model::parse_matrix(m.A, "--A");
@@ -310,7 +329,7 @@ int main(int argc, char** argv) {
     std::ostringstream txt;
     if (*lin) {
       if (lin_plant.plant.empty())
-        throw std::invalid_argument("linearize needs --plant and --preset");
+        throw std::invalid_argument("linearize needs --plant and --plant-config");
       const auto l = linearise_plant(lin_plant);
       out = {{"command", "linearize"},          {"plant", lin_plant.plant},
              {"states", l.state_names},         {"A", to_json(l.sys.A)},
@@ -393,12 +412,13 @@ int main(int argc, char** argv) {
       txt << "G(" << (tf_ts > 0 ? "z" : "s") << ") =\n" << tf_text(t) << "\n";
     } else if (*sim) {
       if (sim_plant.plant.empty() || sim_plant.preset.empty()) {
-        throw std::invalid_argument("sim needs --plant and --preset");
+        throw std::invalid_argument("sim needs --plant and --plant-config");
       }
       auto plant = hil::plant::make_plant(sim_plant.plant, sim_plant.preset);
       if (!sim_plant.x0.empty())
         plant->reset(to_std(hil::model::parse_vector(sim_plant.x0, "--x0")));
-      auto controller = hil::model::make_reference_controller(*plant, control_period_s);
+      const auto& entry = hil::plant::find_plant(sim_plant.plant);
+      auto controller = entry.make_controller(*plant, control_period_s);
       std::ofstream csv;
       if (!csv_path.empty()) {
         csv.open(csv_path);
@@ -416,11 +436,14 @@ int main(int argc, char** argv) {
              {"sim_seconds_per_wall_second", r.sim_seconds_per_wall_second},
              {"max_abs_balance_angle_rad", r.max_abs_balance_angle_rad},
              {"final_balance_angle_rad", r.final_balance_angle_rad},
+             {"judged_quantity", std::string(entry.judged.name)},
+             {"judged_unit", std::string(entry.judged.unit)},
              {"final_state", r.final_state}};
       txt << controller->name() << " on " << sim_plant.plant << ": " << r.simulated_s
           << " s simulated in " << r.wall_s << " s wall = " << r.sim_seconds_per_wall_second
-          << " simulated seconds per wall second\nmax |balance angle| "
-          << r.max_abs_balance_angle_rad << " rad, final " << r.final_balance_angle_rad << " rad\n";
+          << " simulated seconds per wall second\nmax |" << entry.judged.name << "| "
+          << r.max_abs_balance_angle_rad << " " << entry.judged.unit << ", final "
+          << r.final_balance_angle_rad << " " << entry.judged.unit << "\n";
     }
     if (as_json) {
       std::cout << out.dump(2) << "\n";

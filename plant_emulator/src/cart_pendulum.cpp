@@ -12,7 +12,6 @@ namespace {
 
 constexpr std::array<std::string_view, CartPendulum::kMaxStateSize> kStateNames = {
     "x_m", "x_dot_m_s", "theta_rad", "theta_dot_rad_s", "motor_current_A"};
-constexpr std::array<std::string_view, 2> kSensorNames = {"position_adc_code", "angle_adc_code"};
 constexpr int kMaxImpactsPerStep = 16;
 
 const CartPendulumParams& validated(const CartPendulumParams& params) {
@@ -38,17 +37,14 @@ CartPendulum::CartPendulum(const CartPendulumParams& params)
       state_size_(current_state_ ? 5 : 4),
       hbridge_(params.hbridge),
       position_adc_(params.position_adc),
-      angle_adc_(params.angle_adc) {
+      angle_adc_(params.angle_adc),
+      ports_(cart_pendulum_ports(params)) {
   x_.setZero();
   reset(std::span<const double>(params.initial_state.data(), 4));
 }
 
 std::span<const std::string_view> CartPendulum::state_names() const noexcept {
   return {kStateNames.data(), state_size_};
-}
-
-std::span<const std::string_view> CartPendulum::sensor_names() const noexcept {
-  return kSensorNames;
 }
 
 void CartPendulum::set_actuators(std::span<const double> duty) noexcept {

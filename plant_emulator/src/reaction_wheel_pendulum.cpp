@@ -12,8 +12,6 @@ namespace {
 constexpr std::array<std::string_view, ReactionWheelPendulum::kBacklashStateSize> kStateNames = {
     "theta_rad",         "theta_dot_rad_s",      "wheel_angle_rad",
     "wheel_speed_rad_s", "motor_side_angle_rad", "motor_side_speed_rad_s"};
-constexpr std::array<std::string_view, 2> kSensorNames = {"pendulum_encoder_counts",
-                                                          "motor_encoder_counts"};
 
 // Validation runs before any member that could divide by a bad parameter is built.
 const RwpParams& validated(const RwpParams& params) {
@@ -46,7 +44,8 @@ ReactionWheelPendulum::ReactionWheelPendulum(const RwpParams& params)
       contact_omega_rad_s_(backlash_ ? std::sqrt(params.backlash.contact_stiffness_Nm_rad *
                                                  (1.0 / params.motor_side_inertia_kgm2 +
                                                   1.0 / params.wheel_inertia_kgm2))
-                                     : 0.0) {
+                                     : 0.0),
+      ports_(rwp_ports(params)) {
   x_.setZero();
   for (std::size_t i = 0; i < kStateSize; ++i)
     x_[static_cast<Eigen::Index>(i)] = params.initial_state[i];
@@ -57,10 +56,6 @@ ReactionWheelPendulum::ReactionWheelPendulum(const RwpParams& params)
 
 std::span<const std::string_view> ReactionWheelPendulum::state_names() const noexcept {
   return {kStateNames.data(), state_size_};
-}
-
-std::span<const std::string_view> ReactionWheelPendulum::sensor_names() const noexcept {
-  return kSensorNames;
 }
 
 void ReactionWheelPendulum::set_actuators(std::span<const double> duty) noexcept {
@@ -240,7 +235,7 @@ void ReactionWheelPendulum::read_sensors(std::span<int32_t> counts) const noexce
   }
 }
 
-double ReactionWheelPendulum::balance_angle_rad() const noexcept {
+double ReactionWheelPendulum::theta_wrapped_rad() const noexcept {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   const double theta = x_[kTheta];
   return theta - kTwoPi * std::floor((theta + std::numbers::pi) / kTwoPi);

@@ -12,9 +12,6 @@ namespace {
 
 constexpr std::array<std::string_view, TwoWheeledRobot::kMaxStateSize> kStateNames = {
     "theta_rad", "psi_rad", "theta_dot_rad_s", "psi_dot_rad_s", "motor_current_A"};
-constexpr std::array<std::string_view, TwoWheeledRobot::kSensorCount> kSensorNames = {
-    "left_encoder_counts", "right_encoder_counts", "accel_x_raw", "accel_y_raw",     "accel_z_raw",
-    "gyro_x_raw",          "gyro_y_raw",           "gyro_z_raw",  "battery_adc_code"};
 constexpr double kMotors = 2.0;
 
 const TwoWheeledRobotParams& validated(const TwoWheeledRobotParams& params) {
@@ -54,17 +51,14 @@ TwoWheeledRobot::TwoWheeledRobot(const TwoWheeledRobotParams& params)
       encoder_(params.wheel_encoder),
       imu_(params.imu),
       battery_adc_(params.battery_adc),
-      stiff_rate_1_s_(stiff_rate(params)) {
+      stiff_rate_1_s_(stiff_rate(params)),
+      ports_(two_wheeled_robot_ports(params)) {
   x_.setZero();
   reset(std::span<const double>(params.initial_state.data(), 4));
 }
 
 std::span<const std::string_view> TwoWheeledRobot::state_names() const noexcept {
   return {kStateNames.data(), state_size_};
-}
-
-std::span<const std::string_view> TwoWheeledRobot::sensor_names() const noexcept {
-  return kSensorNames;
 }
 
 void TwoWheeledRobot::set_actuators(std::span<const double> duty) noexcept {

@@ -17,6 +17,7 @@
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rt/clock.hpp"
@@ -56,6 +57,7 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   lc.plant_step_s = 1.0 / o.rate_hz;
   lc.sensor_divider = static_cast<uint32_t>(std::max(1.0, std::round(o.rate_hz / 1000.0)));
   lc.telemetry_divider = lc.sensor_divider;
+  lc.judged = plant::find_plant(plant.name()).judged.value;  // judged every cycle, as in hil-rig
   auto task = std::make_unique<RigLoop>(lc, plant, link, *telemetry, *events);
   rt::LoopConfig cfg;
   cfg.period_ns = static_cast<int64_t>(std::llround(1e9 / o.rate_hz));

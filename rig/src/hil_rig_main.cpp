@@ -26,6 +26,7 @@
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rig/bench_timing.hpp"
 #include "hil/rig/cycle_counter_task.hpp"
 #include "hil/rig/dut_process.hpp"
@@ -112,24 +113,9 @@ class DebugLeak {
   std::vector<std::unique_ptr<char[]>> blocks_;
 };
 
-// Finds config/plants/<plant>.toml: in the working directory, then beside the build tree or the
-// installed binary (<prefix>/bin/../share/hil-rig/...).
+// The plant's default preset (the registry's search: working directory, build tree, install).
 std::string find_plant_config(const std::string& plant) {
-  const fs::path rel = fs::path("config") / "plants" / (plant + ".toml");
-  std::vector<fs::path> candidates{rel};
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    candidates.push_back(exe.parent_path() / ".." / ".." / rel);
-    candidates.push_back(exe.parent_path() / ".." / "share" / "hil-rig" / "plants" /
-                         (plant + ".toml"));
-  }
-  for (const auto& c : candidates) {
-    if (fs::exists(c)) return fs::weakly_canonical(c).string();
-  }
-  throw std::runtime_error("no configuration for plant '" + plant + "': looked for " +
-                           rel.string() + " here and beside " + exe.string() +
-                           "; give one with --plant-config");
+  return hil::plant::find_default_preset(hil::plant::find_plant(plant)).string();
 }
 
 sigset_t stop_signals() {
@@ -253,6 +239,9 @@ int run(const Options& opt) {
   lc.wait_for_dut_ns = static_cast<int64_t>(opt.wait_for_dut_s * 1e9);
   lc.zero_duty_when_silent = opt.on_dut_silent == "zero";
   lc.settle_window_start_s = opt.duration_s / 2.0;
+  const auto& judged = hil::plant::find_plant(opt.plant).judged;
+  lc.judged = judged.value;
+  lc.judged_threshold = judged.default_threshold;
   // --duration 0: run until SIGINT/SIGTERM (the systemd service).
   lc.max_plant_steps = static_cast<uint64_t>(std::llround(opt.duration_s * loop_rate_hz));
 
@@ -441,6 +430,9 @@ int run(const Options& opt) {
   run.rig_name = opt.rig_name;
   run.plant = opt.plant;
   run.plant_config = plant_config;
+  run.judged_quantity = judged.name;
+  run.judged_unit = judged.report_unit;
+  run.judged_report_scale = judged.report_scale;
   run.link = opt.link;
   run.link_path = link_path;
   run.dut_command = dut.command();

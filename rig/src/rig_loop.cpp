@@ -122,10 +122,10 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   }
   results_.plant_time_s = plant_.time_s();
 
-  if (results_.plant_started) {
-    const double angle = std::abs(plant_.balance_angle_rad());
+  if (results_.plant_started && cfg_.judged != nullptr) {
+    const double angle = std::abs(cfg_.judged(plant_));
     results_.max_abs_angle_rad = std::max(results_.max_abs_angle_rad, angle);
-    if (angle > cfg_.balance_threshold_rad) results_.last_time_above_threshold_s = plant_.time_s();
+    if (angle > cfg_.judged_threshold) results_.last_time_above_threshold_s = plant_.time_s();
     if (plant_.time_s() >= cfg_.settle_window_start_s) {
       results_.max_abs_angle_window_rad = std::max(results_.max_abs_angle_window_rad, angle);
     }

@@ -42,13 +42,22 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
               {"rt_fully_granted", run.rt_fully_granted},
               {"rt_notes", run.rt_notes},
               {"loop_thread_id", run.loop_thread_id}};
+  // The judged quantity in its report unit; the *_deg keys (which tests, the soak and the qemu
+  // scripts read) carry the same figures while every plant judges an angle.
+  const double scale = run.judged_report_scale;
   j["balance"] = {{"plant_started", loop.plant_started},
                   {"plant_time_s", loop.plant_time_s},
-                  {"threshold_deg", loop_config.balance_threshold_rad * kRadToDeg},
+                  {"quantity", run.judged_quantity},
+                  {"unit", run.judged_unit},
+                  {"judged", loop_config.judged != nullptr},
+                  {"threshold", loop_config.judged_threshold * scale},
+                  {"max_abs_window", loop.max_abs_angle_window_rad * scale},
+                  {"max_abs", loop.max_abs_angle_rad * scale},
+                  {"threshold_deg", loop_config.judged_threshold * kRadToDeg},
                   {"window_start_s", loop_config.settle_window_start_s},
                   {"max_abs_angle_window_deg", loop.max_abs_angle_window_rad * kRadToDeg},
                   {"max_abs_angle_deg", loop.max_abs_angle_rad * kRadToDeg},
-                  // -1 when the angle never exceeded the threshold
+                  // -1 when the quantity never exceeded the threshold
                   {"last_time_above_threshold_s", loop.last_time_above_threshold_s}};
   j["loop"] = {{"cycles", timing.cycles},
                {"overruns", timing.overruns},
@@ -116,11 +125,15 @@ std::string report_to_text(const nlohmann::json& r) {
   s += fmt::format("  real-time   : {}\n", r["rig"]["rt_fully_granted"].get<bool>()
                                                ? "all requests granted"
                                                : "NOT fully granted (figures are not real-time)");
+  // Reports written before the judged quantity was named have only the *_deg keys.
+  const std::string quantity = b.value("quantity", std::string("angle"));
+  const std::string unit = b.value("unit", std::string("deg"));
   s += fmt::format(
-      "  balance     : start {:.2f} deg; max |angle| after t={:.1f} s: {:.3f} deg; "
-      "last above {:.2f} deg at t={:.3f} s; plant time {:.3f} s\n",
-      r["rig"]["initial_angle_deg"].get<double>(), b["window_start_s"].get<double>(),
-      b["max_abs_angle_window_deg"].get<double>(), b["threshold_deg"].get<double>(),
+      "  balance     : start {:.2f} deg; max |{}| after t={:.1f} s: {:.3f} {}; "
+      "last above {:.2f} {} at t={:.3f} s; plant time {:.3f} s\n",
+      r["rig"]["initial_angle_deg"].get<double>(), quantity, b["window_start_s"].get<double>(),
+      b.value("max_abs_window", b["max_abs_angle_window_deg"].get<double>()), unit,
+      b.value("threshold", b["threshold_deg"].get<double>()), unit,
       b["last_time_above_threshold_s"].get<double>(), b["plant_time_s"].get<double>());
   s += fmt::format("  loop        : {} cycles at {:.0f} Hz, overruns {}, skipped periods {}\n",
                    l["cycles"].get<uint64_t>(), r["rig"]["loop_rate_hz"].get<double>(),

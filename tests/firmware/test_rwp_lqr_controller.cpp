@@ -80,7 +80,7 @@ TEST(RwpLqrController, BalancesThePhysicalPlantFromFiveDegrees) {
     plant.set_actuators(std::span<const double>(&duty, 1));
     for (int i = 0; i < steps_per_control; ++i) {
       plant.step(1.0 / params.rate_hz);
-      const double a = std::abs(plant.balance_angle_rad()) * 180.0 / kPi;
+      const double a = std::abs(plant.theta_wrapped_rad()) * 180.0 / kPi;
       if (a > 0.5) last_above = plant.time_s();
       if (plant.time_s() > 5.0) max_late = std::max(max_late, a);
     }

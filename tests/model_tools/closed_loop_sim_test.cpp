@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "hil/model/closed_loop_sim.hpp"
-#include "hil/plant/plant_factory.hpp"
+#include "hil/plant/registry.hpp"
 
 namespace hil::model {
 namespace {
@@ -18,7 +18,7 @@ const std::filesystem::path kPresets = std::filesystem::path(HIL_SOURCE_DIR) / "
 
 TEST(ClosedLoopSim, RwpLqrBalancesFrom5Degrees) {
   auto plant = plant::make_plant("rwp", kPresets / "rwp.toml");
-  auto controller = make_reference_controller(*plant);
+  auto controller = plant::make_reference_controller(*plant);
   SimOptions o;
   o.duration_s = 3.0;
   std::ostringstream csv;
@@ -30,7 +30,7 @@ TEST(ClosedLoopSim, RwpLqrBalancesFrom5Degrees) {
 
 TEST(ClosedLoopSim, CartPendulumStateFeedbackBalancesFrom3Degrees) {
   auto plant = plant::make_plant("cart_pendulum", kPresets / "cart_pendulum.toml");
-  auto controller = make_reference_controller(*plant);
+  auto controller = plant::make_reference_controller(*plant);
   SimOptions o;
   o.duration_s = 5.0;
   const auto r = run_closed_loop(*plant, *controller, o, nullptr);
@@ -46,7 +46,7 @@ TEST(ClosedLoopSim, RobotPaperPidFallsWithTheFirstMotor) {
   o.duration_s = 2.0;
   const auto run_preset = [&](const char* preset) {
     auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
-    auto controller = make_reference_controller(*plant);
+    auto controller = plant::make_reference_controller(*plant);
     return run_closed_loop(*plant, *controller, o, nullptr);
   };
   const auto weak = run_preset("two_wheeled_robot.toml");
@@ -64,20 +64,29 @@ TEST(ClosedLoopSim, RobotPaperPidFallsWithTheFirstMotor) {
 
 // The reference controller with its output applied one control period late (out[n] is written
 // at the next sample instant), as a slow DUT would.
-class OnePeriodLate final : public LoopController {
+class OnePeriodLate final : public fw::Controller {
  public:
-  explicit OnePeriodLate(std::unique_ptr<LoopController> inner) : inner_(std::move(inner)) {}
+  explicit OnePeriodLate(std::unique_ptr<fw::Controller> inner) : inner_(std::move(inner)) {}
   std::string_view name() const noexcept override { return "one period late"; }
   double control_period_s() const noexcept override { return inner_->control_period_s(); }
-  void on_sensors(std::span<const std::int32_t> s) noexcept override { inner_->on_sensors(s); }
-  double update() noexcept override {
+  std::size_t actuator_count() const noexcept override { return 1; }
+  void on_sensor(std::uint32_t seq, std::span<const std::int32_t> s) noexcept override {
+    inner_->on_sensor(seq, s);
+  }
+  bool has_sensor() const noexcept override { return inner_->has_sensor(); }
+  std::uint32_t sensor_seq_used() const noexcept override { return inner_->sensor_seq_used(); }
+  std::size_t compute(std::span<double> duty) noexcept override {
+    if (duty.empty()) return 0;
     const double out = pending_;
-    pending_ = inner_->update();
-    return out;
+    double next = 0.0;
+    inner_->compute(std::span<double>(&next, 1));
+    pending_ = next;
+    duty[0] = out;
+    return 1;
   }
 
  private:
-  std::unique_ptr<LoopController> inner_;
+  std::unique_ptr<fw::Controller> inner_;
   double pending_ = 0.0;
 };
 
@@ -91,7 +100,7 @@ TEST(ClosedLoopSim, RobotMotor2FallsAlsoWhenThePidOutputIsLate) {
   o.duration_s = 5.0;
   const auto run_preset = [&](const char* preset, bool late) {
     auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
-    auto controller = make_reference_controller(*plant);
+    auto controller = plant::make_reference_controller(*plant);
     if (late) controller = std::make_unique<OnePeriodLate>(std::move(controller));
     return run_closed_loop(*plant, *controller, o, nullptr);
   };

@@ -13,8 +13,8 @@
 #include "allocation_counter.hpp"
 #include "hil/plant/cart_pendulum.hpp"
 #include "hil/plant/gaussian_noise.hpp"
-#include "hil/plant/plant_factory.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/plant/two_wheeled_robot.hpp"
 
 namespace hil::plant {
@@ -109,7 +109,8 @@ TEST_P(EveryPlant, LoopCallsDoNotAllocate) {
     plant->set_actuators(duty);
     plant->step(plant->nominal_step_s());
     plant->read_sensors(s);
-    sink += plant->state()[0] + plant->balance_angle_rad() + plant->time_s() + plant->energy_J();
+    sink += plant->state()[0] + find_plant(c.plant).judged.value(*plant) + plant->time_s() +
+            plant->energy_J();
   }
   const std::size_t after = test::allocation_count();
   EXPECT_EQ(after - before, 0U) << c.preset;
@@ -121,7 +122,8 @@ TEST_P(EveryPlant, ExposesItsDynamicsAndNames) {
   auto plant = make_plant(c.plant, kPresets / c.preset);
   EXPECT_EQ(plant->name(), c.plant);
   EXPECT_EQ(plant->state_names().size(), plant->state().size());
-  EXPECT_EQ(plant->sensor_names().size(), plant->sensor_count());
+  EXPECT_EQ(plant->sensor_ports().size(), plant->sensor_count());
+  EXPECT_EQ(plant->actuator_ports().size(), plant->actuator_count());
   EXPECT_EQ(plant->input_count(), plant->actuator_count());
   std::vector<double> dx(plant->state().size());
   const std::array<double, 1> u{0.0};

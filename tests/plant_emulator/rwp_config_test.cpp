@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "hil/plant/cart_pendulum_config.hpp"
-#include "hil/plant/plant_factory.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/plant/rwp_config.hpp"
 #include "hil/plant/two_wheeled_robot_config.hpp"
 

@@ -114,11 +114,11 @@ TEST(RwpPlant, SignConventions) {
 TEST(RwpPlant, BalanceAngleIsThetaWrapped) {
   ReactionWheelPendulum plant{RwpParams{}};
   plant.reset(std::array<double, 4>{0.2, 0, 0, 0});
-  EXPECT_DOUBLE_EQ(plant.balance_angle_rad(), 0.2);
+  EXPECT_DOUBLE_EQ(plant.theta_wrapped_rad(), 0.2);
   plant.reset(std::array<double, 4>{2.0 * std::numbers::pi - 0.2, 0, 0, 0});
-  EXPECT_NEAR(plant.balance_angle_rad(), -0.2, 1e-12);
+  EXPECT_NEAR(plant.theta_wrapped_rad(), -0.2, 1e-12);
   plant.reset(std::array<double, 4>{-4.0 * std::numbers::pi + 0.3, 0, 0, 0});
-  EXPECT_NEAR(plant.balance_angle_rad(), 0.3, 1e-12);
+  EXPECT_NEAR(plant.theta_wrapped_rad(), 0.3, 1e-12);
 }
 
 TEST(RwpPlant, ConstructorValidatesParameters) {

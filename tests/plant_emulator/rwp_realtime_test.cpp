@@ -34,7 +34,7 @@ TEST(RwpRealtime, LoopCallsDoNotAllocate) {
     plant.step(1e-4);
     plant.read_sensors(counts);
     const auto x = plant.state();
-    sink += x[0] + plant.time_s() + plant.balance_angle_rad() + plant.total_energy_J() +
+    sink += x[0] + plant.time_s() + plant.theta_wrapped_rad() + plant.total_energy_J() +
             plant.angular_momentum_Nms() + plant.motor_current_A();
   }
   const std::size_t after = test::allocation_count();

@@ -1,5 +1,7 @@
 #include "hil/fw/robot_balance_controller.hpp"
 
+#include <algorithm>
+
 namespace hil::fw {
 
 RobotBalanceController::RobotBalanceController(const RobotBalanceControllerConfig& config) noexcept
@@ -19,6 +21,17 @@ void RobotBalanceController::on_sensor(int16_t accel_x, int16_t accel_z, int16_t
   gy_ = gyro_y;
   battery_code_ = battery_code;
   has_sensor_ = true;
+}
+
+void RobotBalanceController::on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept {
+  const std::size_t needed =
+      1 + std::max({cfg_.accel_x_port, cfg_.accel_z_port, cfg_.gyro_y_port, cfg_.battery_port});
+  if (codes.size() < needed) return;
+  seq_ = seq;
+  // The IMU ports carry int16 registers sign-extended to int32.
+  on_sensor(static_cast<int16_t>(codes[cfg_.accel_x_port]),
+            static_cast<int16_t>(codes[cfg_.accel_z_port]),
+            static_cast<int16_t>(codes[cfg_.gyro_y_port]), codes[cfg_.battery_port]);
 }
 
 double RobotBalanceController::update() noexcept {

@@ -24,6 +24,7 @@
 #include "hil/plant/dc_motor.hpp"
 #include "hil/plant/h_bridge.hpp"
 #include "hil/plant/plant.hpp"
+#include "hil/plant/plant_ports.hpp"
 #include "hil/plant/potentiometer_adc.hpp"
 
 namespace hil::plant {
@@ -42,7 +43,12 @@ class CartPendulum final : public Plant {
 
   std::string_view name() const noexcept override { return "cart_pendulum"; }
   std::span<const std::string_view> state_names() const noexcept override;
-  std::span<const std::string_view> sensor_names() const noexcept override;
+  std::span<const link::PortDescriptor> sensor_ports() const noexcept override {
+    return ports_.sensors;
+  }
+  std::span<const link::PortDescriptor> actuator_ports() const noexcept override {
+    return ports_.actuators;
+  }
   std::size_t actuator_count() const noexcept override { return 1; }
   std::size_t sensor_count() const noexcept override { return 2; }
   // RT-safe. Servo: duty[0] is the position reference in [-1, 1]; DC motor: the H-bridge duty.
@@ -53,7 +59,6 @@ class CartPendulum final : public Plant {
   void read_sensors(std::span<int32_t> counts) const noexcept override;
   std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
   double time_s() const noexcept override { return time_s_; }
-  double balance_angle_rad() const noexcept override { return x_[kTheta]; }
   // Throws std::invalid_argument unless x0 has state_names().size() finite entries inside the
   // stops (|x| <= travel, |theta| <= angle limit).
   void reset(std::span<const double> x0) override;
@@ -105,6 +110,7 @@ class CartPendulum final : public Plant {
   std::uint64_t impacts_ = 0;
   double time_s_ = 0.0;
   double time_compensation_s_ = 0.0;
+  PortTables<2, 1> ports_;
 };
 
 }  // namespace hil::plant

@@ -1,12 +1,15 @@
 #pragma once
-// A plant as a system with declared inputs (PWM duties), state and outputs (encoder counts). The
+// A plant as a system with declared inputs (PWM duties), state and outputs (sensor codes). The
 // rig loop drives any plant through this interface: set_actuators -> step (repeatedly) ->
-// read_sensors.
+// read_sensors. What each sensor and actuator channel means is declared in its port tables
+// (hil/link/ports.hpp: the wire contract with the DUT).
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <string_view>
+
+#include "hil/link/ports.hpp"
 
 namespace hil::plant {
 
@@ -18,7 +21,12 @@ class Plant {
   // Names of the state components with units, e.g. "theta_rad"; same order as state().
   virtual std::span<const std::string_view> state_names() const noexcept = 0;
   virtual std::size_t actuator_count() const noexcept = 0;  // PWM duty inputs
-  virtual std::size_t sensor_count() const noexcept = 0;    // encoder channels
+  virtual std::size_t sensor_count() const noexcept = 0;    // sensor channels
+  // The declared ports, in channel order (sensor_ports().size() == sensor_count(),
+  // actuator_ports().size() == actuator_count()). Built from the preset (encoder resolution, ADC
+  // range, IMU full scale); valid as long as the plant.
+  virtual std::span<const link::PortDescriptor> sensor_ports() const noexcept = 0;
+  virtual std::span<const link::PortDescriptor> actuator_ports() const noexcept = 0;
 
   // RT-safe. duty in [-1, 1] per actuator (the H-bridge clamps). Extra entries are ignored, missing
   // ones leave that actuator unchanged.
@@ -26,13 +34,12 @@ class Plant {
   // RT-safe. One fixed-step RK4 step of dt_s, actuator inputs held (zero-order hold). dt_s <= 0 or
   // non-finite is ignored.
   virtual void step(double dt_s) noexcept = 0;
-  // RT-safe. Wrapping int32 encoder counts; writes min(counts.size(), sensor_count()) entries.
-  virtual void read_sensors(std::span<int32_t> counts) const noexcept = 0;
+  // RT-safe. The sensor codes in port order (sensor_ports()[i].to_physical(codes[i]) is the
+  // measured quantity); writes min(codes.size(), sensor_count()) entries.
+  virtual void read_sensors(std::span<int32_t> codes) const noexcept = 0;
   // RT-safe view of the current state (valid until the next step/reset).
   virtual std::span<const double> state() const noexcept = 0;
   virtual double time_s() const noexcept = 0;
-  // RT-safe. The angle a balancing controller drives to 0 (RWP: theta, wrapped to [-pi, pi)).
-  virtual double balance_angle_rad() const noexcept = 0;
   // Setup-time: sets the state, time to 0 and all duties to 0. Throws std::invalid_argument if x0
   // has the wrong size or a non-finite entry.
   virtual void reset(std::span<const double> x0) = 0;
@@ -52,8 +59,10 @@ class Plant {
   // Total mechanical (plus stored elastic/magnetic) energy of the present state, J; NaN if the
   // plant does not define it.
   virtual double energy_J() const noexcept { return std::numeric_limits<double>::quiet_NaN(); }
-  // Names of the sensor channels, in read_sensors order (empty if not described).
-  virtual std::span<const std::string_view> sensor_names() const noexcept { return {}; }
 };
+
+// A scalar of the plant's state that a run is judged on (e.g. the angle from upright), in the unit
+// of its JudgedQuantity. RT-safe.
+using JudgedFn = double (*)(const Plant&) noexcept;
 
 }  // namespace hil::plant

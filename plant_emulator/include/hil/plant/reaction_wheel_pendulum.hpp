@@ -27,7 +27,7 @@
 #include "hil/plant/dc_motor.hpp"
 #include "hil/plant/h_bridge.hpp"
 #include "hil/plant/plant.hpp"
-#include "hil/plant/plant_factory.hpp"  // make_plant, for convenience
+#include "hil/plant/plant_ports.hpp"
 #include "hil/plant/quadrature_encoder.hpp"
 #include "hil/plant/rwp_config.hpp"  // load_rwp_params, for convenience
 #include "hil/plant/rwp_params.hpp"
@@ -55,7 +55,12 @@ class ReactionWheelPendulum final : public Plant {
   std::span<const std::string_view> state_names() const noexcept override;
   std::size_t actuator_count() const noexcept override { return 1; }
   std::size_t sensor_count() const noexcept override { return 2; }
-  std::span<const std::string_view> sensor_names() const noexcept override;
+  std::span<const link::PortDescriptor> sensor_ports() const noexcept override {
+    return ports_.sensors;
+  }
+  std::span<const link::PortDescriptor> actuator_ports() const noexcept override {
+    return ports_.actuators;
+  }
   // RT-safe. duty[0] -> H-bridge.
   void set_actuators(std::span<const double> duty) noexcept override;
   // RT-safe, allocation-free. Classic RK4 with the H-bridge voltage held over the step.
@@ -64,8 +69,9 @@ class ReactionWheelPendulum final : public Plant {
   void read_sensors(std::span<int32_t> counts) const noexcept override;
   std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
   double time_s() const noexcept override { return time_s_; }
-  // RT-safe. theta wrapped to [-pi, pi) (state()[0] keeps the unwrapped angle).
-  double balance_angle_rad() const noexcept override;
+  // RT-safe. theta wrapped to [-pi, pi) (state()[0] keeps the unwrapped angle): the angle from
+  // upright the report judges.
+  double theta_wrapped_rad() const noexcept;
   // Accepts state_names().size() entries; with backlash also 4 (the gearbox output then starts
   // engaged at the centre of the play, moving with the wheel).
   void reset(std::span<const double> x0) override;
@@ -125,6 +131,7 @@ class ReactionWheelPendulum final : public Plant {
   BacklashState x_;             // the first state_size_ entries are the state
   double time_s_ = 0.0;
   double time_compensation_s_ = 0.0;  // Kahan summation keeps time exact-ish over long runs
+  PortTables<2, 1> ports_;
 };
 
 }  // namespace hil::plant

@@ -23,6 +23,7 @@
 #include "hil/plant/h_bridge.hpp"
 #include "hil/plant/mpu6050_imu.hpp"
 #include "hil/plant/plant.hpp"
+#include "hil/plant/plant_ports.hpp"
 #include "hil/plant/potentiometer_adc.hpp"
 #include "hil/plant/quadrature_encoder.hpp"
 #include "hil/plant/two_wheeled_robot_params.hpp"
@@ -45,7 +46,12 @@ class TwoWheeledRobot final : public Plant {
 
   std::string_view name() const noexcept override { return "two_wheeled_robot"; }
   std::span<const std::string_view> state_names() const noexcept override;
-  std::span<const std::string_view> sensor_names() const noexcept override;
+  std::span<const link::PortDescriptor> sensor_ports() const noexcept override {
+    return ports_.sensors;
+  }
+  std::span<const link::PortDescriptor> actuator_ports() const noexcept override {
+    return ports_.actuators;
+  }
   std::size_t actuator_count() const noexcept override { return 1; }  // both motors, one duty
   std::size_t sensor_count() const noexcept override { return kSensorCount; }
   void set_actuators(std::span<const double> duty) noexcept override;
@@ -54,7 +60,6 @@ class TwoWheeledRobot final : public Plant {
   void read_sensors(std::span<int32_t> counts) const noexcept override;
   std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
   double time_s() const noexcept override { return time_s_; }
-  double balance_angle_rad() const noexcept override { return x_[kPsi]; }
   void reset(std::span<const double> x0) override;
   double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
   std::size_t input_count() const noexcept override { return 1; }
@@ -113,6 +118,7 @@ class TwoWheeledRobot final : public Plant {
   State x_;
   double time_s_ = 0.0;
   double time_compensation_s_ = 0.0;
+  PortTables<kSensorCount, 1> ports_;
 };
 
 // Seed 002 eq. 57-58 exactly as printed, with the parameters (input U in volts, state

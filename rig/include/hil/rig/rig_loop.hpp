@@ -39,8 +39,12 @@ struct RigLoopConfig {
   int64_t wait_for_dut_ns =
       2'000'000'000;                  // hold the plant until the DUT first answers (0 = don't)
   bool zero_duty_when_silent = true;  // a silent DUT's PWM output drops to 0 (else: hold)
-  double balance_threshold_rad = 0.5 * 3.14159265358979323846 / 180.0;
-  double settle_window_start_s = 5.0;       // max |angle| is taken from this plant time on
+  // What the run is judged on, from the plant's registry entry (PlantEntry::judged):
+  // |judged(plant)| against judged_threshold, both in the quantity's unit (rad for the angle from
+  // upright). nullptr: not judged (the figures stay 0 and -1).
+  plant::JudgedFn judged = nullptr;
+  double judged_threshold = 0.5 * 3.14159265358979323846 / 180.0;
+  double settle_window_start_s = 5.0;       // max |judged| is taken from this plant time on
   uint64_t max_plant_steps = 0;             // stop integrating after this many steps (0 = no limit)
   int64_t stats_period_ns = 1'000'000'000;  // timing snapshot export interval
 };
@@ -52,8 +56,10 @@ struct RigLoopResults {
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t sensor_frames = 0, telemetry_pushed = 0;
   uint64_t plant_steps = 0;
+  // The judged quantity (RigLoopConfig::judged) in its unit; "angle"/"rad" in the names because
+  // all plants so far judge an angle.
   double max_abs_angle_window_rad = 0;      // over sim time >= settle_window_start_s
-  double last_time_above_threshold_s = -1;  // last plant time |angle| exceeded the threshold
+  double last_time_above_threshold_s = -1;  // last plant time |judged| exceeded the threshold
   double max_abs_angle_rad = 0;
   bool plant_started = false;
   double plant_time_s = 0;

@@ -15,6 +15,10 @@ struct RunDescription {
   std::string rig_name, plant, plant_config, link, link_path, dut_command;
   double duration_s = 0, loop_rate_hz = 0, sensor_rate_hz = 0, telemetry_rate_hz = 0;
   double initial_angle_rad = 0;
+  // The judged quantity (PlantEntry::judged): name, the unit the report prints and how many of
+  // those per unit of RigLoopConfig::judged (deg per rad).
+  std::string judged_quantity = "angle from upright", judged_unit = "deg";
+  double judged_report_scale = 180.0 / 3.14159265358979323846;
   std::vector<std::string> rt_notes;
   bool rt_fully_granted = false;
   long loop_thread_id = 0;  // kernel TID of the loop thread

@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdint>
 
+#include "hil/fw/controller.hpp"
+
 namespace hil::fw {
 
 struct CartPendulumControllerConfig {
@@ -28,11 +30,30 @@ struct CartPendulumEstimate {
   double x_m = 0, x_dot_m_s = 0, theta_rad = 0, theta_dot_rad_s = 0;
 };
 
-class CartPendulumController {
+// Sensor ports 0 and 1 (x and theta ADC codes); one output (the servo reference or duty).
+class CartPendulumController final : public Controller {
  public:
   explicit CartPendulumController(const CartPendulumControllerConfig& config) noexcept;
   void on_sensor(int32_t position_code, int32_t angle_code) noexcept;
-  bool has_sensor() const noexcept { return has_sensor_; }
+  bool has_sensor() const noexcept override { return has_sensor_; }
+
+  // Controller
+  std::string_view name() const noexcept override { return "CartPendulumController"; }
+  double control_period_s() const noexcept override { return cfg_.control_period_s; }
+  std::size_t actuator_count() const noexcept override { return 1; }
+  void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override {
+    if (codes.size() < 2) return;
+    seq_ = seq;
+    on_sensor(codes[0], codes[1]);
+  }
+  uint32_t sensor_seq_used() const noexcept override { return used_seq_; }
+  std::size_t compute(std::span<double> duty) noexcept override {
+    if (duty.empty()) return 0;
+    used_seq_ = seq_;
+    duty[0] = update();
+    return 1;
+  }
+
   // One control period: the saturated servo reference.
   double update() noexcept;
   const CartPendulumEstimate& estimate() const noexcept { return est_; }
@@ -42,6 +63,7 @@ class CartPendulumController {
   CartPendulumControllerConfig cfg_;
   double alpha_;
   bool has_sensor_ = false, has_previous_ = false;
+  uint32_t seq_ = 0, used_seq_ = 0;
   int32_t position_code_ = 0, angle_code_ = 0;
   double prev_x_ = 0, prev_theta_ = 0;
   CartPendulumEstimate est_;

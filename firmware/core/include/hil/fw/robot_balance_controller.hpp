@@ -4,9 +4,11 @@
 // voltage U clamped to the motors' nominal voltage, then the PWM duty U / V_battery from the
 // battery ADC ("the PWM is adjusted to the voltage read by the A/D converter").
 // Portable: no heap, no exceptions.
+#include <cstddef>
 #include <cstdint>
 
 #include "hil/fw/complementary_filter.hpp"
+#include "hil/fw/controller.hpp"
 #include "hil/fw/tustin_pid.hpp"
 
 namespace hil::fw {
@@ -17,13 +19,30 @@ struct RobotBalanceControllerConfig {
   double max_voltage_V = 6.0;           // V_n of the motor (Table 3)
   int32_t battery_adc_max_code = 1023;  // 10-bit PIC ADC
   double battery_V_at_full = 10.0;      // divider calibration
+  // Sensor ports read (the robot's port table: accel_x, accel_z, gyro_y, battery_voltage).
+  std::size_t accel_x_port = 2, accel_z_port = 4, gyro_y_port = 6, battery_port = 8;
 };
 
-class RobotBalanceController {
+// One duty (both motors).
+class RobotBalanceController final : public Controller {
  public:
   explicit RobotBalanceController(const RobotBalanceControllerConfig& config) noexcept;
   void on_sensor(int16_t accel_x, int16_t accel_z, int16_t gyro_y, int32_t battery_code) noexcept;
-  bool has_sensor() const noexcept { return has_sensor_; }
+  bool has_sensor() const noexcept override { return has_sensor_; }
+
+  // Controller
+  std::string_view name() const noexcept override { return "RobotBalanceController"; }
+  double control_period_s() const noexcept override { return cfg_.pid.sample_time_s; }
+  std::size_t actuator_count() const noexcept override { return 1; }
+  // Ignores a frame without the battery port (a link that truncates the channels).
+  void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override;
+  uint32_t sensor_seq_used() const noexcept override { return used_seq_; }
+  std::size_t compute(std::span<double> duty) noexcept override {
+    if (duty.empty()) return 0;
+    used_seq_ = seq_;
+    duty[0] = update();
+    return 1;
+  }
   // One control period (= filter dt = PID T): returns the duty in [-1, 1].
   double update() noexcept;
   double angle_rad() const noexcept { return filter_.angle_rad(); }
@@ -37,6 +56,7 @@ class RobotBalanceController {
   bool has_sensor_ = false;
   int16_t ax_ = 0, az_ = 0, gy_ = 0;
   int32_t battery_code_ = 0;
+  uint32_t seq_ = 0, used_seq_ = 0;
   double voltage_V_ = 0;
 };
 

@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "hil/fw/controller.hpp"
+
 namespace hil::fw {
 
 struct RwpControllerConfig {
@@ -32,18 +34,28 @@ struct RwpEstimate {
   double wheel_speed_rad_s = 0;
 };
 
-class RwpLqrController {
+// Sensor ports 0 and 1 (pendulum and motor-shaft encoder counts); one duty.
+class RwpLqrController final : public Controller {
  public:
   explicit RwpLqrController(const RwpControllerConfig& config) noexcept;
 
+  // Controller
+  std::string_view name() const noexcept override { return "RwpLqrController"; }
+  double control_period_s() const noexcept override { return cfg_.control_period_s; }
+  std::size_t actuator_count() const noexcept override { return 1; }
+  void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override {
+    if (codes.size() >= 2) on_sensor(seq, codes[0], codes[1]);
+  }
+  std::size_t compute(std::span<double> duty) noexcept override;
+
   // Latest encoder counts from a sensor frame (any rate; the newest wins).
   void on_sensor(uint32_t sensor_seq, int32_t pendulum_counts, int32_t motor_counts) noexcept;
-  bool has_sensor() const noexcept { return has_sensor_; }
+  bool has_sensor() const noexcept override { return has_sensor_; }
 
   // One control period: estimate the state from the newest counts and return the saturated duty.
   double update() noexcept;
 
-  uint32_t sensor_seq_used() const noexcept { return seq_; }
+  uint32_t sensor_seq_used() const noexcept override { return seq_; }
   const RwpEstimate& estimate() const noexcept { return est_; }
   void reset() noexcept;
 

@@ -1,0 +1,38 @@
+#pragma once
+// What a reference controller looks like to its caller (hil-fw's HAL, the offline closed-loop sim):
+// sensor codes in, PWM duties out, once per control period. The codes are in the plant's sensor
+// port order (hil/link/ports.hpp, docs/protocol.md "Port tables").
+//
+// Portable: no Linux, no heap, no exceptions, no I/O. Every call is RT-safe.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace hil::fw {
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  virtual std::string_view name() const noexcept = 0;
+  virtual double control_period_s() const noexcept = 0;
+  // Duties compute() writes (the actuator frame's channel count).
+  virtual std::size_t actuator_count() const noexcept = 0;
+  // Newest sensor codes of sensor frame seq (any rate; the newest wins). A frame with fewer
+  // channels than the controller reads is ignored.
+  virtual void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept = 0;
+  virtual bool has_sensor() const noexcept = 0;
+  // seq of the sensor frame the last compute() acted on.
+  virtual uint32_t sensor_seq_used() const noexcept = 0;
+  // One control period: writes min(duty.size(), actuator_count()) duties in [-1, 1] and returns
+  // that count.
+  virtual std::size_t compute(std::span<double> duty) noexcept = 0;
+
+ protected:
+  Controller() = default;
+  Controller(const Controller&) = default;
+  Controller& operator=(const Controller&) = default;
+};
+
+}  // namespace hil::fw

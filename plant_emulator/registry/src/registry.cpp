@@ -1,0 +1,195 @@
+#include "hil/plant/registry.hpp"
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <system_error>
+#include <vector>
+
+#include "hil/fw/cart_pendulum_controller.hpp"
+#include "hil/fw/robot_balance_controller.hpp"
+#include "hil/fw/rwp_lqr_controller.hpp"
+#include "hil/plant/cart_pendulum.hpp"
+#include "hil/plant/cart_pendulum_config.hpp"
+#include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/rwp_config.hpp"
+#include "hil/plant/two_wheeled_robot.hpp"
+#include "hil/plant/two_wheeled_robot_config.hpp"
+
+namespace hil::plant {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kHalfDegree_rad = 0.5 / kRadToDeg;  // the balance threshold of the reports so far
+
+// Each entry's plant type; a plant another entry made is a programming error of the caller.
+template <class P>
+const P& as(const Plant& plant) {
+  const auto* p = dynamic_cast<const P*>(&plant);
+  if (p == nullptr) {
+    throw std::invalid_argument("registry: plant \"" + std::string(plant.name()) +
+                                "\" is not the one this entry makes");
+  }
+  return *p;
+}
+
+// --- rwp ---------------------------------------------------------------------------------------
+std::unique_ptr<Plant> make_rwp(const std::filesystem::path& file) {
+  return std::make_unique<ReactionWheelPendulum>(load_rwp_params(file));
+}
+std::unique_ptr<fw::Controller> rwp_controller(const Plant& plant, double period_s) {
+  const auto& p = as<ReactionWheelPendulum>(plant);
+  fw::RwpControllerConfig c;
+  c.pendulum_counts_per_rev = p.pendulum_encoder().decoded_counts_per_rev();
+  c.motor_counts_per_rev = p.motor_encoder().decoded_counts_per_rev();
+  c.gear_ratio = p.params().gear_ratio;
+  if (period_s > 0.0) c.control_period_s = period_s;
+  return std::make_unique<fw::RwpLqrController>(c);
+}
+// theta wrapped to [-pi, pi): a pendulum that fell and came round is upright again.
+double rwp_angle_rad(const Plant& plant) noexcept {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  const double theta = plant.state()[ReactionWheelPendulum::kTheta];
+  return theta - kTwoPi * std::floor((theta + std::numbers::pi) / kTwoPi);
+}
+
+// --- cart_pendulum -----------------------------------------------------------------------------
+std::unique_ptr<Plant> make_cart(const std::filesystem::path& file) {
+  return std::make_unique<CartPendulum>(load_cart_pendulum_params(file));
+}
+std::unique_ptr<fw::Controller> cart_controller(const Plant& plant, double period_s) {
+  const auto& p = as<CartPendulum>(plant);
+  fw::CartPendulumControllerConfig c;
+  c.adc_max_code = p.position_adc().max_code();
+  c.position_at_zero_m = p.params().position_adc.value_at_zero;
+  c.position_at_full_m = p.params().position_adc.value_at_full;
+  c.angle_at_zero_rad = p.params().angle_adc.value_at_zero;
+  c.angle_at_full_rad = p.params().angle_adc.value_at_full;
+  if (period_s > 0.0) c.control_period_s = period_s;
+  return std::make_unique<fw::CartPendulumController>(c);
+}
+// theta between the stops (+-30 deg by default), so no wrap.
+double cart_angle_rad(const Plant& plant) noexcept {
+  return plant.state()[CartPendulum::kTheta];
+}
+
+// --- two_wheeled_robot -------------------------------------------------------------------------
+std::unique_ptr<Plant> make_robot(const std::filesystem::path& file) {
+  return std::make_unique<TwoWheeledRobot>(load_two_wheeled_robot_params(file));
+}
+std::unique_ptr<fw::Controller> robot_controller(const Plant& plant, double period_s) {
+  const auto& p = as<TwoWheeledRobot>(plant);
+  fw::RobotBalanceControllerConfig c;
+  c.filter.gyro_lsb_per_dps = p.imu().gyro_lsb_per_rad_s() * (std::numbers::pi / 180.0);
+  if (period_s > 0.0) {
+    c.filter.dt_s = period_s;
+    c.pid.sample_time_s = period_s;
+  }
+  c.battery_adc_max_code = p.battery_adc().max_code();
+  c.battery_V_at_full = p.params().battery_adc.value_at_full;
+  c.accel_x_port = TwoWheeledRobot::kAccelX;
+  c.accel_z_port = TwoWheeledRobot::kAccelZ;
+  c.gyro_y_port = TwoWheeledRobot::kGyroY;
+  c.battery_port = TwoWheeledRobot::kBatteryAdc;
+  return std::make_unique<fw::RobotBalanceController>(c);
+}
+// psi, unwrapped (a robot that fell keeps its large pitch).
+double robot_pitch_rad(const Plant& plant) noexcept {
+  return plant.state()[TwoWheeledRobot::kPsi];
+}
+
+const std::array<PlantEntry, 3> kEntries = {{
+    {"rwp",
+     link::PlantId::kReactionWheelPendulum,
+     "rwp.toml",
+     &make_rwp,
+     &rwp_controller,
+     {"pendulum angle from upright", "rad", &rwp_angle_rad, kHalfDegree_rad, "deg", kRadToDeg}},
+    {"cart_pendulum",
+     link::PlantId::kCartPendulum,
+     "cart_pendulum.toml",
+     &make_cart,
+     &cart_controller,
+     {"pendulum angle from upright", "rad", &cart_angle_rad, kHalfDegree_rad, "deg", kRadToDeg}},
+    {"two_wheeled_robot",
+     link::PlantId::kTwoWheeledRobot,
+     "two_wheeled_robot.toml",
+     &make_robot,
+     &robot_controller,
+     {"body pitch from upright", "rad", &robot_pitch_rad, kHalfDegree_rad, "deg", kRadToDeg}},
+}};
+constexpr std::array<std::string_view, 3> kNames = {"rwp", "cart_pendulum", "two_wheeled_robot"};
+
+std::string allowed_names() {
+  std::string allowed;
+  for (const auto& e : kEntries) {
+    allowed += (allowed.empty() ? "\"" : ", \"") + std::string(e.name) + "\"";
+  }
+  return allowed;
+}
+
+const PlantEntry* lookup(std::string_view name) noexcept {
+  for (const auto& e : kEntries) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::span<const PlantEntry> plant_registry() noexcept {
+  return kEntries;
+}
+
+std::span<const std::string_view> plant_names() noexcept {
+  return kNames;
+}
+
+const PlantEntry& find_plant(std::string_view name) {
+  if (const auto* e = lookup(name)) return *e;
+  throw std::invalid_argument("plant \"" + std::string(name) + "\": unknown plant name; allowed " +
+                              allowed_names());
+}
+
+const PlantEntry& entry_of(const Plant& plant) {
+  return find_plant(plant.name());
+}
+
+std::unique_ptr<fw::Controller> make_reference_controller(const Plant& plant,
+                                                          double control_period_s) {
+  return entry_of(plant).make_controller(plant, control_period_s);
+}
+
+std::unique_ptr<Plant> make_plant(std::string_view name, const std::filesystem::path& toml_file) {
+  if (const auto* e = lookup(name)) return e->make(toml_file);
+  const std::string file = toml_file.string();
+  throw ConfigError(file, "plant",
+                    file + ": plant = \"" + std::string(name) + "\": unknown plant name; allowed " +
+                        allowed_names());
+}
+
+std::filesystem::path find_default_preset(const PlantEntry& entry) {
+  namespace fs = std::filesystem;
+  const fs::path rel = fs::path("config") / "plants" / entry.default_preset;
+  std::vector<fs::path> candidates{rel};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / ".." / ".." / rel);
+    candidates.push_back(exe.parent_path() / ".." / "share" / "hil-rig" / "plants" /
+                         entry.default_preset);
+  }
+  for (const auto& c : candidates) {
+    if (fs::exists(c)) return fs::weakly_canonical(c);
+  }
+  throw std::runtime_error("no configuration for plant '" + std::string(entry.name) +
+                           "': looked for " + rel.string() + " here and beside " + exe.string() +
+                           "; give one with --plant-config");
+}
+
+uint32_t port_table_hash(const PlantEntry& entry, const Plant& plant) noexcept {
+  return link::port_table_hash(entry.id, plant.sensor_ports(), plant.actuator_ports());
+}
+
+}  // namespace hil::plant

@@ -1,0 +1,114 @@
+// The plant registry: one entry per plant, found by name, each making its plant from its default
+// preset, its reference controller, and the quantity the report judges.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "hil/plant/registry.hpp"
+#include "hil/plant/two_wheeled_robot.hpp"
+
+namespace hil::plant {
+namespace {
+
+const std::filesystem::path kPresets = std::filesystem::path(HIL_SOURCE_DIR) / "config/plants";
+
+TEST(PlantRegistry, HasTheThreePlantsInOrder) {
+  const auto r = plant_registry();
+  ASSERT_EQ(r.size(), 3U);
+  EXPECT_EQ(r[0].name, "rwp");
+  EXPECT_EQ(r[0].id, link::PlantId::kReactionWheelPendulum);
+  EXPECT_EQ(r[1].name, "cart_pendulum");
+  EXPECT_EQ(r[1].id, link::PlantId::kCartPendulum);
+  EXPECT_EQ(r[2].name, "two_wheeled_robot");
+  EXPECT_EQ(r[2].id, link::PlantId::kTwoWheeledRobot);
+  ASSERT_EQ(plant_names().size(), r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) EXPECT_EQ(plant_names()[i], r[i].name);
+}
+
+TEST(PlantRegistry, FindPlantListsTheAllowedNames) {
+  EXPECT_EQ(&find_plant("cart_pendulum"), &plant_registry()[1]);
+  try {
+    find_plant("cart_pole");
+    FAIL() << "unknown plant accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "plant \"cart_pole\": unknown plant name; allowed \"rwp\", \"cart_pendulum\", "
+              "\"two_wheeled_robot\"");
+  }
+}
+
+TEST(PlantRegistry, EveryEntryMakesItsPlantAndController) {
+  std::set<uint32_t> hashes;
+  for (const auto& e : plant_registry()) {
+    const auto plant = e.make(kPresets / e.default_preset);
+    ASSERT_NE(plant, nullptr);
+    EXPECT_EQ(plant->name(), e.name);
+    EXPECT_EQ(&entry_of(*plant), &e);
+    const auto c = e.make_controller(*plant, 0.0);
+    ASSERT_NE(c, nullptr);
+    EXPECT_EQ(c->actuator_count(), plant->actuator_count()) << e.name;
+    EXPECT_GT(c->control_period_s(), 0.0) << e.name;
+    EXPECT_DOUBLE_EQ(e.make_controller(*plant, 0.02)->control_period_s(), 0.02) << e.name;
+    EXPECT_FALSE(c->has_sensor());
+    EXPECT_TRUE(hashes.insert(port_table_hash(e, *plant)).second) << e.name;
+    EXPECT_FALSE(e.judged.name.empty());
+    EXPECT_EQ(e.judged.unit, "rad");
+    EXPECT_NEAR(e.judged.default_threshold * e.judged.report_scale, 0.5, 1e-12);  // 0.5 deg
+  }
+}
+
+TEST(PlantRegistry, AControllerOfAnotherPlantIsRefused) {
+  const auto cart = find_plant("cart_pendulum").make(kPresets / "cart_pendulum.toml");
+  EXPECT_THROW(find_plant("rwp").make_controller(*cart, 0.0), std::invalid_argument);
+}
+
+TEST(PlantRegistry, MakePlantRejectsABadPresetNamingFileAndKey) {
+  EXPECT_THROW(make_plant("rwp", kPresets / "no_such_preset.toml"), ConfigError);
+  try {
+    make_plant("cart_pole", kPresets / "rwp.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "plant");
+  }
+}
+
+TEST(PlantRegistry, JudgedQuantitiesAreTheAngleFromUprightAndThePitch) {
+  const auto rwp = make_plant("rwp", kPresets / "rwp.toml");
+  rwp->reset(std::array<double, 4>{0.2 + 2 * 3.141592653589793, 0, 0, 0});
+  EXPECT_NEAR(find_plant("rwp").judged.value(*rwp), 0.2, 1e-12);  // wrapped
+  const auto cart = make_plant("cart_pendulum", kPresets / "cart_pendulum.toml");
+  cart->reset(std::array<double, 4>{0.1, 0, -0.3, 0});
+  EXPECT_DOUBLE_EQ(find_plant("cart_pendulum").judged.value(*cart), -0.3);
+  const auto robot = make_plant("two_wheeled_robot", kPresets / "two_wheeled_robot.toml");
+  robot->reset(std::array<double, 4>{1.0, 0.25, 0, 0});
+  EXPECT_DOUBLE_EQ(find_plant("two_wheeled_robot").judged.value(*robot), 0.25);
+}
+
+TEST(PlantRegistry, RobotControllerReadsTheImuAndBatteryPorts) {
+  // The controller's port indices must name the ports its inputs are: a reordered port table
+  // would silently feed it the wrong registers.
+  const auto robot = make_plant("two_wheeled_robot", kPresets / "two_wheeled_robot.toml");
+  const auto ports = robot->sensor_ports();
+  EXPECT_EQ(ports[TwoWheeledRobot::kAccelX].name, "accel_x");
+  EXPECT_EQ(ports[TwoWheeledRobot::kAccelZ].name, "accel_z");
+  EXPECT_EQ(ports[TwoWheeledRobot::kGyroY].name, "gyro_y");
+  EXPECT_EQ(ports[TwoWheeledRobot::kBatteryAdc].name, "battery_voltage");
+  auto c = make_reference_controller(*robot);
+  std::array<int32_t, TwoWheeledRobot::kSensorCount> codes{};
+  robot->read_sensors(codes);
+  c->on_sensor(7, std::span<const int32_t>(codes.data(), 4));  // truncated frame: ignored
+  EXPECT_FALSE(c->has_sensor());
+  c->on_sensor(8, codes);
+  EXPECT_TRUE(c->has_sensor());
+  std::array<double, 1> duty{};
+  EXPECT_EQ(c->compute(duty), 1U);
+  EXPECT_EQ(c->sensor_seq_used(), 8U);
+}
+
+}  // namespace
+}  // namespace hil::plant
