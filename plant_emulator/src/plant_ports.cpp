@@ -52,12 +52,13 @@ PortDescriptor duty_port(std::string_view name, std::string_view unit, double un
 PortTables<2, 1> rwp_ports(const RwpParams& p) {
   PortTables<2, 1> t;
   t.sensors[0] = encoder_port("pendulum_angle", p.pendulum_encoder,
-                              "theta; 0 = upright; positive = the side gravity's torque "
-                              "M g d sin(theta) pushes towards (floor of theta / quantum)");
+                              "theta; 0 = upright; positive = the side where gravity's "
+                              "torque M g d sin(theta) is positive; code = floor(theta / scale)");
   t.sensors[1] = encoder_port("motor_shaft_angle", p.motor_encoder,
                               "motor shaft relative to the pendulum body = gear_ratio x (wheel "
-                              "angle - theta) (gearbox output with backlash); 0 at the start; "
-                              "positive = the wheel turning positively relative to the body");
+                              "angle - theta) (gearbox output with backlash); 0 when the wheel "
+                              "angle equals theta; positive = the wheel turning positively "
+                              "relative to the body");
   t.actuators[0] = duty_port("motor_duty", "1", 1.0,
                              "H-bridge duty, -1 .. 1 of the supply; positive accelerates the wheel "
                              "positively and, by reaction, the pendulum towards negative theta");
@@ -90,8 +91,8 @@ PortTables<9, 1> two_wheeled_robot_ports(const TwoWheeledRobotParams& p) {
   const double a = imu.accel_lsb_per_m_s2();
   const double g = imu.gyro_lsb_per_rad_s();
   constexpr std::string_view kWheel =
-      "wheel relative to the body (theta + psi); 0 at the start; positive = rolling towards +x "
-      "relative to the body (both wheels turn together)";
+      "wheel relative to the body (theta + psi); 0 at theta + psi = 0; positive = rolling towards "
+      "+x relative to the body (both wheels turn together)";
   t.sensors[0] = encoder_port("left_wheel_angle", p.wheel_encoder, kWheel);
   t.sensors[1] = encoder_port("right_wheel_angle", p.wheel_encoder, kWheel);
   t.sensors[2] = imu_port("accel_x", "m/s^2", a,

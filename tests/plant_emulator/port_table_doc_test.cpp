@@ -86,10 +86,12 @@ DocTables parse_doc(const std::filesystem::path& file) {
       std::istringstream h(line.substr(4));
       h >> plant;  // "### rwp (config/plants/rwp.toml)"
       table.clear();
-    } else if (line.rfind("Sensors", 0) == 0) {
+    } else if (line.rfind("Sensors", 0) == 0 && !plant.empty()) {
       table = "sensors";
-    } else if (line.rfind("Actuators", 0) == 0) {
+      t[plant][table];  // an empty table is a table (with no rows)
+    } else if (line.rfind("Actuators", 0) == 0 && !plant.empty()) {
       table = "actuators";
+      t[plant][table];
     } else if (line.rfind("|", 0) == 0 && !plant.empty() && !table.empty()) {
       const auto c = cells(line);
       if (c.empty() || c[0] == "channel" || c[0].rfind("---", 0) == 0) continue;
