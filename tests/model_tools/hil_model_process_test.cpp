@@ -54,14 +54,14 @@ TEST(HilModelProcess, C2dOfTheBytronicsPendulum) {
 TEST(HilModelProcess, TfOfTheRobotPresetAndLinearize) {
   const std::string preset =
       std::string(HIL_SOURCE_DIR) + "/config/plants/two_wheeled_robot_paper.toml";
-  const auto r = run("tf --plant two_wheeled_robot --preset " + preset +
+  const auto r = run("tf --plant two_wheeled_robot --plant-config " + preset +
                      " --output psi_rad --input-scale 8.4 --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   // The paper's two simplifications on: our model gives the paper's eq. 57-58 result.
   EXPECT_NEAR(j["tf"]["num"][0].get<double>() / 188.55, 1.0, 1e-3);
   EXPECT_NEAR(j["tf"]["den"][3].get<double>() / -10716.8, 1.0, 1e-3);
-  const auto l = run("linearize --plant rwp --preset " + std::string(HIL_SOURCE_DIR) +
+  const auto l = run("linearize --plant rwp --plant-config " + std::string(HIL_SOURCE_DIR) +
                      "/config/plants/rwp_paper_simplified.toml --states 0,1,3 --json");
   ASSERT_EQ(l.status, 0) << l.out;
   const auto lj = nlohmann::json::parse(l.out);
@@ -70,7 +70,7 @@ TEST(HilModelProcess, TfOfTheRobotPresetAndLinearize) {
 }
 
 TEST(HilModelProcess, SimPrintsSimulatedSecondsPerWallSecond) {
-  const auto r = run("sim --plant rwp --preset " + std::string(HIL_SOURCE_DIR) +
+  const auto r = run("sim --plant rwp --plant-config " + std::string(HIL_SOURCE_DIR) +
                      "/config/plants/rwp.toml --duration 1 --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -85,6 +85,22 @@ TEST(HilModelProcess, BadInputNamesTheOption) {
   const auto q = run("lqr --A \"0,1;1,0\" --B \"0;1\" --ts 0.01 --q 1,2,3");
   EXPECT_NE(q.status, 0);
   EXPECT_NE(q.out.find("--q has 3 entries; allowed exactly 2"), std::string::npos) << q.out;
+}
+
+TEST(HilModelProcess, DeprecatedPresetOptionStillWorksWithANote) {
+  const auto r = run("sim --plant cart_pendulum --preset " + std::string(HIL_SOURCE_DIR) +
+                     "/config/plants/cart_pendulum.toml --duration 0.5");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("--preset is deprecated; use --plant-config"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CartPendulumController on cart_pendulum"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max |pendulum angle from upright|"), std::string::npos) << r.out;
+}
+
+TEST(HilModelProcess, UnknownPlantIsRefusedListingTheRegistryNames) {
+  const auto r = run("sim --plant cart_pole --plant-config x.toml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("rwp"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("two_wheeled_robot"), std::string::npos) << r.out;
 }
 
 }  // namespace
