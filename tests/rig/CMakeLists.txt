@@ -14,3 +14,8 @@ add_executable(test_event_log test_event_log.cpp)
 target_link_libraries(test_event_log PRIVATE hil_rig_core hil_test_alloc_counter GTest::gtest_main)
 hil_warnings(test_event_log)
 gtest_discover_tests(test_event_log DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30)
+
+add_executable(test_rig_judging test_rig_judging.cpp)
+target_link_libraries(test_rig_judging PRIVATE hil_rig_core GTest::gtest_main)
+hil_warnings(test_rig_judging)
+gtest_discover_tests(test_rig_judging DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

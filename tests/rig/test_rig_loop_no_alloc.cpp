@@ -19,6 +19,7 @@
 #include "hil/link/serial_port.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
@@ -109,6 +110,7 @@ TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFeatureOn) {
   hil::rig::RigLoopConfig cfg;
   cfg.wait_for_dut_ns = 0;
   cfg.dut_timeout_ns = 50'000'000;
+  cfg.judged = hil::plant::find_plant("rwp").judged.value;  // judging runs on the loop thread too
   auto task = std::make_unique<hil::rig::RigLoop>(cfg, plant, link, *telemetry, *events);
   CountingTask counting(*task);
   hil::rt::LoopConfig lc;
@@ -140,6 +142,7 @@ TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFeatureOn) {
   EXPECT_GT(r.sensor_frames, 1'000u);
   EXPECT_GT(r.actuator_frames, 100u);
   EXPECT_GT(r.telemetry_pushed, 1'000u);
+  EXPECT_GT(r.max_abs_angle_rad, 0.08);  // judged from 5 deg on
   EXPECT_GT(publisher->published(), 1'000u);
   EXPECT_GT(pump.events().count(hil::rig::RigEventKind::kDutSilent), 0u);
   EXPECT_GT(pump.events().count(hil::rig::RigEventKind::kDutBack), 0u);

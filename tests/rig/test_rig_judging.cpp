@@ -1,0 +1,102 @@
+// RigLoop judges the quantity its config names (from the plant's registry entry), and the report
+// carries that quantity's name and unit beside the old *_deg keys. The loop is driven cycle by
+// cycle on this thread (no DUT: the pendulum falls with zero duty).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "hil/link/framed_link.hpp"
+#include "hil/link/serial_port.hpp"
+#include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
+#include "hil/rig/rig_loop.hpp"
+#include "hil/rig/rig_report.hpp"
+#include "hil/rt/clock.hpp"
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct LoopRun {
+  hil::rig::RigLoopResults results;
+  hil::rig::RigLoopConfig config;
+};
+
+// 0.3 s of plant time from 5 deg with nothing driving the motor.
+LoopRun run_cycles(hil::plant::JudgedFn judged) {
+  hil::plant::RwpParams params;
+  params.initial_state = {5 * kDeg, 0, 0, 0};
+  hil::plant::ReactionWheelPendulum plant(params);
+  hil::link::FramedLink link(hil::link::SerialPort::create_pty_master(115200));
+  auto telemetry = std::make_unique<hil::rig::TelemetryQueue>();
+  auto events = std::make_unique<hil::rig::EventQueue>();
+  hil::rig::RigLoopConfig cfg;
+  cfg.wait_for_dut_ns = 0;
+  cfg.judged = judged;
+  cfg.settle_window_start_s = 0.1;
+  hil::rig::RigLoop loop(cfg, plant, link, *telemetry, *events);
+  loop.on_start();
+  for (uint64_t k = 0; k < 3000; ++k) {
+    hil::rt::CycleInfo info;
+    info.cycle = info.period_index = k;
+    info.woke_ns = info.deadline_ns = hil::rt::monotonic_ns();
+    loop.on_cycle(info);
+  }
+  return {loop.results(), cfg};
+}
+
+double constant_quarter_rad(const hil::plant::Plant&) noexcept {
+  return -0.25;
+}
+
+TEST(RigJudging, TheRegistrysAngleFromUprightIsJudged) {
+  const auto& judged = hil::plant::find_plant("rwp").judged;
+  const LoopRun r = run_cycles(judged.value);
+  EXPECT_NEAR(r.results.plant_time_s, 0.3, 1e-9);
+  // Falling from 5 deg: the maximum is the angle at the end, above the start.
+  EXPECT_GT(r.results.max_abs_angle_rad, 5 * kDeg);
+  EXPECT_GT(r.results.max_abs_angle_window_rad, 5 * kDeg);
+  EXPECT_NEAR(r.results.last_time_above_threshold_s, 0.3, 1e-3);
+}
+
+TEST(RigJudging, TheConfiguredFunctionAndThresholdAreWhatIsJudged) {
+  const LoopRun r = run_cycles(&constant_quarter_rad);
+  EXPECT_DOUBLE_EQ(r.results.max_abs_angle_rad, 0.25);
+  EXPECT_DOUBLE_EQ(r.results.max_abs_angle_window_rad, 0.25);
+  const LoopRun none = run_cycles(nullptr);  // not judged: the figures stay at their initial values
+  EXPECT_EQ(none.results.max_abs_angle_rad, 0.0);
+  EXPECT_EQ(none.results.last_time_above_threshold_s, -1.0);
+}
+
+TEST(RigJudging, ReportNamesTheQuantityAndKeepsTheDegreeKeys) {
+  const auto& judged = hil::plant::find_plant("two_wheeled_robot").judged;
+  hil::rig::RunDescription run;
+  run.plant = "two_wheeled_robot";
+  run.judged_quantity = judged.name;
+  run.judged_unit = judged.report_unit;
+  run.judged_report_scale = judged.report_scale;
+  hil::rig::RigLoopResults loop;
+  loop.max_abs_angle_window_rad = 0.01;
+  loop.max_abs_angle_rad = 0.1;
+  hil::rig::RigLoopConfig cfg;
+  cfg.judged = judged.value;
+  cfg.judged_threshold = judged.default_threshold;
+  const auto j = hil::rig::make_report(run, loop, hil::rt::LoopStats{}, hil::link::LinkStats{},
+                                       hil::rig::TelemetryFigures{}, hil::rig::RigEventLog{}, cfg);
+  const auto& b = j["balance"];
+  EXPECT_EQ(b["quantity"], "body pitch from upright");
+  EXPECT_EQ(b["unit"], "deg");
+  EXPECT_NEAR(b["threshold"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(b["max_abs_window"].get<double>(), 0.01 / kDeg, 1e-9);
+  EXPECT_NEAR(b["max_abs_angle_window_deg"].get<double>(), 0.01 / kDeg, 1e-9);
+  EXPECT_NEAR(b["threshold_deg"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(b["max_abs_angle_deg"].get<double>(), 0.1 / kDeg, 1e-9);
+  const std::string text = hil::rig::report_to_text(j);
+  EXPECT_NE(text.find("max |body pitch from upright| after t=5.0 s: 0.573 deg"), std::string::npos)
+      << text;
+}
+
+}  // namespace
