@@ -56,8 +56,9 @@ struct Options {
   uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
   uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
   double rig_timeout_s = 2.0;    // exit when the rig has been silent this long after it spoke
-  // timer: control runs on the DUT's own 200 Hz clock, on the newest sensor frame (as an MCU timer
-  // interrupt would); sensor: control runs when every Nth sensor frame arrives (N = divider).
+  // timer: control runs on the DUT's own clock (the control rate), on the newest sensor frame (as
+  // an MCU timer interrupt would); sensor: control runs when every Nth sensor frame arrives (N =
+  // divider).
   std::string trigger = "timer";
   uint32_t sensor_divider = 5;
   bool quiet = false;

@@ -1,4 +1,4 @@
-add_executable(test_firmware test_rwp_lqr_controller.cpp)
+add_executable(test_firmware test_rwp_lqr_controller.cpp test_controller_interface.cpp)
 target_link_libraries(test_firmware PRIVATE hil_fw_core hil_plant GTest::gtest_main)
 hil_warnings(test_firmware)
 gtest_discover_tests(test_firmware DISCOVERY_TIMEOUT 30)

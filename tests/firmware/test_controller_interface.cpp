@@ -1,0 +1,76 @@
+// The portable fw::Controller interface over the three reference controllers: codes in port
+// order give the same duty as the controllers' own calls, short frames are ignored, and the
+// sensor sequence number acted on is reported.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+
+#include "hil/fw/cart_pendulum_controller.hpp"
+#include "hil/fw/controller.hpp"
+#include "hil/fw/robot_balance_controller.hpp"
+#include "hil/fw/rwp_lqr_controller.hpp"
+
+namespace hil::fw {
+namespace {
+
+double compute_one(Controller& c) {
+  std::array<double, 4> duty{9, 9, 9, 9};
+  EXPECT_EQ(c.compute(duty), 1U);
+  EXPECT_EQ(duty[1], 9.0);  // only actuator_count() entries written
+  return duty[0];
+}
+
+TEST(ControllerInterface, RwpPortsZeroAndOneAreThePendulumAndMotorCounts) {
+  RwpLqrController direct{RwpControllerConfig{}}, via{RwpControllerConfig{}};
+  Controller& c = via;
+  EXPECT_EQ(c.actuator_count(), 1U);
+  EXPECT_DOUBLE_EQ(c.control_period_s(), 0.005);
+  const std::array<int32_t, 1> short_frame{100};
+  c.on_sensor(1, short_frame);
+  EXPECT_FALSE(c.has_sensor());
+  for (uint32_t seq = 2; seq < 6; ++seq) {
+    const std::array<int32_t, 2> codes{static_cast<int32_t>(40 + 7 * seq),
+                                       static_cast<int32_t>(-300 * seq)};
+    direct.on_sensor(seq, codes[0], codes[1]);
+    c.on_sensor(seq, codes);
+    EXPECT_DOUBLE_EQ(compute_one(c), direct.update());
+    EXPECT_EQ(c.sensor_seq_used(), seq);
+  }
+}
+
+TEST(ControllerInterface, CartPortsZeroAndOneAreThePositionAndAngleCodes) {
+  CartPendulumController direct{CartPendulumControllerConfig{}},
+      via{CartPendulumControllerConfig{}};
+  Controller& c = via;
+  c.on_sensor(3, std::array<int32_t, 1>{2048});
+  EXPECT_FALSE(c.has_sensor());
+  for (uint32_t seq = 4; seq < 8; ++seq) {
+    const std::array<int32_t, 2> codes{static_cast<int32_t>(2000 + seq),
+                                       static_cast<int32_t>(2100 - 5 * seq)};
+    direct.on_sensor(codes[0], codes[1]);
+    c.on_sensor(seq, codes);
+    EXPECT_DOUBLE_EQ(compute_one(c), direct.update());
+    EXPECT_EQ(c.sensor_seq_used(), seq);
+  }
+}
+
+TEST(ControllerInterface, RobotReadsItsConfiguredPortsAndIgnoresTruncatedFrames) {
+  RobotBalanceControllerConfig cfg;
+  RobotBalanceController direct{cfg}, via{cfg};
+  Controller& c = via;
+  std::array<int32_t, 9> codes{11, 11, 900, 0, 16000, 0, -250, 0, 860};
+  c.on_sensor(1, std::span<const int32_t>(codes.data(), 4));  // a 4-channel link
+  EXPECT_FALSE(c.has_sensor());
+  for (uint32_t seq = 2; seq < 6; ++seq) {
+    codes[6] = static_cast<int32_t>(-250 + 40 * seq);
+    direct.on_sensor(static_cast<int16_t>(codes[2]), static_cast<int16_t>(codes[4]),
+                     static_cast<int16_t>(codes[6]), codes[8]);
+    c.on_sensor(seq, codes);
+    EXPECT_DOUBLE_EQ(compute_one(c), direct.update());
+    EXPECT_EQ(c.sensor_seq_used(), seq);
+  }
+}
+
+}  // namespace
+}  // namespace hil::fw
