@@ -16,7 +16,7 @@
 
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
-#include "hil/plant/reaction_wheel_pendulum.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/rig_loop_wiring.hpp"
@@ -47,14 +47,15 @@ int resolve_dut_cpu(const BenchTimingOptions& o) {
 // One segment of the rig's loop with every feature on; adds its wake-up latencies to `into`.
 void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& into,
                      uint64_t& overruns, uint64_t& skipped_periods) {
-  auto params = plant::load_rwp_params(o.plant_config);
-  params.rate_hz = o.rate_hz;
-  plant::ReactionWheelPendulum plant(params);
+  // The loop steps the plant at the bench's rate (a preset's rate_hz is only its preference).
+  const std::unique_ptr<plant::Plant> plant_owner = plant::make_plant(o.plant, o.plant_config);
+  plant::Plant& plant = *plant_owner;
   link::FramedLink link(link::SerialPort::create_pty_master(921600));
   RigLoopConfig lc;
   lc.plant_step_s = 1.0 / o.rate_hz;
   lc.sensor_divider = static_cast<uint32_t>(std::max(1.0, std::round(o.rate_hz / 1000.0)));
   lc.telemetry_divider = lc.sensor_divider;
+  lc.judged = plant::find_plant(plant.name()).judged.value;  // judged every cycle, as in hil-rig
   RigLoopWiring wiring(lc, plant, link);
   rt::LoopConfig cfg;
   cfg.period_ns = static_cast<int64_t>(std::llround(1e9 / o.rate_hz));

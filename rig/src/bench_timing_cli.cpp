@@ -44,9 +44,11 @@ CLI::App* add_bench_timing_command(CLI::App& app, BenchTimingOptions& bench) {
   return cmd;
 }
 
-int bench_timing_main(BenchTimingOptions bench, const std::string& plant_config) {
+int bench_timing_main(BenchTimingOptions bench, const std::string& plant,
+                      const std::string& plant_config) {
   try {
-    bench.plant_config = plant_config.empty() ? find_plant_config("rwp") : plant_config;
+    bench.plant = plant;
+    bench.plant_config = plant_config.empty() ? find_plant_config(plant) : plant_config;
     if (bench.fw_path.empty()) {
       bench.fw_path =
           (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "hil-fw").string();

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     // CLI11's own codes (105-114) all mean a bad option: one code for them (exit_codes.hpp).
     return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;
   }
-  if (*bench_cmd) return hil::rig::bench_timing_main(bench, opt.plant_config);
+  if (*bench_cmd) return hil::rig::bench_timing_main(bench, opt.plant, opt.plant_config);
   if (const std::string error = hil::rig::check_rig_options(opt); !error.empty()) {
     std::cerr << "hil-rig: " << error << "\n";
     return hil::rt::kExitUsage;

@@ -13,7 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "debug_leak.hpp"
-#include "hil/plant/plant_factory.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rig/can_report.hpp"
 #include "hil/rig/link_load.hpp"
 #include "hil/rig/rig_report.hpp"
@@ -54,34 +54,22 @@ void reserve_heap(int mib, const char* when) {
 }  // namespace
 
 std::string find_plant_config(const std::string& plant) {
-  const fs::path rel = fs::path("config") / "plants" / (plant + ".toml");
-  std::vector<fs::path> candidates{rel};
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    candidates.push_back(exe.parent_path() / ".." / ".." / rel);
-    candidates.push_back(exe.parent_path() / ".." / "share" / "hil-rig" / "plants" /
-                         (plant + ".toml"));
-  }
-  for (const auto& c : candidates) {
-    if (fs::exists(c)) return fs::weakly_canonical(c).string();
-  }
-  throw std::runtime_error("no configuration for plant '" + plant + "': looked for " +
-                           rel.string() + " here and beside " + exe.string() +
-                           "; give one with --plant-config");
+  return plant::find_default_preset(plant::find_plant(plant)).string();
 }
 
 RigApp::RigApp(RigOptions options) : opt_(std::move(options)) {
   // Before DDS and the rig's threads start (threads keep the malloc arena they start on).
   reserve_heap(opt_.heap_reserve_mib, "");
   plant_config_ = opt_.plant_config.empty() ? find_plant_config(opt_.plant) : opt_.plant_config;
+  const plant::PlantEntry& entry = plant::find_plant(opt_.plant);
   plant_ = plant::make_plant(opt_.plant, plant_config_);
   if (opt_.initial_angle_deg) {
     std::vector<double> x0(plant_->state().begin(), plant_->state().end());
-    x0.at(0) = *opt_.initial_angle_deg * kDegToRad;
+    x0.at(entry.initial_angle_state) = *opt_.initial_angle_deg * kDegToRad;
     plant_->reset(x0);
   }
-  initial_angle_rad_ = plant_->state()[0];
+  judged_ = &entry.judged;
+  initial_angle_rad_ = plant_->state()[entry.initial_angle_state];
   loop_rate_hz_ = 1.0 / plant_->nominal_step_s();
 
   link_ = link::make_link(opt_.link);
@@ -101,6 +89,8 @@ RigApp::RigApp(RigOptions options) : opt_(std::move(options)) {
   loop_config_.wait_for_dut_ns = static_cast<int64_t>(opt_.wait_for_dut_s * 1e9);
   loop_config_.zero_duty_when_silent = opt_.on_dut_silent == "zero";
   loop_config_.settle_window_start_s = opt_.duration_s / 2.0;
+  loop_config_.judged = judged_->value;
+  loop_config_.judged_threshold = judged_->default_threshold;
   // --duration 0: run until SIGINT/SIGTERM (the systemd service).
   loop_config_.max_plant_steps =
       static_cast<uint64_t>(std::llround(opt_.duration_s * loop_rate_hz_));
@@ -260,6 +250,9 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
   run.rig_name = opt_.rig_name;
   run.plant = opt_.plant;
   run.plant_config = plant_config_;
+  run.judged_quantity = judged_->name;
+  run.judged_unit = judged_->report_unit;
+  run.judged_report_scale = judged_->report_scale;
   run.link = link::to_string(opt_.link.kind);
   run.link_path = link_path_;
   run.dut_command = dut_.command();

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "hil/link/link_cli.hpp"
-#include "hil/plant/plant_factory.hpp"
+#include "hil/plant/registry.hpp"
 
 namespace hil::rig {
 namespace {

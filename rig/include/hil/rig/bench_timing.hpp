@@ -17,8 +17,9 @@ struct BenchTimingOptions {
   double seconds = 20;  // total measuring time, split evenly between rig and cyclictest
   int rounds = 5;       // alternations
   int priority = 80;
-  std::string plant_config;  // RWP preset
-  std::string fw_path;       // hil-fw executable for the DUT side
+  std::string plant = "rwp";  // any registered plant (hil-rig's --plant)
+  std::string plant_config;   // its preset (hil-rig's --plant-config; default: the plant's)
+  std::string fw_path;        // hil-fw executable for the DUT side
   std::string cyclictest = "cyclictest";
   std::string report_json;
   std::string histogram_file;  // cyclictest-format histogram: column 0 rig, column 1 cyclictest
@@ -46,6 +47,7 @@ namespace hil::rig {
 CLI::App* add_bench_timing_command(CLI::App& app, BenchTimingOptions& options);
 // Runs it with the plant preset given (or found) for the rig; prints the tables. Returns the exit
 // code (hil/rt/exit_codes.hpp).
-int bench_timing_main(BenchTimingOptions options, const std::string& plant_config);
+int bench_timing_main(BenchTimingOptions options, const std::string& plant,
+                      const std::string& plant_config);
 
 }  // namespace hil::rig

@@ -12,6 +12,7 @@
 #include "hil/monitor/rig_topics_writer.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/plant/plant.hpp"
+#include "hil/plant/registry.hpp"
 #include "hil/rig/cycle_counter_task.hpp"
 #include "hil/rig/dut_process.hpp"
 #include "hil/rig/rig_loop_wiring.hpp"
@@ -22,8 +23,7 @@
 
 namespace hil::rig {
 
-// Finds config/plants/<plant>.toml: in the working directory, then beside the build tree or the
-// installed binary (<prefix>/bin/../share/hil-rig/...). Throws naming where it looked.
+// The plant's default preset (the registry's search: working directory, build tree, install).
 std::string find_plant_config(const std::string& plant);
 
 // How the run ended.
@@ -62,7 +62,8 @@ class RigApp {
   std::string plant_config_;
   std::unique_ptr<plant::Plant> plant_;
   double loop_rate_hz_ = 0;
-  double initial_angle_rad_ = 0;  // state()[0] at set-up, for the report
+  double initial_angle_rad_ = 0;  // the judged angle at set-up, for the report
+  const plant::JudgedQuantity* judged_ = nullptr;
   link::OpenLink link_;
   std::string link_path_;
   bool pty_link_created_ = false;
