@@ -16,7 +16,6 @@ add_library(hil_monitor STATIC
   src/rig_topics_codec.cpp
   src/rig_topics_reader.cpp
   src/rig_topics_writer.cpp
-  src/latency_histogram.cpp
   src/rig_statistics.cpp
   src/sequence_tracker.cpp
   src/telemetry_codec.cpp
@@ -28,7 +27,7 @@ add_library(hil_monitor STATIC
 target_include_directories(hil_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hil_monitor
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json hil_rt  # hil_rt: the latency histogram
   PRIVATE hil_telemetry_idl CycloneDDS::ddsc fmt::fmt tomlplusplus::tomlplusplus)
 hil_warnings(hil_monitor)
 

@@ -3,6 +3,8 @@ add_library(hil_rt src/thread_config.cpp src/periodic_loop.cpp src/cyclic_execut
   src/rt_log_drain.cpp src/cyclictest_format.cpp)
 # Heap reserve for long runs (issue 7, docs/soak.md).
 target_sources(hil_rt PRIVATE src/heap_reserve.cpp)
+# The one latency histogram (issue 12).
+target_sources(hil_rt PRIVATE src/latency_histogram.cpp)
 target_include_directories(hil_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rt PUBLIC Threads::Threads PRIVATE spdlog::spdlog fmt::fmt)
 hil_warnings(hil_rt)

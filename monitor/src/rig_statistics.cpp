@@ -9,7 +9,7 @@ namespace hil::monitor {
 void RigStatistics::add(const TelemetrySample& s, int64_t receive_time_ns) noexcept {
   const bool first = sequence_.empty();
   sequence_.observe(s.seq);
-  latency_.add(receive_time_ns - s.rig_time_ns);
+  latency_.record(receive_time_ns - s.rig_time_ns);
   if (first) {
     rig_time_min_ns_ = rig_time_max_ns_ = s.rig_time_ns;
   } else {

@@ -15,7 +15,7 @@ std::string format_us(int64_t ns) {
 
 nlohmann::json rig_json(const RigStatistics& r) {
   const SequenceTracker& q = r.sequence();
-  const LatencyHistogram& l = r.latency();
+  const rt::LatencyHistogram& l = r.latency();
   return {
       {"samples_received", q.received()},
       {"first_seq", q.first_seq()},
@@ -28,9 +28,9 @@ nlohmann::json rig_json(const RigStatistics& r) {
       {"end_of_run", r.end_of_run_seen()},
       {"latency_ns",
        {{"count", l.count()},
-        {"p50", l.percentile(0.50)},
-        {"p99", l.percentile(0.99)},
-        {"max", l.max()},
+        {"p50", l.percentile_ns(0.50)},
+        {"p99", l.percentile_ns(0.99)},
+        {"max", l.max_ns()},
         {"negative", l.negative()}}},
       {"last_sample",
        {{"sim_time_s", r.latest().sim_time_s},
@@ -110,15 +110,15 @@ std::string TelemetryMonitor::report_text(std::string_view ended_by, double elap
       fmt::format("hil-monitor report: ended by {} after {:.1f} s\n", ended_by, elapsed_s);
   for (const auto& [name, r] : rigs_) {
     const SequenceTracker& q = r.sequence();
-    const LatencyHistogram& l = r.latency();
+    const rt::LatencyHistogram& l = r.latency();
     out += fmt::format(
         "  rig '{}': {} samples, seq {}..{}, gaps {} ({} missing), duplicates {}, "
         "out-of-order {}, rate {:.1f} Hz, end_of_run {}\n",
         name, q.received(), q.first_seq(), q.highest_seq(), q.gap_events(), q.missing(),
         q.duplicates(), q.late(), r.rate_hz(), r.end_of_run_seen() ? "yes" : "no");
     out += fmt::format("    latency rig->monitor: p50 {}, p99 {}, max {} ({} samples)\n",
-                       format_us(l.percentile(0.50)), format_us(l.percentile(0.99)),
-                       format_us(l.max()), l.count());
+                       format_us(l.percentile_ns(0.50)), format_us(l.percentile_ns(0.99)),
+                       format_us(l.max_ns()), l.count());
   }
   out += fmt::format(
       "  total: {} samples from {} rig(s), {} from other rigs ignored, DDS "

@@ -26,7 +26,7 @@
 namespace hil::rig {
 namespace {
 
-using Histogram = rt::LatencyHistogram<10000>;
+using Histogram = rt::LatencyHistogram;
 
 // The CPU for everything that is not the loop (firmware, queue drain): given, or with --dut-cpu
 // auto (-2) the first allowed CPU other than the loop's, as isolcpus would leave it on a real
@@ -96,9 +96,7 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   drain.join();
   dut.stop(500);
   const auto& h = loop->stats().wakeup_latency;
-  for (std::size_t i = 0; i < Histogram::bin_count(); ++i) into.add_bin_count(i, h.bin(i));
-  into.add_bin_count(Histogram::bin_count(), h.overflow());
-  into.note_extremes(h.min_ns(), h.max_ns());
+  into.merge(h);
   overruns += loop->stats().overruns;
   skipped_periods += loop->stats().skipped_periods;
 }
@@ -109,7 +107,7 @@ void run_cyclictest_segment(const BenchTimingOptions& o, double seconds, Histogr
   const int interval_us = static_cast<int>(std::lround(1e6 / o.rate_hz));
   std::string cmd = fmt::format(
       "{} -m -q -t 1 -p {} -i {} -D {}s -h {} --histfile={}", o.cyclictest, o.priority, interval_us,
-      static_cast<int>(std::lround(seconds)), Histogram::bin_count() - 1, hist);
+      static_cast<int>(std::lround(seconds)), rt::kCyclictestBins - 1, hist);
   if (o.cpu >= 0) cmd += fmt::format(" -a {}", o.cpu);
   cmd += " > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());

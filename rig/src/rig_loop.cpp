@@ -57,12 +57,12 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
     have_dut_seq_ = true;
     last_dut_seq_ = a->dut_seq;
     // The DUT's control period: time between consecutive actuator frames (rig receive times).
-    if (results_.actuator_frames > 1) interval_dut_period_.add(now_ns - last_actuator_ns_);
+    if (results_.actuator_frames > 1) interval_dut_period_.record(now_ns - last_actuator_ns_);
     const SentFrame& sent = sent_[a->sensor_seq % sent_.size()];
     if (sent.sent_ns >= 0 && sent.seq == a->sensor_seq) {
       last_dut_latency_ns_ = now_ns - sent.sent_ns;
       results_.dut_latency.record(last_dut_latency_ns_);
-      interval_dut_latency_.add(last_dut_latency_ns_);
+      interval_dut_latency_.record(last_dut_latency_ns_);
     } else {
       ++results_.unmatched_actuator_frames;  // answers a frame we never sent, or one too old
     }
@@ -215,16 +215,16 @@ void RigLoop::stats_task(const rt::CycleInfo& info) noexcept {
     l.frames_bad_interval = l.frames_bad - prev_frames_bad_;
     const auto& lat = interval_dut_latency_;
     l.dut_latency_count = lat.count();
-    l.dut_latency_p50_ns = lat.percentile(0.50);
-    l.dut_latency_p99_ns = lat.percentile(0.99);
-    l.dut_latency_max_ns = lat.max();
+    l.dut_latency_p50_ns = lat.percentile_ns(0.50);
+    l.dut_latency_p99_ns = lat.percentile_ns(0.99);
+    l.dut_latency_max_ns = lat.max_ns();
     const auto& per = interval_dut_period_;
     l.dut_period_count = per.count();
-    l.dut_period_min_ns = per.min();
-    l.dut_period_p01_ns = per.percentile(0.01);
-    l.dut_period_p50_ns = per.percentile(0.50);
-    l.dut_period_p99_ns = per.percentile(0.99);
-    l.dut_period_max_ns = per.max();
+    l.dut_period_min_ns = per.min_ns();
+    l.dut_period_p01_ns = per.percentile_ns(0.01);
+    l.dut_period_p50_ns = per.percentile_ns(0.50);
+    l.dut_period_p99_ns = per.percentile_ns(0.99);
+    l.dut_period_max_ns = per.max_ns();
     l.dut_alive = dut_alive_;
     l.link_up = link_up_;
     link_stats_->try_push(l);

@@ -4,8 +4,13 @@
 #include <unistd.h>
 
 #include "hil/rt/clock.hpp"
+#include "hil/rt/cyclictest_format.hpp"
 
 namespace hil::rt {
+namespace {
+// Wake-ups the histogram file counts as overflows (its range is kCyclictestBins µs).
+constexpr int64_t kOverflowLatencyNs = static_cast<int64_t>(kCyclictestBins) * 1000;
+}  // namespace
 
 const char* to_string(OverrunPolicy policy) noexcept {
   return policy == OverrunPolicy::kSkip ? "skip" : "catch-up";
@@ -77,9 +82,8 @@ void PeriodicLoop::run() {
     info.deadline_ns = deadline;
     info.woke_ns = monotonic_ns();
     info.latency_ns = info.woke_ns - deadline;
-    const uint64_t overflow_before = stats_.wakeup_latency.overflow();
     stats_.wakeup_latency.record(info.latency_ns);
-    if (stats_.wakeup_latency.overflow() != overflow_before &&
+    if (info.latency_ns >= kOverflowLatencyNs &&
         stats_.overflow_cycles_recorded++ < stats_.overflow_cycles.size()) {
       stats_.overflow_cycles[stats_.overflow_cycles_recorded - 1] = cycle;
     }

@@ -4,7 +4,6 @@
 add_executable(test_monitor
   test_csv_recorder.cpp
   test_deadline_checks.cpp
-  test_latency_histogram.cpp
   test_rig_directory.cpp
   test_sequence_tracker.cpp
   test_telemetry_monitor.cpp

@@ -5,6 +5,7 @@
 
 #include "hil/rt/clock.hpp"
 #include "hil/rt/cyclic_executor.hpp"
+#include "hil/rt/cyclictest_format.hpp"
 #include "hil/rt/timing_summary.hpp"
 
 namespace {
@@ -57,8 +58,9 @@ TEST(CyclicExecutor, ATaskSlowerThanItsOwnPeriodCountsOverrunsPerTask) {
   ex->add({"slow", 10, 0}, TaskFn::bind<&Recorder::on_slow>(&rec));
   for (uint64_t k = 0; k < 20; ++k) ex->on_cycle(cycle_at(k));
   EXPECT_EQ(ex->task_stats(1).overruns, 2u);
-  EXPECT_EQ(ex->task_stats(0).overruns, 0u);              // the fast task itself finished in time
-  EXPECT_EQ(ex->task_stats(1).exec_time.overflow(), 2u);  // 300 ms is beyond the 10 ms histogram
+  EXPECT_EQ(ex->task_stats(0).overruns, 0u);  // the fast task itself finished in time
+  // 300 ms is beyond the 10 ms histogram file
+  EXPECT_EQ(hil::rt::histogram_column(ex->task_stats(1).exec_time).overflow, 2u);
 }
 
 TEST(CyclicExecutor, RejectsBadTaskDeclarations) {
@@ -73,9 +75,9 @@ TEST(CyclicExecutor, RejectsBadTaskDeclarations) {
 }
 
 TEST(TimingSummary, OnePassPercentilesMatchTheHistogram) {
-  auto h = std::make_unique<hil::rt::LatencyHistogram<1000>>();
+  auto h = std::make_unique<hil::rt::LatencyHistogram>();
   for (int i = 0; i < 100'000; ++i) h->record((i % 100) * 1000 + 10);  // 0..99 us uniform
-  h->record(5'000'000);                                                // one overflow
+  h->record(5'000'000);                                                // one outlier
   const auto s = hil::rt::summarize(*h);
   EXPECT_EQ(s.count, 100'001u);
   EXPECT_EQ(s.p50_ns, h->percentile_ns(0.5));
@@ -83,7 +85,9 @@ TEST(TimingSummary, OnePassPercentilesMatchTheHistogram) {
   EXPECT_EQ(s.p999_ns, h->percentile_ns(0.999));
   EXPECT_EQ(s.p9999_ns, h->percentile_ns(0.9999));
   EXPECT_EQ(s.max_ns, 5'000'000);
-  EXPECT_EQ(s.p50_ns, 51'000);  // the 50000.5th of 100001 samples is in bin [50, 51) us
+  // The 50000.5th of 100001 samples is 50.01 us: its bucket's upper bound, <= 1/128 above.
+  EXPECT_GE(s.p50_ns, 50'010);
+  EXPECT_LE(s.p50_ns, 50'010 + 50'010 / 128);
 }
 
 }  // namespace

@@ -5,21 +5,24 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace hil::rt {
 namespace {
 
 TEST(CyclictestFormat, WritesCyclictestsLayoutExactly) {
-  LatencyHistogram<4> a;
-  for (int64_t ns : {1'200, 1'900, 3'100, 9'000}) a.record(ns);  // 9 us overflows
-  LatencyHistogram<4> b;
+  LatencyHistogram a;
+  for (int64_t ns : {1'200, 1'900, 3'100, 9'000}) a.record(ns);  // 9 us overflows 4 bins
+  LatencyHistogram b;
   b.record(400);
   const std::array<uint64_t, 1> cycles = {3};
-  const std::array columns = {histogram_column(a, cycles, 1), histogram_column(b)};
+  const std::array columns = {histogram_column(a, cycles, 1, 4), histogram_column(b, {}, 0, 4)};
   std::ostringstream out;
   write_cyclictest_histogram(out, columns);
   EXPECT_EQ(out.str(),
@@ -39,10 +42,10 @@ TEST(CyclictestFormat, WritesCyclictestsLayoutExactly) {
 }
 
 TEST(CyclictestFormat, MoreOverflowsThanRecordedCyclesAreCountedAsOthers) {
-  LatencyHistogram<2> h;
+  LatencyHistogram h;
   for (int i = 0; i < 5; ++i) h.record(50'000);
   const std::array<uint64_t, 2> cycles = {7, 9};
-  const std::array columns = {histogram_column(h, cycles, 5)};
+  const std::array columns = {histogram_column(h, cycles, 5, 2)};
   std::ostringstream out;
   write_cyclictest_histogram(out, columns);
   EXPECT_NE(out.str().find("# Thread 0: 00007 00009 # 00003 others\n"), std::string::npos)
@@ -66,7 +69,7 @@ TEST(CyclictestFormat, ReadsAFileCyclictestWrote) {
   EXPECT_EQ(t1.overflow, 2651u);
   EXPECT_EQ(t1.max_us, 1093);
 
-  LatencyHistogram<10000> h;
+  LatencyHistogram h;
   add_parsed_histogram(t0, h);
   EXPECT_EQ(h.count(), 3000u);
   EXPECT_EQ(h.overflow(), 2035u);
@@ -75,12 +78,12 @@ TEST(CyclictestFormat, ReadsAFileCyclictestWrote) {
 }
 
 TEST(CyclictestFormat, WhatWeWriteReadsBackPerColumn) {
-  LatencyHistogram<300> a, b;
+  LatencyHistogram a, b;
   for (int i = 0; i < 1000; ++i) {
     a.record((i * 37) % 250'000);
     b.record(10'000 + (i * 11) % 400'000);  // some overflow (>= 300 us)
   }
-  const std::array columns = {histogram_column(a), histogram_column(b)};
+  const std::array columns = {histogram_column(a, {}, 0, 300), histogram_column(b, {}, 0, 300)};
   std::stringstream text;
   write_cyclictest_histogram(text, columns);
   for (std::size_t col = 0; col < 2; ++col) {
@@ -88,9 +91,9 @@ TEST(CyclictestFormat, WhatWeWriteReadsBackPerColumn) {
     text.clear();
     text.seekg(0);
     const ParsedHistogram p = read_cyclictest_histogram(text, "roundtrip", col);
-    ASSERT_EQ(p.bins.size(), src.bin_count());
-    for (std::size_t i = 0; i < src.bin_count(); ++i) EXPECT_EQ(p.bins[i], src.bin(i)) << i;
-    EXPECT_EQ(p.overflow, src.overflow());
+    ASSERT_EQ(p.bins.size(), 300u);
+    for (std::size_t i = 0; i < 300; ++i) EXPECT_EQ(p.bins[i], columns[col].bins[i]) << i;
+    EXPECT_EQ(p.overflow, columns[col].overflow);
     EXPECT_EQ(p.max_us, src.max_ns() / 1000);
     EXPECT_EQ(p.min_us, src.min_ns() / 1000);
   }
@@ -108,6 +111,112 @@ TEST(CyclictestFormat, MalformedInputNamesTheSourceAndLine) {
   EXPECT_THROW(read_cyclictest_histogram(missing_column, "one-thread.hist", 1), std::runtime_error);
   std::istringstream not_a_histogram("# just a comment\n");
   EXPECT_THROW(read_cyclictest_histogram(not_a_histogram, "empty.hist"), std::runtime_error);
+}
+
+// Below 128 us every bucket lies inside one 1 us bin: the file is exactly what a 1 us histogram
+// of the raw values would hold (the oracle here counts the raw values itself).
+TEST(CyclictestFormat, FileBinsAreExactBelow128Microseconds) {
+  LatencyHistogram h;
+  std::vector<uint64_t> expected(200, 0);
+  uint64_t expected_overflow = 0;
+  uint64_t state = 12345;
+  for (int i = 0; i < 200'000; ++i) {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    const auto ns = static_cast<int64_t>((state >> 33) % 128'000);
+    h.record(ns);
+    ++expected[static_cast<std::size_t>(ns / 1000)];
+  }
+  for (int64_t ns : {200'000, 5'000'000}) {
+    h.record(ns);
+    ++expected_overflow;
+  }
+  const HistogramColumn c = histogram_column(h, {}, 0, 200);
+  ASSERT_EQ(c.bins.size(), 200u);
+  for (std::size_t us = 0; us < 200; ++us) EXPECT_EQ(c.bins[us], expected[us]) << us;
+  EXPECT_EQ(c.overflow, expected_overflow);
+}
+
+// Above 128 us a bucket spans several 1 us bins; its count is written at its last one: never
+// below the true value, at most 1/128 above.
+TEST(CyclictestFormat, WideBucketsAreWrittenAtTheirUpperMicrosecond) {
+  for (int64_t ns : {128'000, 300'500, 1'234'567, 9'876'543}) {
+    LatencyHistogram h;
+    h.record(ns);
+    const HistogramColumn c = histogram_column(h);
+    std::size_t at = c.bins.size();
+    for (std::size_t us = 0; us < c.bins.size(); ++us) {
+      if (c.bins[us] != 0) at = us;
+    }
+    ASSERT_LT(at, c.bins.size()) << ns;
+    EXPECT_GE(static_cast<int64_t>(at), ns / 1000) << ns;
+    EXPECT_LE(static_cast<int64_t>(at) * 1000, ns + ns / 128) << ns;
+  }
+}
+
+// Fuzzing findings, each with its regression.
+TEST(CyclictestFormat, NegativeOverflowCountIsRejectedNotReadAs2To64) {
+  std::istringstream in("# Histogram\n000000 000001\n# Histogram Overflows: -1\n");
+  try {
+    read_cyclictest_histogram(in, "neg.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("neg.hist:3:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Histogram Overflows"), std::string::npos) << e.what();
+  }
+  std::istringstream negative_count("# Histogram\n000000 -5\n");
+  EXPECT_THROW(read_cyclictest_histogram(negative_count, "neg.hist"), std::runtime_error);
+  std::istringstream too_big("# Histogram\n000000 18446744073709551616\n");
+  EXPECT_THROW(read_cyclictest_histogram(too_big, "big.hist"), std::runtime_error);
+}
+
+TEST(CyclictestFormat, SaturatedCountsWriteAndReadBack) {
+  constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
+  LatencyHistogram h;
+  h.add_bin_count(1, kMax);
+  h.add_overflow(kMax, 4'000);
+  const std::array columns = {histogram_column(h, {}, 0, 4)};
+  std::stringstream text;
+  write_cyclictest_histogram(text, columns);
+  EXPECT_NE(text.str().find("# Histogram Overflows: 18446744073709551615\n"), std::string::npos)
+      << text.str();
+  const ParsedHistogram p = read_cyclictest_histogram(text, "sat.hist");
+  EXPECT_EQ(p.overflow, kMax);
+  EXPECT_EQ(p.bins.at(1), kMax);
+  LatencyHistogram back;
+  add_parsed_histogram(p, back);
+  EXPECT_EQ(back.count(), kMax);
+}
+
+TEST(CyclictestFormat, HugeMinAndMaxAreRejectedOrSaturatedWithoutOverflow) {
+  std::istringstream in("# Histogram\n000000 000001\n# Min Latencies: 99999999999999999\n");
+  try {
+    read_cyclictest_histogram(in, "minmax.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("minmax.hist:3: Min Latencies"), std::string::npos)
+        << e.what();
+  }
+  ParsedHistogram p;  // built by hand: add_parsed_histogram saturates (min_us * 1000 was UB)
+  p.bins = {1};
+  p.min_us = std::numeric_limits<int64_t>::max();
+  p.max_us = std::numeric_limits<int64_t>::max();
+  LatencyHistogram h;
+  add_parsed_histogram(p, h);
+  EXPECT_EQ(h.max_ns(), std::numeric_limits<int64_t>::max() / 1000 * 1000);
+}
+
+TEST(CyclictestFormat, AShortLineWithAHugeBinIsRejectedBeforeAllocating) {
+  std::istringstream in("9999999 1\n");
+  try {
+    read_cyclictest_histogram(in, "short.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("short.hist:1: bin 9999999 out of order: expected bin 0"),
+              std::string::npos)
+        << e.what();
+  }
+  std::istringstream gap("# Histogram\n000000 000001\n000002 000001\n");
+  EXPECT_THROW(read_cyclictest_histogram(gap, "gap.hist"), std::runtime_error);
 }
 
 }  // namespace

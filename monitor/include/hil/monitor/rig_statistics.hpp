@@ -4,9 +4,9 @@
 
 #include <cstdint>
 
-#include "hil/monitor/latency_histogram.hpp"
 #include "hil/monitor/sequence_tracker.hpp"
 #include "hil/monitor/telemetry_sample.hpp"
+#include "hil/rt/latency_histogram.hpp"
 
 namespace hil::monitor {
 
@@ -35,7 +35,7 @@ class RigStatistics {
 
   const SequenceTracker& sequence() const noexcept { return sequence_; }
   // receive time - rig_time_ns of each sample (same host, same CLOCK_MONOTONIC).
-  const LatencyHistogram& latency() const noexcept { return latency_; }
+  const rt::LatencyHistogram& latency() const noexcept { return latency_; }
   const TelemetrySample& latest() const noexcept { return latest_; }
   bool end_of_run_seen() const noexcept { return end_of_run_seen_; }
   int64_t last_receive_time_ns() const noexcept { return last_receive_ns_; }
@@ -45,7 +45,7 @@ class RigStatistics {
 
  private:
   SequenceTracker sequence_;
-  LatencyHistogram latency_;
+  rt::LatencyHistogram latency_;
   TelemetrySample latest_{};
   bool end_of_run_seen_ = false;
   int64_t rig_time_min_ns_ = 0, rig_time_max_ns_ = 0, last_receive_ns_ = 0;

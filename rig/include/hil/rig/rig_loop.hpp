@@ -7,7 +7,6 @@
 #include <cstdint>
 
 #include "hil/link/dut_link.hpp"
-#include "hil/monitor/latency_histogram.hpp"
 #include "hil/monitor/rig_topics.hpp"
 #include "hil/monitor/telemetry_sample.hpp"
 #include "hil/plant/plant.hpp"
@@ -47,8 +46,7 @@ struct RigLoopConfig {
 
 // Results the loop accumulates; read by others only after the loop thread has been joined.
 struct RigLoopResults {
-  rt::LatencyHistogram<100000>
-      dut_latency;  // sensor frame sent -> actuator frame answering it, 1 µs bins to 100 ms
+  rt::LatencyHistogram dut_latency;  // sensor frame sent -> actuator frame answering it
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t sensor_frames = 0, telemetry_pushed = 0;
   uint64_t plant_steps = 0;
@@ -105,7 +103,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   TimingQueue* timing_ = nullptr;
   LinkQueue* link_stats_ = nullptr;
   // Per stats interval (reset at every link snapshot): DUT response time and actuator period.
-  monitor::LatencyHistogram interval_dut_latency_, interval_dut_period_;
+  rt::LatencyHistogram interval_dut_latency_, interval_dut_period_;
   uint64_t actuator_lost_ = 0;  // gaps in the DUT's dut_seq
   uint32_t last_dut_seq_ = 0;
   bool have_dut_seq_ = false;
@@ -113,7 +111,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   // Counters at the previous link snapshot.
   uint64_t prev_sensor_frames_ = 0, prev_actuator_frames_ = 0, prev_actuator_lost_ = 0,
            prev_frames_bad_ = 0;
-  rt::LatencyHistogram<10000> wakeup_interval_;  // reset at every timing snapshot
+  rt::LatencyHistogram wakeup_interval_;  // reset at every timing snapshot
   uint64_t timing_seq_ = 0;
   uint64_t last_overruns_ = 0;
   RigLoopResults results_;

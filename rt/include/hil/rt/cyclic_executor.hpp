@@ -27,7 +27,7 @@ struct TaskFn {
 };
 
 struct TaskStats {
-  LatencyHistogram<10000> exec_time;  // 1 µs bins to 10 ms
+  LatencyHistogram exec_time;
   uint64_t runs = 0;
   uint64_t overruns = 0;                         // completions after the task's next release
   int64_t period_min_ns = 0, period_max_ns = 0;  // start-to-start, over the run

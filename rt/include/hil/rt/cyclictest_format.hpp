@@ -25,9 +25,13 @@
 
 namespace hil::rt {
 
-// One column of the file (cyclictest: one thread), viewing a histogram with 1 µs bins.
+// The range of the files the rig writes (--histogram-file, bench-timing) and asks cyclictest for
+// (-h 9999): 10000 bins of 1 µs, 0..10 ms; later samples count as overflows.
+inline constexpr std::size_t kCyclictestBins = 10000;
+
+// One column of the file (cyclictest: one thread) in 1 µs bins.
 struct HistogramColumn {
-  std::span<const uint64_t> bins;
+  std::vector<uint64_t> bins;
   uint64_t overflow = 0;
   int64_t min_ns = 0;
   int64_t max_ns = 0;
@@ -36,15 +40,15 @@ struct HistogramColumn {
   uint64_t overflow_cycles_total = 0;         // how many overflows had their cycle recorded
 };
 
-template <std::size_t Bins>
-HistogramColumn histogram_column(const LatencyHistogram<Bins>& h,
+// A histogram's column over `bins` µs. Each bucket's count goes to the 1 µs bin of its last ns:
+// exact where buckets are <= 1 µs wide (below 128 µs), a bucket's upper µs above (never
+// understated; docs/timing.md). Buckets past the range and merged overflows are overflows.
+HistogramColumn histogram_column(const LatencyHistogram& h,
                                  std::span<const uint64_t> overflow_cycles = {},
-                                 uint64_t overflow_cycles_total = 0) {
-  return {h.bins(),    h.overflow(),    h.min_ns(),           h.max_ns(),
-          h.mean_ns(), overflow_cycles, overflow_cycles_total};
-}
+                                 uint64_t overflow_cycles_total = 0,
+                                 std::size_t bins = kCyclictestBins);
 
-// Writes the columns (all with the same bin count) in cyclictest's format.
+// Writes the columns in cyclictest's format (as many bin lines as the longest column).
 void write_cyclictest_histogram(std::ostream& out, std::span<const HistogramColumn> columns);
 
 // What a cyclictest histogram file holds for one column.
@@ -56,19 +60,15 @@ struct ParsedHistogram {
 };
 
 // Reads column `column` (0 = the first thread). Throws std::runtime_error naming `source`, the
-// line number and what was expected when the text is not a cyclictest histogram.
+// line number and what was expected when the text is not a cyclictest histogram: bins must come
+// in order from 0 without gaps (as cyclictest writes them, so memory stays proportional to the
+// input), counts and overflows are unsigned 64-bit decimals, min/max within +-INT64_MAX ns.
 ParsedHistogram read_cyclictest_histogram(std::istream& in, const std::string& source,
                                           std::size_t column = 0);
 
-// Adds a parsed column into a histogram. The file's overflows (>= its own range) and bins beyond
-// `into`'s range go to the overflow bin; the file's min and max are the true extremes.
-template <std::size_t Bins>
-void add_parsed_histogram(const ParsedHistogram& parsed, LatencyHistogram<Bins>& into) {
-  for (std::size_t i = 0; i < parsed.bins.size(); ++i) into.add_bin_count(i, parsed.bins[i]);
-  into.add_overflow(parsed.overflow, static_cast<int64_t>(parsed.bins.size()) * 1000);
-  if (parsed.min_us >= 0 && parsed.max_us >= 0) {
-    into.note_extremes(parsed.min_us * 1000, parsed.max_us * 1000);
-  }
-}
+// Adds a parsed column into a histogram. The file's overflows (>= its own range) count as
+// lower-bound-only samples; the file's min and max (saturated to the int64 ns range) are the
+// true extremes.
+void add_parsed_histogram(const ParsedHistogram& parsed, LatencyHistogram& into);
 
 }  // namespace hil::rt

@@ -56,12 +56,13 @@ struct LoopConfig {
 // Loop statistics; written only by the loop thread, read by others after stop() or via the
 // telemetry the task publishes.
 struct LoopStats {
-  LatencyHistogram<10000> wakeup_latency;  // 0..10 ms in 1 µs bins
-  LatencyHistogram<10000> exec_time;
+  LatencyHistogram wakeup_latency;
+  LatencyHistogram exec_time;
   uint64_t cycles = 0;
   uint64_t overruns = 0;         // cycles that ended after the next release
   uint64_t skipped_periods = 0;  // releases never run (skip policy, or beyond the catch-up bound)
-  // Cycle numbers of the first wake-ups beyond the histogram (cyclictest's "overflow at cycle").
+  // Cycle numbers of the first wake-ups beyond the histogram file's range (cyclictest's "overflow
+  // at cycle"; kCyclictestBins µs).
   std::array<uint64_t, 16> overflow_cycles{};
   uint64_t overflow_cycles_recorded = 0;
 };

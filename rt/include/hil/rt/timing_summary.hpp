@@ -1,7 +1,8 @@
 #pragma once
 // Percentile summaries of latency histograms, and the 1 Hz timing snapshot the loop exports
-// through a lock-free queue. Summaries are computed in one pass over the bins up to the largest
-// sample, so the cost is bounded by the worst latency seen (10 µs for a 10 ms worst case).
+// through a lock-free queue. Summaries are computed in one pass over the buckets up to the largest
+// sample, so the cost is bounded by LatencyHistogram::kBucketCount (7300 additions).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -14,9 +15,9 @@ struct TimingSummary {
   int64_t min_ns = 0, mean_ns = 0, p50_ns = 0, p99_ns = 0, p999_ns = 0, p9999_ns = 0, max_ns = 0;
 };
 
-// RT-safe. Percentiles report the upper edge of their 1 µs bin, capped at the true maximum.
-template <std::size_t Bins>
-TimingSummary summarize(const LatencyHistogram<Bins>& h) noexcept {
+// RT-safe. Percentiles as LatencyHistogram::percentile_ns (bucket upper bound, clamped to the true
+// extremes), all four in one pass over the buckets up to the maximum.
+inline TimingSummary summarize(const LatencyHistogram& h) noexcept {
   TimingSummary s;
   s.count = h.count();
   if (s.count == 0) return s;
@@ -27,16 +28,16 @@ TimingSummary summarize(const LatencyHistogram<Bins>& h) noexcept {
   std::array<int64_t*, 4> out{&s.p50_ns, &s.p99_ns, &s.p999_ns, &s.p9999_ns};
   std::size_t next = 0;
   uint64_t seen = 0;
-  for (std::size_t i = 0; i < Bins && next < kQuantiles.size(); ++i) {
-    seen += h.bin(i);
+  const std::size_t last = LatencyHistogram::bucket_of(s.max_ns);
+  for (std::size_t b = 0; b <= last && next < kQuantiles.size(); ++b) {
+    seen += h.bucket(b);
     while (next < kQuantiles.size() &&
            static_cast<double>(seen) >= kQuantiles[next] * static_cast<double>(s.count) &&
            seen > 0) {
-      const int64_t edge = static_cast<int64_t>(i + 1) * LatencyHistogram<Bins>::kBinWidthNs;
-      *out[next++] = edge < s.max_ns ? edge : s.max_ns;
+      *out[next++] = std::clamp(LatencyHistogram::bucket_upper_ns(b), s.min_ns, s.max_ns);
     }
   }
-  for (; next < kQuantiles.size(); ++next) *out[next] = s.max_ns;  // in the overflow bin
+  for (; next < kQuantiles.size(); ++next) *out[next] = s.max_ns;  // among merged overflows
   return s;
 }
 
