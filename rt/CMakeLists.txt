@@ -5,6 +5,8 @@ add_library(hil_rt src/thread_config.cpp src/periodic_loop.cpp src/cyclic_execut
 target_sources(hil_rt PRIVATE src/heap_reserve.cpp)
 # The one latency histogram (issue 12).
 target_sources(hil_rt PRIVATE src/latency_histogram.cpp)
+# SIGINT/SIGTERM handling of every hil process (issue 12).
+target_sources(hil_rt PRIVATE src/stop_signals.cpp)
 target_include_directories(hil_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rt PUBLIC Threads::Threads PRIVATE spdlog::spdlog fmt::fmt)
 hil_warnings(hil_rt)

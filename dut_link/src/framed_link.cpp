@@ -1,19 +1,15 @@
 #include "hil/link/framed_link.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cstring>
 #include <utility>
 
+#include "hil/rt/clock.hpp"
+
 namespace hil::link {
 namespace {
 
-int64_t monotonic_ns() noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using rt::monotonic_ns;
 
 constexpr uint64_t kTxMask = FramedLink::kTxBufferBytes - 1;
 
@@ -136,9 +132,7 @@ std::size_t FramedLink::receive(FrameHandler& handler) noexcept {
   return poll([&](const Frame& frame) {
     // One timestamp per receive() call: the frames of one call were read together.
     if (!stamped) {
-      timespec ts{};
-      clock_gettime(CLOCK_MONOTONIC, &ts);
-      rx_time_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+      rx_time_ns = monotonic_ns();
       stamped = true;
     }
     handler.on_frame(frame, rx_time_ns);

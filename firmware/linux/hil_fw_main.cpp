@@ -2,11 +2,9 @@
 // Linux "HAL": a serial link (a tty, or the pty slave the rig hands over as {tty}) and a 200 Hz
 // timer. Fault options let tests make it misbehave on purpose.
 #include <poll.h>
-#include <signal.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <variant>
@@ -16,14 +14,10 @@
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/stop_signals.hpp"
 #include "hil/rt/thread_config.hpp"
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) {
-  g_stop = 1;
-}
 
 // Calls a callable for every frame a DutLink delivers.
 template <class OnFrame>
@@ -55,7 +49,7 @@ struct Options {
   int priority = 70;  // SCHED_FIFO: an MCU's control loop is deterministic, so is its stand-in
 };
 
-int run(const Options& opt) {
+int run(const Options& opt, hil::rt::StopSignals& stop) {
   using hil::rt::monotonic_ns;
   if (opt.priority > 0) {
     hil::rt::RtGrant grant;
@@ -133,7 +127,7 @@ int run(const Options& opt) {
     last_rig_frame_ns = monotonic_ns();
   };
 
-  while (!g_stop) {
+  while (!stop.requested()) {  // SIGINT/SIGTERM: looked for once per poll period
     const int64_t now = monotonic_ns();
     if (opt.exit_after_s > 0 && first_output_ns != 0 &&
         now - first_output_ns >= static_cast<int64_t>(opt.exit_after_s * 1e9)) {
@@ -227,10 +221,9 @@ int main(int argc, char** argv) {
                  "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
     return 2;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  hil::rt::StopSignals stop;
   try {
-    return run(opt);
+    return run(opt, stop);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-fw: %s\n", e.what());
     return 1;

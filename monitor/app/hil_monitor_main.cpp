@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -40,32 +39,14 @@
 #include "hil/monitor/telemetry_monitor.hpp"
 #include "hil/monitor/telemetry_subscriber.hpp"
 #include "hil/monitor/telemetry_topic.hpp"
+#include "hil/rt/clock.hpp"
 #include "hil/rt/heap_reserve.hpp"
+#include "hil/rt/stop_signals.hpp"
 
 namespace {
 
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void on_stop_signal(int sig) {
-  g_stop_signal = sig;
-}
-
-int64_t monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
-
 int64_t seconds_to_ns(double s) {
   return static_cast<int64_t>(s * 1e9);
-}
-
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
 }
 
 // "--opt: 2.5e9 s is outside 0..86400 s" instead of CLI11's generic number ranges.
@@ -164,8 +145,9 @@ int main(int argc, char** argv) {
                hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
   }
 
-  // Before anything that takes time, so that SIGINT/SIGTERM always end with a report.
-  install_stop_handlers();
+  // Before anything that takes time or starts a thread (DDS), so that SIGINT/SIGTERM always end
+  // with a report.
+  hil::rt::StopSignals stop_signals;
   if (!opt.dds_config.empty()) {
     try {
       hil::monitor::use_dds_config(opt.dds_config);
@@ -239,7 +221,7 @@ int main(int argc, char** argv) {
         if (event_writer) {
           hil::monitor::EventSample e;
           hil::monitor::set_fixed(e.rig_name, v.rig);
-          e.time_ns = monotonic_now_ns();
+          e.time_ns = hil::rt::monotonic_ns();
           hil::monitor::set_fixed(e.kind, v.event_kind);
           hil::monitor::set_fixed(e.check, v.check);
           e.value = v.value;
@@ -284,7 +266,7 @@ int main(int argc, char** argv) {
     }
 
     constexpr int64_t kSecondNs = 1'000'000'000;
-    const int64_t start_ns = monotonic_now_ns();
+    const int64_t start_ns = hil::rt::monotonic_ns();
     const int64_t duration_ns = seconds_to_ns(opt.duration_s);
     const int64_t idle_timeout_ns = seconds_to_ns(opt.idle_timeout_s);
     int64_t next_tick_ns = start_ns + kSecondNs;
@@ -292,11 +274,11 @@ int main(int argc, char** argv) {
     const char* ended_by = "signal";
 
     for (;;) {
-      if (g_stop_signal != 0) {
+      if (stop_signals.requested()) {
         ended_by = "signal";
         break;
       }
-      int64_t now_ns = monotonic_now_ns();
+      int64_t now_ns = hil::rt::monotonic_ns();
       if (duration_ns > 0 && now_ns - start_ns >= duration_ns) {
         ended_by = "duration";
         break;
@@ -315,7 +297,7 @@ int main(int argc, char** argv) {
         }
         if (n < batch.size()) break;
       }
-      now_ns = monotonic_now_ns();
+      now_ns = hil::rt::monotonic_ns();
       if (now_ns >= next_topics_ns) {
         poll_topics();
         next_topics_ns = now_ns + 50'000'000;
@@ -325,7 +307,7 @@ int main(int argc, char** argv) {
         if (monitor.all_ended()) {
           // The rig writes its stop event and "stopped" status right after its end_of_run
           // sample: wait (up to 3 s) for them, so the report has the rig's complete story.
-          const int64_t give_up_ns = monotonic_now_ns() + 3'000'000'000;
+          const int64_t give_up_ns = hil::rt::monotonic_ns() + 3'000'000'000;
           for (;;) {
             poll_topics();
             bool all_stopped = true;
@@ -334,7 +316,7 @@ int main(int argc, char** argv) {
               all_stopped = all_stopped && it != directory.rigs().end() && it->second.status &&
                             hil::monitor::view(it->second.status->state) == "stopped";
             }
-            if (all_stopped || monotonic_now_ns() > give_up_ns) break;
+            if (all_stopped || hil::rt::monotonic_ns() > give_up_ns) break;
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
           }
           ended_by = "end_of_run";
@@ -362,7 +344,7 @@ int main(int argc, char** argv) {
       }
     }
 
-    const double elapsed_s = static_cast<double>(monotonic_now_ns() - start_ns) / 1e9;
+    const double elapsed_s = static_cast<double>(hil::rt::monotonic_ns() - start_ns) / 1e9;
     const double cpu_s = cpu_seconds() - cpu_start_s;
     const uint64_t dds_lost = subscriber.dds_samples_lost();
     int exit_code = 0;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hil/monitor/telemetry_topic.hpp"
+#include "hil/rt/clock.hpp"
 
 #include "telemetry_codec.hpp"
 #include "telemetry_dds.hpp"
@@ -19,14 +20,6 @@ struct TelemetrySubscriber::Buffers {
   std::array<void*, kTakeBatch> pointers{};
   std::array<dds_sample_info_t, kTakeBatch> infos{};
 };
-
-namespace {
-int64_t monotonic_now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
-}  // namespace
 
 TelemetrySubscriber::TelemetrySubscriber(int domain_id, std::string_view watched_rig)
     : buffers_(std::make_unique<Buffers>()) {
@@ -68,7 +61,7 @@ std::size_t TelemetrySubscriber::take(std::span<ReceivedTelemetry> out) {
   const dds_return_t n = dds_take(reader_, buffers_->pointers.data(), buffers_->infos.data(), max,
                                   static_cast<uint32_t>(max));
   if (n < 0) detail::throw_dds_error("DDS take failed", n);
-  const int64_t now_ns = monotonic_now_ns();
+  const int64_t now_ns = rt::monotonic_ns();
   std::size_t filled = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
     if (!buffers_->infos[i].valid_data) continue;  // instance state change only

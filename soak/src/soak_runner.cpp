@@ -14,9 +14,12 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "hil/rt/stop_signals.hpp"
 
 namespace hil::soak {
 namespace fs = std::filesystem;
@@ -217,11 +220,8 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   std::ofstream(out / "rig.json").close();
   std::ofstream(out / "monitor.json").close();
 
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  sigprocmask(SIG_BLOCK, &stop, nullptr);
+  // SIGINT/SIGTERM stop the rig early; a second one kills hil-soak at once.
+  std::optional<rt::StopSignals> stop(std::in_place);
 
   nlohmann::json info{{"started_utc", utc_now()},
                       {"duration_s", duration_s},
@@ -266,11 +266,9 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
       break;
     }
     const double wait_s = std::min(0.2, std::max(0.0, next_sample - now_s()));
-    const timespec ts{static_cast<time_t>(wait_s),
-                      static_cast<long>((wait_s - std::floor(wait_s)) * 1e9)};
-    const int sig = sigtimedwait(&stop, nullptr, &ts);
-    if ((sig == SIGINT || sig == SIGTERM || now_s() > deadline) && !term_sent) {
-      result.interrupted = sig == SIGINT || sig == SIGTERM;
+    const bool signalled = stop->wait_ns(static_cast<int64_t>(wait_s * 1e9));
+    if ((signalled || now_s() > deadline) && !term_sent) {
+      result.interrupted = signalled;
       kill(rig, SIGTERM);  // the rig stops at a cycle boundary and writes its report
       term_sent = true;
     }
@@ -281,7 +279,7 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   result.monitor_exit = wait_for(mon, 45).value_or(-1);
   if (result.monitor_exit < 0) result.monitor_exit = stop_process(mon, 10);
   append_line(out / "monitor.txt", fmt::format("monitor exit {}", result.monitor_exit));
-  sigprocmask(SIG_UNBLOCK, &stop, nullptr);
+  stop.reset();  // the signals as before
 
   info["ended_utc"] = utc_now();
   info["wall_time_s"] = now_s() - start;

@@ -16,7 +16,7 @@ gtest_discover_tests(test_e2e_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOU
 # SIGKILL/restart of the monitor, two rigs in network namespaces (needs root, else skipped).
 # About 2.5 min; label "long". RUN_SERIAL: the 10 kHz stream must not compete with parallel tests.
 add_executable(test_e2e_monitor test_monitor_e2e.cpp)
-target_link_libraries(test_e2e_monitor PRIVATE hil_test_process nlohmann_json::nlohmann_json
+target_link_libraries(test_e2e_monitor PRIVATE hil_test_process hil_rt nlohmann_json::nlohmann_json
   GTest::gtest_main)
 target_compile_definitions(test_e2e_monitor PRIVATE
   HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

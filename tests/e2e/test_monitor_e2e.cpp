@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "hil/rt/clock.hpp"
 #include "process.hpp"
 
 namespace {
@@ -44,11 +45,7 @@ json load_json(const std::string& path) {
   return json::parse(text);
 }
 
-int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
+using hil::rt::monotonic_ns;
 
 // Checks for a shared, loaded 2-vCPU VM. The DUT checks use statistics that host noise hardly
 // moves, with a wide margin between the reference firmware and the faults injected below:

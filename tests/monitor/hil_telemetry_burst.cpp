@@ -21,19 +21,9 @@
 #include <CLI/CLI.hpp>
 
 #include "hil/monitor/telemetry_publisher.hpp"
+#include "hil/rt/clock.hpp"
 
 namespace {
-
-int64_t to_ns(const timespec& ts) {
-  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
-
-timespec from_ns(int64_t ns) {
-  timespec ts{};
-  ts.tv_sec = ns / 1'000'000'000;
-  ts.tv_nsec = ns % 1'000'000'000;
-  return ts;
-}
 
 hil::monitor::TelemetrySample synthetic_sample(uint64_t seq, double rate_hz, int64_t now_ns) {
   hil::monitor::TelemetrySample s;
@@ -91,21 +81,15 @@ int main(int argc, char** argv) {
       return 3;
     }
     const auto period_ns = static_cast<int64_t>(1e9 / rate_hz);
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    const int64_t start_ns = to_ns(now) + period_ns;
+    const int64_t start_ns = hil::rt::monotonic_ns() + period_ns;
     for (uint64_t i = 0; i < count; ++i) {
       // Absolute deadlines: a late wake-up does not shift the following samples.
-      const timespec deadline = from_ns(start_ns + static_cast<int64_t>(i) * period_ns);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
-      }
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      hil::monitor::TelemetrySample s = synthetic_sample(i, rate_hz, to_ns(now));
+      hil::rt::sleep_until_ns(start_ns + static_cast<int64_t>(i) * period_ns);
+      hil::monitor::TelemetrySample s = synthetic_sample(i, rate_hz, hil::rt::monotonic_ns());
       s.end_of_run = i + 1 == count;
       publisher.publish(s);
     }
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    const double elapsed_s = static_cast<double>(to_ns(now) - start_ns) / 1e9;
+    const double elapsed_s = static_cast<double>(hil::rt::monotonic_ns() - start_ns) / 1e9;
     const bool acked = publisher.wait_for_acks(std::chrono::seconds(5));
     fmt::print("hil-telemetry-burst: rig '{}' published {} errors {} ({}) in {:.3f} s, acked {}\n",
                rig, publisher.published(), publisher.errors(), publisher.last_error(), elapsed_s,
