@@ -14,8 +14,6 @@ StopSignals::StopSignals() noexcept {
   sigaddset(&set_, SIGINT);
   sigaddset(&set_, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set_, &previous_);
-  ::signal(SIGINT, SIG_DFL);
-  ::signal(SIGTERM, SIG_DFL);
 }
 
 StopSignals::~StopSignals() {

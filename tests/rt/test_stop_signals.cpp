@@ -122,19 +122,25 @@ TEST(StopSignals, ASecondSignalKillsAtOnce) {
   EXPECT_LT(monotonic_ns() - sent, 2'000'000'000);
 }
 
-// A process started with SIGINT ignored (nohup, a shell's background job) must still stop on it.
-TEST(StopSignals, AnInheritedIgnoredSignalStillStops) {
+// A process started with SIGINT ignored (nohup, a shell's background job) must still stop on it,
+// and its second SIGINT must still kill (the first restores the default action).
+TEST(StopSignals, AnInheritedIgnoredSignalStillStopsAndThenKills) {
   const Child c = start_child([](int out) {
     ::signal(SIGINT, SIG_IGN);
     StopSignals stop;
     step(out);
-    return stop.wait_ns(kLongNs) ? 0 : 1;
+    if (!stop.wait_ns(kLongNs)) return 1;
+    step(out);
+    sleep_until_ns(monotonic_ns() + kLongNs);
+    return 0;
   });
   ASSERT_TRUE(await_step(c));
   kill(c.pid, SIGINT);
+  ASSERT_TRUE(await_step(c)) << "the first SIGINT was not a stop request";
+  kill(c.pid, SIGINT);
   const int status = wait_status(c);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exited " << WEXITSTATUS(status);
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
 }
 
 }  // namespace

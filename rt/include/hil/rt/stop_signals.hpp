@@ -15,8 +15,8 @@ namespace hil::rt {
 
 class StopSignals {
  public:
-  // Blocks SIGINT and SIGTERM in the calling thread and resets both to their default action (an
-  // ignored signal, e.g. SIGINT under nohup, would never become pending).
+  // Blocks SIGINT and SIGTERM in the calling thread (Linux keeps a blocked signal pending even if
+  // it is ignored, e.g. SIGINT under nohup; the first one then restores the default action).
   StopSignals() noexcept;
   // Restores the calling thread's previous signal mask.
   ~StopSignals();
