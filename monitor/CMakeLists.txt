@@ -30,6 +30,7 @@ target_include_directories(hil_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(hil_monitor
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE hil_telemetry_idl CycloneDDS::ddsc fmt::fmt tomlplusplus::tomlplusplus)
+target_link_libraries(hil_monitor PRIVATE hil_rt_config)  # checks config errors (issue 12)
 hil_warnings(hil_monitor)
 
 add_executable(hil-monitor app/hil_monitor_main.cpp)

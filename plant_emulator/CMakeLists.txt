@@ -5,7 +5,6 @@ add_library(hil_plant
   src/cart_pendulum.cpp
   src/cart_pendulum_config.cpp
   src/config_schema.cpp
-  src/config_text.cpp
   src/dc_motor.cpp
   src/gaussian_noise.cpp
   src/h_bridge.cpp
@@ -23,6 +22,7 @@ add_library(hil::plant ALIAS hil_plant)
 target_include_directories(hil_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen types appear in public headers; TOML parsing is an implementation detail.
 target_link_libraries(hil_plant PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(hil_plant PUBLIC hil_rt_config)  # ConfigError, TOML readers (issue 12)
 hil_warnings(hil_plant)
 
 # hil-plant-bench: one plant step (incl. sensors) per plant, and the same equations hand-written.

@@ -14,3 +14,6 @@ hil_warnings(hil_soak_core)
 add_executable(hil-soak app/hil_soak_main.cpp)
 target_link_libraries(hil-soak PRIVATE hil_soak_core CLI11::CLI11)
 hil_warnings(hil-soak)
+# The child-process spawner (issue 12).
+target_link_libraries(hil_soak_core PRIVATE hil_rt)
+target_link_libraries(hil_soak_core PUBLIC hil_rt_config)  # SoakConfigError = rt::ConfigError

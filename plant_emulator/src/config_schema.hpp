@@ -5,19 +5,16 @@
 // parameters, and the key listing the documentation test checks.
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <span>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
-
 #include "config_text.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/config_keys.hpp"
+#include "hil/rt/toml_config.hpp"
 
 namespace hil::plant::config_schema {
 
@@ -80,9 +77,7 @@ std::string key_path(const KeySpec<P>& spec) {
 
 template <class P>
 std::string choices_text(const KeySpec<P>& spec) {
-  std::string out;
-  for (const auto c : spec.choices) out += (out.empty() ? "\"" : " | \"") + std::string(c) + "\"";
-  return out;
+  return hil::rt::config::choices_text(spec.choices);
 }
 
 template <class P>
@@ -99,164 +94,59 @@ std::string allowed_text(const KeySpec<P>& spec) {
   return {};
 }
 
+// Throws ConfigError(file, key, "<file>: <text>"), for checks that span several keys.
+[[noreturn]] void fail(const std::string& file, const std::string& key, const std::string& text);
+
 template <class P>
-std::string expected_text(const KeySpec<P>& spec) {
+void apply(const hil::rt::config::TomlReader& r, const KeySpec<P>& spec, P& p) {
+  const std::string path = key_path(spec);
   switch (spec.kind) {
     case ValueKind::kNumber:
-      return "number in " + spec.range.text();
+      if (const auto v = r.number(path, spec.range, spec.required)) *spec.number(p) = *v;
+      return;
     case ValueKind::kInteger:
-      return "integer in " + spec.range.text();
+      if (const auto v = r.integer(path, spec.range, spec.required)) {
+        *spec.integer(p) = static_cast<std::int32_t>(*v);
+      }
+      return;
     case ValueKind::kBoolean:
-      return "boolean " + std::string(kBooleanAllowed);
+      if (const auto v = r.boolean(path, spec.required)) *spec.boolean(p) = *v;
+      return;
     case ValueKind::kChoice:
-      return "string " + choices_text(spec);
-  }
-  return {};
-}
-
-std::string_view type_name(toml::node_type type);
-std::string value_text(const toml::node& node);
-[[noreturn]] void fail(const std::string& file, const std::string& key, const std::string& text);
-std::string read_file(const std::string& file);
-toml::table parse(const std::string& file);
-std::string join(const std::vector<std::string>& items);
-
-template <class P>
-[[noreturn]] void fail_value(const std::string& file, const KeySpec<P>& spec,
-                             const toml::node& node, const std::string& problem,
-                             const std::string& allowed) {
-  const std::string path = key_path(spec);
-  fail(file, path, path + " = " + value_text(node) + ": " + problem + "; allowed " + allowed);
-}
-
-template <class P>
-void apply(const std::string& file, const KeySpec<P>& spec, const toml::node& node, P& p) {
-  const auto wrong_type = [&] {
-    fail_value(file, spec, node, "wrong type (" + std::string(type_name(node.type())) + ")",
-               expected_text(spec));
-  };
-  switch (spec.kind) {
-    case ValueKind::kNumber: {
-      double value = 0.0;
-      if (const auto* i = node.as_integer()) {
-        value = static_cast<double>(i->get());
-      } else if (const auto* f = node.as_floating_point()) {
-        value = f->get();
-      } else {
-        wrong_type();
+      if (const auto v = r.choice(path, spec.choices, spec.required)) {
+        spec.set_choice(p, static_cast<int>(*v));
       }
-      if (!spec.range.contains(value)) {
-        fail_value(file, spec, node, "out of range", spec.range.text());
-      }
-      *spec.number(p) = value;
       return;
-    }
-    case ValueKind::kInteger: {
-      const auto* i = node.as_integer();
-      if (i == nullptr) wrong_type();
-      if (!spec.range.contains(static_cast<double>(i->get()))) {
-        fail_value(file, spec, node, "out of range", spec.range.text());
-      }
-      *spec.integer(p) = static_cast<std::int32_t>(i->get());
-      return;
-    }
-    case ValueKind::kBoolean: {
-      const auto* b = node.as_boolean();
-      if (b == nullptr) wrong_type();
-      *spec.boolean(p) = b->get();
-      return;
-    }
-    case ValueKind::kChoice: {
-      const auto* s = node.as_string();
-      if (s == nullptr) wrong_type();
-      for (std::size_t c = 0; c < spec.choices.size(); ++c) {
-        if (s->get() == spec.choices[c]) {
-          spec.set_choice(p, static_cast<int>(c));
-          return;
-        }
-      }
-      fail_value(file, spec, node, "unknown value", choices_text(spec));
-    }
   }
-}
-
-template <class P>
-std::vector<std::string_view> section_names(std::span<const KeySpec<P>> keys) {
-  std::vector<std::string_view> names;
-  for (const auto& spec : keys) {
-    bool seen = false;
-    for (const auto n : names) seen = seen || n == spec.section;
-    if (!seen) names.push_back(spec.section);
-  }
-  return names;
 }
 
 // Rejects anything in the document that no KeySpec (or the description) accepts.
 template <class P>
-void reject_unknown_keys(const std::string& file, const toml::table& root,
-                         std::span<const KeySpec<P>> keys) {
-  const auto sections = section_names(keys);
-  for (const auto& [key, node] : root) {
-    const std::string_view name = key.str();
-    if (name == kDescriptionKey) {
-      if (!node.is_string()) {
-        fail(file, std::string(name),
-             std::string(name) + " = " + value_text(node) + ": wrong type (" +
-                 std::string(type_name(node.type())) + "); allowed string");
-      }
-      continue;
+void reject_unknown_keys(const hil::rt::config::TomlReader& r, std::span<const KeySpec<P>> keys) {
+  std::vector<std::vector<std::string_view>> names;
+  std::vector<hil::rt::config::SectionKeys> schema;
+  for (const auto& spec : keys) {
+    std::size_t s = 0;
+    while (s < schema.size() && schema[s].section != spec.section) ++s;
+    if (s == schema.size()) {
+      schema.push_back({spec.section, {}});
+      names.emplace_back();
     }
-    bool known = false;
-    for (const auto s : sections) known = known || s == name;
-    if (!known) {
-      std::vector<std::string> allowed;
-      for (const auto s : sections) allowed.push_back("[" + std::string(s) + "]");
-      allowed.push_back(std::string(kDescriptionKey));
-      fail(file, std::string(name),
-           std::string(name) + ": unknown section; allowed " + join(allowed));
-    }
-    const auto* table = node.as_table();
-    if (table == nullptr) {
-      fail(file, std::string(name),
-           std::string(name) + " = " + value_text(node) + ": wrong type (" +
-               std::string(type_name(node.type())) + "); allowed table [" + std::string(name) +
-               "]");
-    }
-    for (const auto& [sub_key, sub_node] : *table) {
-      bool accepted = false;
-      std::vector<std::string> allowed;
-      for (const auto& spec : keys) {
-        if (spec.section != name) continue;
-        allowed.emplace_back(spec.key);
-        accepted = accepted || spec.key == sub_key.str();
-      }
-      if (!accepted) {
-        const std::string path = std::string(name) + "." + std::string(sub_key.str());
-        fail(file, path,
-             path + ": unknown key; allowed keys in [" + std::string(name) + "]: " + join(allowed));
-      }
-    }
+    names[s].push_back(spec.key);
   }
+  for (std::size_t s = 0; s < schema.size(); ++s) schema[s].keys = names[s];
+  const std::string_view free_text[] = {kDescriptionKey};
+  r.reject_unknown(schema, free_text);
 }
 
 // Loads file into a copy of defaults. Absent optional keys keep the defaults.
 template <class P>
 P load(const std::filesystem::path& toml_file, std::span<const KeySpec<P>> keys, P params) {
   const std::string file = toml_file.string();
-  const toml::table root = parse(file);
-  reject_unknown_keys(file, root, keys);
-  for (const auto& spec : keys) {
-    const toml::node* node = nullptr;
-    if (const auto* section = root[spec.section].as_table()) node = section->get(spec.key);
-    if (node == nullptr) {
-      if (spec.required) {
-        const std::string path = key_path(spec);
-        fail(file, path, path + ": missing required key; allowed " + allowed_text(spec));
-      }
-      continue;
-    }
-    apply(file, spec, *node, params);
-  }
+  const toml::table root = hil::rt::config::parse_file(file);
+  const hil::rt::config::TomlReader reader(file, root);
+  reject_unknown_keys(reader, keys);
+  for (const auto& spec : keys) apply(reader, spec, params);
   return params;
 }
 

@@ -1,9 +1,9 @@
 #include "hil/soak/soak_runner.hpp"
 
-#include <fcntl.h>
+#include "hil/rt/child_process.hpp"
+
 #include <signal.h>
 #include <sys/utsname.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -35,50 +35,22 @@ std::string utc_now() {
   return buf;
 }
 
-// Starts argv with stdout and stderr to `log`, signals unblocked (the parent blocks them).
-pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
-  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create " + log.string());
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  close(fd);
-  return pid;
+// argv with stdout and stderr to `log`; signals unblocked (the parent blocks them).
+hil::rt::ChildProcess spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  hil::rt::ChildSpec spec;
+  spec.argv = argv;
+  spec.output_path = log.string();
+  return hil::rt::ChildProcess(spec);
 }
 
-int status_to_code(int status) {
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+std::chrono::milliseconds ms(double s) {
+  return std::chrono::milliseconds(static_cast<long long>(s * 1000));
 }
 
-// Waits up to timeout_s for pid; returns its exit code or nullopt.
-std::optional<int> wait_for(pid_t pid, double timeout_s) {
-  const double end = now_s() + timeout_s;
-  for (;;) {
-    int status = 0;
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return status_to_code(status);
-    if (r < 0) return std::nullopt;
-    if (now_s() >= end) return std::nullopt;
-    usleep(50'000);
-  }
-}
-
-int stop_process(pid_t pid, double grace_s) {
-  kill(pid, SIGTERM);
-  if (auto c = wait_for(pid, grace_s)) return *c;
-  kill(pid, SIGKILL);
-  return wait_for(pid, 5).value_or(-1);
+// Waits up to timeout_s for the child; its exit code, or -1.
+int wait_or_stop(hil::rt::ChildProcess& child, double timeout_s, double grace_s) {
+  if (const auto code = child.wait(ms(timeout_s))) return *code;
+  return child.stop(ms(grace_s));
 }
 
 void append_line(const fs::path& p, const std::string& line) {
@@ -236,8 +208,10 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   info["cpus"] = sysconf(_SC_NPROCESSORS_ONLN);
 
   SoakRunResult result;
-  const pid_t mon = spawn(mon_argv, out / "monitor.txt");
-  const pid_t rig = spawn(rig_argv, out / "rig.txt");
+  hil::rt::ChildProcess mon_child = spawn(mon_argv, out / "monitor.txt");
+  hil::rt::ChildProcess rig_child = spawn(rig_argv, out / "rig.txt");
+  const pid_t mon = mon_child.pid();
+  const pid_t rig = rig_child.pid();
   const double start = now_s();
   // Waiting for the monitor and the DUT comes before the plant runs; allow for it and for
   // a plant that runs slower than real time, then stop the rig.
@@ -260,9 +234,8 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
       csv.flush();
       next_sample += cfg.run.sample_interval_s;
     }
-    int status = 0;
-    if (waitpid(rig, &status, WNOHANG) == rig) {
-      rig_code = status_to_code(status);
+    if (!rig_child.running()) {
+      rig_code = hil::rt::exit_code(rig_child.wait_status());
       break;
     }
     const double wait_s = std::min(0.2, std::max(0.0, next_sample - now_s()));
@@ -271,15 +244,14 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
     const int sig = sigtimedwait(&stop, nullptr, &ts);
     if ((sig == SIGINT || sig == SIGTERM || now_s() > deadline) && !term_sent) {
       result.interrupted = sig == SIGINT || sig == SIGTERM;
-      kill(rig, SIGTERM);  // the rig stops at a cycle boundary and writes its report
+      rig_child.signal(SIGTERM);  // the rig stops at a cycle boundary and writes its report
       term_sent = true;
     }
   }
   result.rig_exit = *rig_code;
   append_line(out / "rig.txt", fmt::format("rig exit {}", result.rig_exit));
   // The monitor ends by itself on the rig's end_of_run sample (or after its idle timeout).
-  result.monitor_exit = wait_for(mon, 45).value_or(-1);
-  if (result.monitor_exit < 0) result.monitor_exit = stop_process(mon, 10);
+  result.monitor_exit = wait_or_stop(mon_child, 45, 10);
   append_line(out / "monitor.txt", fmt::format("monitor exit {}", result.monitor_exit));
   sigprocmask(SIG_UNBLOCK, &stop, nullptr);
 

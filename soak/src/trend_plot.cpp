@@ -1,34 +1,33 @@
 #include "hil/soak/trend_plot.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
 #include <fmt/format.h>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+
+#include "hil/rt/child_process.hpp"
 
 namespace hil::soak {
 namespace fs = std::filesystem;
 
 namespace {
 
+// gnuplot's exit code; 127 when it is not installed.
 int run_gnuplot(const fs::path& dir, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-    }
-    execlp("gnuplot", "gnuplot", "trends.gp", static_cast<char*>(nullptr));
-    _exit(127);
+  hil::rt::ChildSpec spec;
+  spec.argv = {"gnuplot", "trends.gp"};
+  spec.search_path = true;
+  spec.working_dir = dir.string();
+  spec.output_path = log;
+  try {
+    hil::rt::ChildProcess gnuplot(spec);
+    // A plot of a long soak takes seconds; a gnuplot that hangs must not hang the report.
+    if (const auto code = gnuplot.wait(std::chrono::minutes(5))) return *code;
+    return gnuplot.stop(std::chrono::seconds(2));
+  } catch (const std::runtime_error&) {
+    return 127;  // not found on PATH (or not executable)
   }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ TEST(ChecksConfig, ErrorsNameFileKeyAndAllowedRange) {
             std::string::npos)
       << e;
   e = load_error("unknown-section", "[dut]\nx = 1\n");
-  EXPECT_NE(e.find("dut: unknown section; allowed sections:"), std::string::npos) << e;
+  EXPECT_NE(e.find("dut: unknown section; allowed [checks], [loop]"), std::string::npos) << e;
   e = load_error("type", "[loop]\nmax_overruns_per_s = 1.5\n");
   EXPECT_NE(e.find("loop.max_overruns_per_s = 1.5: wrong type (float); allowed integer in [0, "),
             std::string::npos)
@@ -113,8 +113,7 @@ TEST(ChecksConfig, ErrorsNameFileKeyAndAllowedRange) {
             std::string::npos)
       << e;
   e = load_error("choice", "[dut_response]\nstatistic = \"p90\"\ndeadline_ms = 1\n");
-  EXPECT_NE(e.find("dut_response.statistic = \"p90\": not an allowed value; allowed"),
-            std::string::npos)
+  EXPECT_NE(e.find("dut_response.statistic = \"p90\": unknown value; allowed"), std::string::npos)
       << e;
   e = load_error("nothing", "[dut_period]\nexpected_ms = 5\n");
   EXPECT_NE(e.find("dut_period: nothing to check"), std::string::npos) << e;

@@ -45,7 +45,7 @@ TEST(SoakConfig, OutOfRangeNamesFileKeyAndRange) {
   const std::string e = error_of("[run]\nduration_s = 1\n");
   EXPECT_NE(e.find("soak.toml"), std::string::npos) << e;
   EXPECT_NE(e.find("run.duration_s"), std::string::npos) << e;
-  EXPECT_NE(e.find("[10, 10000000]"), std::string::npos) << e;
+  EXPECT_NE(e.find("[10, 1e7]"), std::string::npos) << e;
 }
 
 TEST(SoakConfig, UnknownKeyAndWrongTypeAreErrors) {

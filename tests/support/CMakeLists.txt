@@ -5,6 +5,7 @@ target_include_directories(hil_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_
 
 add_library(hil_test_process process.cpp)
 target_include_directories(hil_test_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_test_process PUBLIC hil_rt)
 hil_warnings(hil_test_process)
 
 # Interposes the pthread lock functions (see lock_counter.hpp); OBJECT for the same reason.

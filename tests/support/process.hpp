@@ -1,10 +1,13 @@
 #pragma once
-// Real child processes for end-to-end tests: start, wait with a timeout, kill.
+// Real child processes for end-to-end tests: start, wait with a timeout, kill
+// (hil::rt::ChildProcess underneath: own process group, only stdin/stdout/stderr inherited).
 #include <sys/types.h>
 
 #include <chrono>
 #include <string>
 #include <vector>
+
+#include "hil/rt/child_process.hpp"
 
 namespace hil::test {
 
@@ -12,19 +15,18 @@ class Process {
  public:
   // argv[0] is the executable path. stdout/stderr go to `log_path` when given.
   explicit Process(std::vector<std::string> argv, const std::string& log_path = "");
-  ~Process();
+  ~Process() = default;  // SIGTERM, then SIGKILL, to the whole group if still running
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
 
   // Waits for exit; returns the exit status (128 + signal when killed), or -1 on time-out.
   int wait(std::chrono::milliseconds timeout);
-  void signal(int sig);
-  bool running();
-  pid_t pid() const { return pid_; }
+  void signal(int sig) { child_.signal(sig); }
+  bool running() { return child_.running(); }
+  pid_t pid() const { return child_.pid(); }
 
  private:
-  pid_t pid_ = -1;
-  int status_ = -1;
+  hil::rt::ChildProcess child_;
 };
 
 std::string read_file(const std::string& path);

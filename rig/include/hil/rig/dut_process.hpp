@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "hil/rt/child_process.hpp"
+
 namespace hil::rig {
 
 class DutProcess {
@@ -18,19 +20,17 @@ class DutProcess {
   // std::runtime_error on failure.
   void start(const std::string& command_template, const std::string& tty_path);
   // SIGTERM to the whole group, then SIGKILL after the grace period; returns the shell's exit
-  // status text.
+  // status text ("not started" when there is no DUT).
   std::string stop(int grace_ms = 1000);
-  bool running();
-  pid_t pid() const { return pid_; }
+  bool running() { return child_.running(); }
+  pid_t pid() const { return child_.started() ? child_.pid() : -1; }
   const std::string& command() const { return command_; }
 
   static std::string substitute(const std::string& command_template, const std::string& tty_path);
 
  private:
-  pid_t pid_ = -1;
+  hil::rt::ChildProcess child_;
   std::string command_;
-  int status_ = 0;
-  bool exited_ = false;
 };
 
 }  // namespace hil::rig

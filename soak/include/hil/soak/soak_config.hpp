@@ -2,17 +2,15 @@
 // The soak configuration (TOML): how long to run, what to pass to the rig and monitor, how to
 // analyse the record, and the pass/fail thresholds. See config/soak-ci.toml for every key.
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "hil/rt/config_error.hpp"
 
 namespace hil::soak {
 
 // Bad configuration: the message names the file, the key and the allowed range.
-class SoakConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using SoakConfigError = hil::rt::ConfigError;
 
 struct SoakRunConfig {
   double duration_s = 300;            // plant time the rig runs

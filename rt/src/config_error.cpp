@@ -1,10 +1,20 @@
-#include "config_text.hpp"
+#include "hil/rt/config_error.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-namespace hil::plant::config_text {
+namespace hil::rt {
+
+std::string format_config_diagnostic(const ConfigDiagnostic& d) {
+  std::string out = d.file + ": ";
+  if (!d.key.empty()) out += d.key + (d.value.empty() ? "" : " = " + d.value) + ": ";
+  out += d.problem;
+  if (!d.allowed.empty()) out += "; allowed " + d.allowed;
+  return out;
+}
+
+namespace config {
 namespace {
 
 // printf writes exponents as e+06 / e-05; shorten to e6 / e-5.
@@ -47,4 +57,5 @@ std::string Range::text() const {
          (hi_open ? ")" : "]");
 }
 
-}  // namespace hil::plant::config_text
+}  // namespace config
+}  // namespace hil::rt

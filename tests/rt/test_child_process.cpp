@@ -1,0 +1,209 @@
+// hil::rt::ChildProcess: group stop, time-outs, exec failures, status decoding, fd hygiene.
+#include "hil/rt/child_process.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+using hil::rt::ChildProcess;
+using hil::rt::ChildSpec;
+using namespace std::chrono_literals;
+
+std::string temp_dir() {
+  std::string tmpl = "/tmp/hil-child-XXXXXX";
+  if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return tmpl;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+pid_t read_pid(const std::string& path) {
+  for (int i = 0; i < 500; ++i) {
+    std::ifstream in(path);
+    pid_t pid = 0;
+    if (in >> pid && pid > 0) return pid;
+    std::this_thread::sleep_for(10ms);
+  }
+  return -1;
+}
+
+// Gone or a zombie (a reparented zombie waits for init, not for us).
+bool alive(pid_t pid) {
+  if (kill(pid, 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string pid_field, comm, state;
+  stat >> pid_field >> comm >> state;
+  return state != "Z";
+}
+
+bool gone_within(pid_t pid, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (alive(pid)) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+TEST(ChildProcess, ExitCodeAndSignalAreDecoded) {
+  ChildProcess exits(ChildSpec::shell("exit 3"));
+  EXPECT_EQ(exits.wait(5s), 3);
+  EXPECT_EQ(exits.status_text(), "exited with status 3");
+  ChildProcess killed(ChildSpec::shell("kill -TERM $$; sleep 5"));
+  EXPECT_EQ(killed.wait(5s), 128 + SIGTERM);
+  EXPECT_EQ(killed.status_text(), std::string("killed by signal ") + strsignal(SIGTERM));
+  EXPECT_EQ(ChildProcess().status_text(), "not started");
+}
+
+TEST(ChildProcess, RunsInItsOwnProcessGroup) {
+  ChildProcess child(ChildSpec::shell("sleep 30"));
+  EXPECT_EQ(getpgid(child.pid()), child.pid());
+  EXPECT_NE(getpgid(child.pid()), getpgrp());
+}
+
+// The shell forks for a compound command: the sleep is a grandchild; stop() must end it.
+TEST(ChildProcess, StopReachesAGrandchild) {
+  const std::string dir = temp_dir();
+  ChildProcess child(ChildSpec::shell("sleep 60 & echo $! > " + dir + "/pid; wait"));
+  const pid_t grandchild = read_pid(dir + "/pid");
+  ASSERT_GT(grandchild, 0);
+  ASSERT_TRUE(alive(grandchild));
+  EXPECT_EQ(child.stop(2s), 128 + SIGTERM);
+  EXPECT_TRUE(gone_within(grandchild, 2s)) << "the grandchild survived stop()";
+  EXPECT_FALSE(child.running());
+}
+
+// Even after the direct child exited, its orphans are still in the group and stop() ends them.
+TEST(ChildProcess, StopReachesOrphansOfAnExitedChild) {
+  const std::string dir = temp_dir();
+  ChildProcess child(ChildSpec::shell("sleep 60 & echo $! > " + dir + "/pid"));
+  const pid_t orphan = read_pid(dir + "/pid");
+  ASSERT_GT(orphan, 0);
+  EXPECT_EQ(child.wait(5s), 0);
+  ASSERT_TRUE(alive(orphan));
+  child.stop(2s);
+  EXPECT_TRUE(gone_within(orphan, 2s));
+}
+
+// SIGTERM ignored: SIGKILL after the grace period, and stop() does not hang.
+TEST(ChildProcess, StopKillsAfterTheGracePeriod) {
+  const std::string dir = temp_dir();
+  ChildProcess child(
+      ChildSpec::shell("trap '' TERM; sleep 60 & echo $! > " + dir + "/pid; wait; wait"));
+  const pid_t grandchild = read_pid(dir + "/pid");
+  ASSERT_GT(grandchild, 0);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(child.stop(300ms), 128 + SIGKILL);
+  const auto took = std::chrono::steady_clock::now() - start;
+  EXPECT_GE(took, 300ms);
+  EXPECT_LT(took, 5s);
+  EXPECT_TRUE(gone_within(grandchild, 2s));
+}
+
+TEST(ChildProcess, WaitTimesOutInsteadOfHanging) {
+  ChildProcess child(ChildSpec::shell("sleep 30"));
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(child.wait(100ms), std::nullopt);
+  const auto took = std::chrono::steady_clock::now() - start;
+  EXPECT_GE(took, 100ms);
+  EXPECT_LT(took, 3s);
+  EXPECT_TRUE(child.running());
+  EXPECT_EQ(child.status_text(), "running");
+}
+
+TEST(ChildProcess, ExecFailureNamesTheCommand) {
+  ChildSpec missing;
+  missing.argv = {"/nonexistent/hil-fw", "--link", "x"};
+  try {
+    ChildProcess child(missing);
+    FAIL() << "started a missing executable";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/hil-fw --link x'"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos) << e.what();
+  }
+  ChildSpec on_path;
+  on_path.argv = {"hil-no-such-command-xyz"};
+  on_path.search_path = true;
+  EXPECT_THROW(ChildProcess{on_path}, std::runtime_error);
+  // Through the shell the failure is its status 127; the text says what could not be run.
+  ChildProcess shell(ChildSpec::shell("hil-no-such-command-xyz --flag"));
+  EXPECT_EQ(shell.wait(5s), 127);
+  EXPECT_NE(shell.status_text().find("'hil-no-such-command-xyz --flag'"), std::string::npos)
+      << shell.status_text();
+}
+
+TEST(ChildProcess, OutputFileGetsStdoutAndStderr) {
+  const std::string dir = temp_dir();
+  ChildSpec spec = ChildSpec::shell("echo to-out; echo to-err >&2; pwd");
+  spec.working_dir = dir;
+  spec.output_path = "log.txt";  // relative to working_dir
+  ChildProcess child(spec);
+  ASSERT_EQ(child.wait(5s), 0);
+  const std::string log = read_text(dir + "/log.txt");
+  EXPECT_NE(log.find("to-out"), std::string::npos) << log;
+  EXPECT_NE(log.find("to-err"), std::string::npos) << log;
+  EXPECT_NE(log.find(std::filesystem::canonical(dir).string()), std::string::npos) << log;
+  ChildSpec bad = ChildSpec::shell("true");
+  bad.output_path = dir + "/no/such/dir/log.txt";
+  try {
+    ChildProcess c(bad);
+    FAIL() << "started with an uncreatable output file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.output_path), std::string::npos) << e.what();
+  }
+}
+
+// A descriptor the parent did not mark FD_CLOEXEC (like a pty master) is not inherited.
+TEST(ChildProcess, InheritsOnlyStandardDescriptors) {
+  const int fd = ::open("/dev/null", O_RDONLY);  // deliberately without O_CLOEXEC
+  ASSERT_GT(fd, 2);
+  ChildProcess child(
+      ChildSpec::shell("[ -e /proc/self/fd/" + std::to_string(fd) + " ] && exit 9; exit 0"));
+  EXPECT_EQ(child.wait(5s), 0) << "fd " << fd << " leaked into the child";
+  ::close(fd);
+}
+
+// A parent that blocks SIGTERM (hil-soak does, to sigtimedwait for it) still gets a child that
+// SIGTERM ends.
+TEST(ChildProcess, ChildStartsWithAnEmptySignalMask) {
+  sigset_t term, old;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &term, &old);
+  ChildProcess child(ChildSpec::shell("exec sleep 30"));
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  std::this_thread::sleep_for(50ms);
+  child.signal(SIGTERM);
+  EXPECT_EQ(child.wait(5s), 128 + SIGTERM);
+}
+
+TEST(ChildProcess, MovedFromOwnsNothing) {
+  ChildProcess a(ChildSpec::shell("sleep 30"));
+  const pid_t pid = a.pid();
+  ChildProcess b(std::move(a));
+  EXPECT_FALSE(a.started());
+  EXPECT_EQ(b.pid(), pid);
+  EXPECT_TRUE(b.running());
+  b = ChildProcess();  // stops the old child
+  EXPECT_TRUE(gone_within(pid, 2s));
+}
+
+}  // namespace
