@@ -10,6 +10,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -78,6 +80,29 @@ void configure(SpawnSetup& s, int output_fd, const std::string& working_dir) {
   // Whatever the parent forgot to mark FD_CLOEXEC (pty master, sockets, logs) stays behind.
   posix_spawn_file_actions_addclosefrom_np(&s.actions, STDERR_FILENO + 1);
   if (!working_dir.empty()) posix_spawn_file_actions_addchdir_np(&s.actions, working_dir.c_str());
+}
+
+// Whether a process other than a zombie is in group `pgid`. Orphans that died stay zombies until
+// init reaps them, which in a container may be never; they must not hold stop() for its grace.
+bool live_member_in_group(pid_t pgid) {
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it("/proc", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(it->path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    // pid (comm) state ppid pgrp ...: comm may hold spaces and parentheses, so use the last ')'.
+    const auto close_paren = stat.rfind(')');
+    if (close_paren == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close_paren + 1));
+    char state = 0;
+    pid_t ppid = 0, pgrp = 0;
+    rest >> state >> ppid >> pgrp;
+    if (pgrp == pgid && state != 'Z' && state != 'X') return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -185,7 +210,7 @@ bool ChildProcess::group_alive() {
   // A group id is not reused while any member lives (zombies included), so this reaches only
   // what the child started.
   if (::kill(-pid_, 0) != 0 && errno == ESRCH) group_gone_ = true;
-  return !group_gone_;
+  return !group_gone_ && live_member_in_group(pid_);
 }
 
 void ChildProcess::signal(int sig) {

@@ -229,7 +229,7 @@ std::vector<std::string> TomlReader::strings(const std::string& key) const {
   if (a == nullptr) fail(key, n, wrong_type(*n), "array of strings", "array of strings");
   for (const auto& e : *a) {
     if (!e.is_string()) {
-      fail(key, n, "wrong type (array with a " + std::string(type_name(e.type())) + ")",
+      fail(key, n, "wrong type (array element " + std::string(type_name(e.type())) + ")",
            "array of strings", "array of strings");
     }
     out.push_back(*e.value<std::string>());

@@ -96,7 +96,7 @@ TEST(TomlConfig, BooleanStringChoiceAndStrings) {
             d.path + ": run.mode = \"fast\": unknown value; allowed \"slow\" | \"safe\"");
   EXPECT_EQ(std::string(error_of([&] { r.strings("run.args"); }).what()),
             d.path +
-                ": run.args = <array>: wrong type (array with a integer); allowed array of "
+                ": run.args = <array>: wrong type (array element integer); allowed array of "
                 "strings");
   EXPECT_EQ(std::string(error_of([&] { r.string("run.strict"); }).what()),
             d.path + ": run.strict = 1: wrong type (integer); allowed string");
@@ -135,8 +135,9 @@ TEST(TomlConfig, FileProblemsNameTheFile) {
 // CLI11's own --config errors, raised by a real CLI::App, come out in the same wording.
 class CliConfig : public ::testing::Test {
  protected:
+  // The same file for every call, so path_ is known before error_for() runs.
   std::string error_for(const std::string& text) {
-    path_ = write("rig.toml", text);
+    std::ofstream(path_) << text;
     CLI::App app{"test"};
     double duration_s = 1;
     int count = 0;
@@ -157,7 +158,7 @@ class CliConfig : public ::testing::Test {
     }
     return "";
   }
-  std::string path_;
+  std::string path_ = write("rig.toml", "");
 };
 
 TEST_F(CliConfig, UnknownKeyAndSection) {
