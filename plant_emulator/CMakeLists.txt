@@ -5,7 +5,6 @@ add_library(hil_plant
   src/cart_pendulum.cpp
   src/cart_pendulum_config.cpp
   src/config_schema.cpp
-  src/config_text.cpp
   src/dc_motor.cpp
   src/gaussian_noise.cpp
   src/h_bridge.cpp
@@ -24,6 +23,7 @@ target_include_directories(hil_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen types appear in public headers; TOML parsing is an implementation detail.
 # hil_link only for its header hil/link/ports.hpp (the declared ports).
 target_link_libraries(hil_plant PUBLIC Eigen3::Eigen hil_link PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(hil_plant PUBLIC hil_rt_config)  # ConfigError, TOML readers
 hil_warnings(hil_plant)
 
 add_subdirectory(registry)
