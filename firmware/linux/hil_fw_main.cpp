@@ -13,6 +13,7 @@
 
 #include "hil/fw/rwp_lqr_controller.hpp"
 #include "hil/link/can_link.hpp"
+#include "hil/link/frame_visit.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/rt/clock.hpp"
@@ -124,12 +125,16 @@ int run(const Options& opt) {
     if (first_output_ns == 0) first_output_ns = monotonic_ns();
   };
   auto on_frame = [&](const hil::link::Frame& frame) {
-    if (const auto* s = std::get_if<hil::link::SensorFrame>(&frame)) {
-      if (s->channel_count >= 2) {
-        controller.on_sensor(s->seq, s->counts[0], s->counts[1]);
-        if (sensor_trigger && s->seq % opt.sensor_divider == 0) send_output();
-      }
-    }
+    hil::link::visit_frame(frame, hil::link::Overloaded{
+                                      [&](const hil::link::SensorFrame& s) {
+                                        if (s.channel_count < 2) return;
+                                        controller.on_sensor(s.seq, s.counts[0], s.counts[1]);
+                                        if (sensor_trigger && s.seq % opt.sensor_divider == 0)
+                                          send_output();
+                                      },
+                                      [](const hil::link::ActuatorFrame&) {},
+                                      [](const hil::link::Heartbeat&) {},
+                                  });
     last_rig_frame_ns = monotonic_ns();
   };
 

@@ -10,14 +10,15 @@ namespace {
 
 using namespace hil::link;
 
-Frame make_frame(FrameType type) {
+// Sensor frames have 4 channels unless told (the v1 maximum, so figures compare across versions).
+Frame make_frame(FrameType type, uint8_t sensor_channels = 4) {
   switch (type) {
     case FrameType::kSensor: {
       SensorFrame s;
       s.seq = 123456;
       s.rig_time_ns = 987654321012345;
-      s.channel_count = kMaxChannels;
-      s.counts = {-100000, 2000000, 0, 7};
+      s.channel_count = sensor_channels;
+      s.counts = {-100000, 2000000, 0, 7, 1, -1, 300, -300, 65536, -65536, 12, 13};
       return s;
     }
     case FrameType::kActuator: {
@@ -43,8 +44,8 @@ void count_frames(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_EncodeDecode(benchmark::State& state, FrameType type) {
-  const Frame frame = make_frame(type);
+void BM_EncodeDecode(benchmark::State& state, FrameType type, uint8_t sensor_channels = 4) {
+  const Frame frame = make_frame(type, sensor_channels);
   std::array<uint8_t, kMaxEncodedFrameSize> wire{};
   FrameDecoder decoder;
   std::size_t delivered = 0;
@@ -85,6 +86,7 @@ void BM_Decode(benchmark::State& state, FrameType type) {
 }
 
 BENCHMARK_CAPTURE(BM_EncodeDecode, sensor_4ch, FrameType::kSensor);
+BENCHMARK_CAPTURE(BM_EncodeDecode, sensor_12ch, FrameType::kSensor, uint8_t{kMaxChannels});
 BENCHMARK_CAPTURE(BM_EncodeDecode, actuator_1ch, FrameType::kActuator);
 BENCHMARK_CAPTURE(BM_EncodeDecode, heartbeat, FrameType::kHeartbeat);
 BENCHMARK_CAPTURE(BM_Encode, sensor_4ch, FrameType::kSensor);
@@ -94,9 +96,11 @@ BENCHMARK_CAPTURE(BM_Decode, sensor_4ch, FrameType::kSensor);
 BENCHMARK_CAPTURE(BM_Decode, actuator_1ch, FrameType::kActuator);
 BENCHMARK_CAPTURE(BM_Decode, heartbeat, FrameType::kHeartbeat);
 
-// CAN mapping: encode_can + CanDecoder::feed of every message (classic: one per channel).
-void BM_CanEncodeDecode(benchmark::State& state, FrameType type, CanFormat format) {
-  const Frame frame = make_frame(type);
+// CAN mapping: encode_can + CanDecoder::feed of every message (classic: one per channel; a
+// classic heartbeat is two messages since v2).
+void BM_CanEncodeDecode(benchmark::State& state, FrameType type, CanFormat format,
+                        uint8_t sensor_channels = 4) {
+  const Frame frame = make_frame(type, sensor_channels);
   std::array<CanMessage, kMaxCanMessagesPerFrame> msgs;
   CanDecoder decoder;
   const CanMapping mapping{kCanIdBaseDefault, format};
@@ -119,7 +123,11 @@ BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_actuator_1ch, FrameType::kActuator
                   CanFormat::kClassic);
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_heartbeat, FrameType::kHeartbeat,
                   CanFormat::kClassic);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, classic_sensor_12ch, FrameType::kSensor, CanFormat::kClassic,
+                  uint8_t{kMaxChannels});
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_sensor_4ch, FrameType::kSensor, CanFormat::kFd);
+BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_sensor_12ch, FrameType::kSensor, CanFormat::kFd,
+                  uint8_t{kMaxChannels});
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_actuator_1ch, FrameType::kActuator, CanFormat::kFd);
 BENCHMARK_CAPTURE(BM_CanEncodeDecode, fd_heartbeat, FrameType::kHeartbeat, CanFormat::kFd);
 

@@ -71,7 +71,7 @@ TEST(CanCodec, ClassicSensorIsOneMessagePerChannelHighestFirst) {
 TEST(CanCodec, ClassicActuatorAndHeartbeatBytes) {
   Messages msgs;
   ASSERT_EQ(encode_can(actuator(0x12345, 1000, 1), {0x100, CanFormat::kClassic}, msgs), 1u);
-  EXPECT_EQ(msgs[0].id, 0x104u);
+  EXPECT_EQ(msgs[0].id, 0x10Cu);
   const std::array<uint8_t, 8> a{0xE8, 0x03, 0x00, 0x00, 0x00, 0xC0, 0x45, 0x23};
   for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(msgs[0].data[i], a[i]) << i;
 
@@ -79,10 +79,24 @@ TEST(CanCodec, ClassicActuatorAndHeartbeatBytes) {
   h.role = Role::kDut;
   h.seq = 0x1002A;
   h.uptime_ms = 5000;
-  ASSERT_EQ(encode_can(h, {0x100, CanFormat::kClassic}, msgs), 1u);
-  EXPECT_EQ(msgs[0].id, 0x109u);
-  const std::array<uint8_t, 8> hb{0x01, 0x01, 0x2A, 0x00, 0x88, 0x13, 0x00, 0x00};
-  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(msgs[0].data[i], hb[i]) << i;
+  h.plant_id = PlantId::kTwoWheeledRobot;
+  h.port_table_hash = 0x11223344;
+  // Two messages: the extension (seq low 16 bits, plant id, 0, hash) first, then the main one.
+  ASSERT_EQ(encode_can(h, {0x100, CanFormat::kClassic}, msgs), 2u);
+  EXPECT_EQ(msgs[0].id, 0x11Bu);
+  EXPECT_EQ(msgs[1].id, 0x119u);
+  const std::array<uint8_t, 8> ext{0x2A, 0x00, 0x03, 0x00, 0x44, 0x33, 0x22, 0x11};
+  const std::array<uint8_t, 8> hb{0x02, 0x01, 0x2A, 0x00, 0x88, 0x13, 0x00, 0x00};
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(msgs[0].data[i], ext[i]) << i;
+    EXPECT_EQ(msgs[1].data[i], hb[i]) << i;
+  }
+  EXPECT_EQ(msgs[0].len, 8u);
+  EXPECT_EQ(msgs[1].len, 8u);
+  h.role = Role::kRig;
+  ASSERT_EQ(encode_can(h, {0x100, CanFormat::kClassic}, msgs), 2u);
+  EXPECT_EQ(msgs[0].id, 0x11Au);
+  EXPECT_EQ(msgs[1].id, 0x118u);
 }
 
 TEST(CanCodec, FdLayoutIsTheSerialPayloadPadded) {
@@ -101,16 +115,28 @@ TEST(CanCodec, FdLayoutIsTheSerialPayloadPadded) {
   for (std::size_t i = p.size(); i < 24; ++i) EXPECT_EQ(msgs[0].data[i], 0) << i;
   ASSERT_EQ(encode_can(actuator(7, 1000, 1), {0x100, CanFormat::kFd}, msgs), 1u);
   EXPECT_EQ(msgs[0].len, 12u);
-  ASSERT_EQ(encode_can(Heartbeat{}, {0x100, CanFormat::kFd}, msgs), 1u);
-  EXPECT_EQ(msgs[0].len, 12u);
-  EXPECT_EQ(msgs[0].id, 0x108u);
+  EXPECT_EQ(msgs[0].id, 0x10Cu);
+  ASSERT_EQ(encode_can(sensor(1, kMaxChannels), {0x100, CanFormat::kFd}, msgs), 1u);
+  EXPECT_EQ(msgs[0].len, 64u);  // 13 + 48 = 61 -> 64
+  ASSERT_EQ(encode_can(actuator(7, 1000, kMaxChannels), {0x100, CanFormat::kFd}, msgs), 1u);
+  EXPECT_EQ(msgs[0].len, 48u);  // 9 + 24 = 33 -> 48
+  Heartbeat h;
+  h.plant_id = PlantId::kCartPendulum;
+  h.port_table_hash = 0xA1B2C3D4;
+  ASSERT_EQ(encode_can(h, {0x100, CanFormat::kFd}, msgs), 1u);
+  EXPECT_EQ(msgs[0].len, 16u);  // 15 -> 16
+  EXPECT_EQ(msgs[0].id, 0x118u);
+  EXPECT_EQ(msgs[0].data[10], 2u);
+  EXPECT_EQ(msgs[0].data[11], 0xD4u);
+  EXPECT_EQ(msgs[0].data[14], 0xA1u);
+  EXPECT_EQ(msgs[0].data[15], 0u);
 }
 
 TEST(CanCodec, RoundTripsEveryChannelCountBothFormats) {
   for (const auto format : {CanFormat::kClassic, CanFormat::kFd}) {
     for (uint8_t n = 1; n <= kMaxChannels; ++n) {
       SensorFrame s = sensor(0xFFFFFFF0u + n, n);
-      const Frame got = roundtrip(s, format, 0x7F0);
+      const Frame got = roundtrip(s, format, 0x7E0);
       if (format == CanFormat::kClassic) s.rig_time_ns = 0;  // not carried on classic CAN
       EXPECT_EQ(std::get<SensorFrame>(got), s) << int(n);
       const ActuatorFrame a = actuator(1234, 0xFFFFFFFFu, n);
@@ -120,6 +146,12 @@ TEST(CanCodec, RoundTripsEveryChannelCountBothFormats) {
     h.role = Role::kDut;
     h.seq = 77;
     h.uptime_ms = 0xFFFFFFFFu;
+    h.plant_id = static_cast<PlantId>(0xEE);  // carried whatever it is
+    h.port_table_hash = 0x89ABCDEF;
+    EXPECT_EQ(std::get<Heartbeat>(roundtrip(h, format)), h);
+    h.role = Role::kRig;
+    h.plant_id = PlantId::kUndeclared;
+    h.port_table_hash = 0;
     EXPECT_EQ(std::get<Heartbeat>(roundtrip(h, format)), h);
   }
 }
@@ -141,7 +173,7 @@ TEST(CanCodec, MinusFullScaleDutyIsSentAndDeliveredAsMinus32767) {
   a.duty_q15[0] = -32768;
   EXPECT_EQ(std::get<ActuatorFrame>(roundtrip(a, CanFormat::kClassic)).duty_q15[0], -32767);
   CanMessage m;
-  m.id = 0x104;
+  m.id = 0x10C;
   m.len = 8;
   m.data[5] = 0x80;  // raw -32768 from a foreign encoder
   CanDecoder d;
@@ -153,13 +185,16 @@ TEST(CanCodec, MinusFullScaleDutyIsSentAndDeliveredAsMinus32767) {
 TEST(CanCodec, RejectsInvalidFramesAndBases) {
   Messages msgs;
   EXPECT_EQ(encode_can(sensor(1, 0), {}, msgs), 0u);
-  EXPECT_EQ(encode_can(sensor(1, 5), {}, msgs), 0u);
+  EXPECT_EQ(encode_can(sensor(1, kMaxChannels + 1), {}, msgs), 0u);
   Heartbeat h;
   h.role = static_cast<Role>(7);
   EXPECT_EQ(encode_can(h, {}, msgs), 0u);
   EXPECT_EQ(encode_can(sensor(1, 2), {0x101, CanFormat::kClassic}, msgs), 0u);
+  EXPECT_EQ(encode_can(sensor(1, 2), {0x110, CanFormat::kClassic}, msgs), 0u);  // not /32
   EXPECT_EQ(encode_can(sensor(1, 2), {0x800, CanFormat::kClassic}, msgs), 0u);
-  EXPECT_TRUE(valid_can_id_base(0x7F0));
+  EXPECT_TRUE(valid_can_id_base(0x7E0));
+  EXPECT_TRUE(valid_can_id_base(0));
+  EXPECT_FALSE(valid_can_id_base(0x7F0));
   EXPECT_FALSE(valid_can_id_base(0x7F8));
 }
 
@@ -180,8 +215,10 @@ TEST(CanCodec, EachBadMessageCountsOnceInItsCounter) {
     return m;
   };
   const std::vector<Case> cases{
-      {"reserved slot", msg(0x10A, 8, {}), &CanDecodeStats::unknown_id},
-      {"outside the block", msg(0x110, 8, {}), &CanDecodeStats::unknown_id},
+      {"reserved slot", msg(0x11C, 8, {}), &CanDecodeStats::unknown_id},
+      {"last reserved slot", msg(0x11F, 8, {}), &CanDecodeStats::unknown_id},
+      {"outside the block", msg(0x120, 8, {}), &CanDecodeStats::unknown_id},
+      {"below the block", msg(0x0FF, 8, {}), &CanDecodeStats::unknown_id},
       {"short sensor", msg(0x100, 4, {}), &CanDecodeStats::length_errors},
       {"FD length on channel 1", msg(0x101, 24, {}), &CanDecodeStats::length_errors},
       {"FD sensor, n = 0", msg(0x100, 24, {}), &CanDecodeStats::length_errors},
@@ -190,15 +227,26 @@ TEST(CanCodec, EachBadMessageCountsOnceInItsCounter) {
       {"FD sensor, padding",
        msg(0x100, 24, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0xAA}),
        &CanDecodeStats::value_errors},
-      {"short actuator", msg(0x104, 7, {}), &CanDecodeStats::length_errors},
-      {"FD actuator, n = 9", msg(0x104, 12, {0, 0, 0, 0, 0, 0, 0, 0, 9}),
+      {"FD sensor, n = 13", msg(0x100, 64, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 13}),
        &CanDecodeStats::length_errors},
-      {"heartbeat, empty", msg(0x108, 0, {}), &CanDecodeStats::length_errors},
-      {"heartbeat, version 2", msg(0x108, 8, {2, 0}), &CanDecodeStats::version_errors},
-      {"heartbeat, version 2, other size", msg(0x108, 5, {2}), &CanDecodeStats::version_errors},
-      {"heartbeat, 6 bytes", msg(0x108, 6, {1, 0}), &CanDecodeStats::length_errors},
-      {"rig heartbeat, role DUT", msg(0x108, 8, {1, 1}), &CanDecodeStats::value_errors},
-      {"DUT heartbeat, role rig", msg(0x109, 8, {1, 0}), &CanDecodeStats::value_errors},
+      {"short actuator", msg(0x10C, 7, {}), &CanDecodeStats::length_errors},
+      {"FD actuator, n = 13", msg(0x10C, 48, {0, 0, 0, 0, 0, 0, 0, 0, 13}),
+       &CanDecodeStats::length_errors},
+      {"heartbeat, empty", msg(0x118, 0, {}), &CanDecodeStats::length_errors},
+      {"v1 classic heartbeat", msg(0x118, 8, {1, 0}), &CanDecodeStats::version_errors},
+      {"v1 FD heartbeat", msg(0x119, 12, {1, 1}), &CanDecodeStats::version_errors},
+      {"heartbeat, version 3, other size", msg(0x118, 5, {3}), &CanDecodeStats::version_errors},
+      {"heartbeat, 6 bytes", msg(0x118, 6, {2, 0}), &CanDecodeStats::length_errors},
+      {"FD heartbeat, 12 bytes", msg(0x118, 12, {2, 0}), &CanDecodeStats::length_errors},
+      {"rig heartbeat, role DUT", msg(0x118, 8, {2, 1}), &CanDecodeStats::value_errors},
+      {"DUT heartbeat, role rig", msg(0x119, 8, {2, 0}), &CanDecodeStats::value_errors},
+      {"FD heartbeat, padding", msg(0x118, 16, {2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1}),
+       &CanDecodeStats::value_errors},
+      {"classic heartbeat without its extension", msg(0x118, 8, {2, 0}),
+       &CanDecodeStats::incomplete},
+      {"heartbeat extension, 6 bytes", msg(0x11A, 6, {}), &CanDecodeStats::length_errors},
+      {"heartbeat extension, byte 3 not 0", msg(0x11B, 8, {0, 0, 0, 1}),
+       &CanDecodeStats::value_errors},
   };
   for (const auto& c : cases) {
     CanDecoder d(0x100);
@@ -208,6 +256,41 @@ TEST(CanCodec, EachBadMessageCountsOnceInItsCounter) {
     EXPECT_EQ(d.stats().errors(), 1u) << c.what;
     EXPECT_EQ(d.stats().messages_in, 1u) << c.what;
   }
+}
+
+TEST(CanCodec, HeartbeatExtensionMustMatchItsMainMessage) {
+  Messages msgs;
+  CanDecoder d;
+  Heartbeat h;
+  h.role = Role::kDut;
+  h.seq = 10;
+  h.plant_id = PlantId::kReactionWheelPendulum;
+  h.port_table_hash = 0xCAFEF00D;
+  ASSERT_EQ(encode_can(h, {}, msgs), 2u);
+  const CanMessage ext10 = msgs[0];
+  h.seq = 11;
+  ASSERT_EQ(encode_can(h, {}, msgs), 2u);
+  Frame f;
+  // Extension of seq 10, then the main message of seq 11 (its own extension lost): both dropped.
+  EXPECT_FALSE(d.feed(ext10, f));
+  EXPECT_FALSE(d.feed(msgs[1], f));
+  EXPECT_EQ(d.stats().incomplete, 2u);
+  // An extension replaced by the next one: the first is counted, the pair delivers.
+  EXPECT_FALSE(d.feed(ext10, f));
+  EXPECT_FALSE(d.feed(msgs[0], f));
+  EXPECT_EQ(d.stats().incomplete, 3u);
+  ASSERT_TRUE(d.feed(msgs[1], f));
+  EXPECT_EQ(std::get<Heartbeat>(f), h);
+  // The rig's extension does not complete the DUT's heartbeat.
+  h.role = Role::kRig;
+  Messages rig;
+  ASSERT_EQ(encode_can(h, {}, rig), 2u);
+  h.role = Role::kDut;
+  ASSERT_EQ(encode_can(h, {}, msgs), 2u);
+  EXPECT_FALSE(d.feed(rig[0], f));
+  EXPECT_FALSE(d.feed(msgs[1], f));
+  EXPECT_EQ(d.stats().incomplete, 4u);
+  EXPECT_EQ(d.stats().frames_ok, 1u);
 }
 
 TEST(CanCodec, LostOrForeignPartsAreCountedIncomplete) {
@@ -239,13 +322,14 @@ TEST(CanCodec, RandomMessagesAreAllAccountedFor) {
   uint64_t parts_in_frames = 0;
   for (int i = 0; i < 200000; ++i) {
     CanMessage m;
-    m.id = 0x0F8 + rng() % 0x20;
+    m.id = 0x0F0 + rng() % 0x40;
     const uint32_t lens[] = {0, 1, 5, 8, 8, 8, 12, 16, 20, 24, 32, 48, 64};
     m.len = static_cast<uint8_t>(lens[rng() % 13]);
     m.fd = m.len > 8;
     for (auto& b : m.data) b = static_cast<uint8_t>(rng() % 4 == 0 ? rng() : 0);
-    if (m.len > 12 && rng() % 2 == 0) m.data[12] = static_cast<uint8_t>(1 + rng() % 4);
-    if (rng() % 2 == 0) m.data[0] = 1;
+    if (m.len > 12 && rng() % 2 == 0) m.data[12] = static_cast<uint8_t>(1 + rng() % kMaxChannels);
+    if (m.len > 8 && rng() % 2 == 0) m.data[8] = static_cast<uint8_t>(1 + rng() % kMaxChannels);
+    if (rng() % 2 == 0) m.data[0] = kProtocolVersion;
     Frame f;
     if (d.feed(m, f)) {
       const bool classic = m.len == 8;
@@ -253,6 +337,8 @@ TEST(CanCodec, RandomMessagesAreAllAccountedFor) {
         parts_in_frames += std::get<SensorFrame>(f).channel_count;
       else if (classic && std::holds_alternative<ActuatorFrame>(f))
         parts_in_frames += std::get<ActuatorFrame>(f).channel_count;
+      else if (classic && std::holds_alternative<Heartbeat>(f))
+        parts_in_frames += 2;  // extension + main message
       else
         parts_in_frames += 1;
     }
@@ -264,7 +350,8 @@ TEST(CanCodec, RandomMessagesAreAllAccountedFor) {
   EXPECT_GT(s.length_errors, 1000u);
   const uint64_t accounted = parts_in_frames + s.errors();
   EXPECT_LE(accounted, s.messages_in);
-  EXPECT_GE(accounted + 6, s.messages_in);  // up to 3 pending parts per assembly (sensor, actuator)
+  // Still pending: up to 11 parts per assembly (sensor, actuator) and one extension per role.
+  EXPECT_GE(accounted + 2 * (kMaxChannels - 1) + 2, s.messages_in);
 }
 
 }  // namespace

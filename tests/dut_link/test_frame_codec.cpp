@@ -46,18 +46,23 @@ constexpr int32_t kI32Max = std::numeric_limits<int32_t>::max();
 constexpr uint32_t kU32Max = std::numeric_limits<uint32_t>::max();
 
 TEST(FrameCodec, SizesAreConsistent) {
-  EXPECT_EQ(kMaxRawFrameSize, 32U);
-  EXPECT_EQ(kMaxEncodedFrameSize, 35U);
-  EXPECT_EQ(kMinEncodedFrameSize, 16U);
-  EXPECT_EQ(test::encode(sensor(1, 2, {1, 2, 3, 4})).size(), kMaxEncodedFrameSize);
+  // v2: 12 channels; type + 13 + 4 * 12 + CRC = 64 raw, + COBS code byte + 2 delimiters.
+  EXPECT_EQ(kMaxRawFrameSize, 64U);
+  EXPECT_EQ(kMaxEncodedFrameSize, 67U);
+  EXPECT_EQ(kMinEncodedFrameSize, 17U);
+  EXPECT_EQ(test::encode(sensor(1, 2, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12})).size(),
+            kMaxEncodedFrameSize);
+  // The smallest frame is a one-channel actuator frame; a heartbeat (15-byte payload) is 21.
+  EXPECT_EQ(test::encode(actuator(1, 2, {3})).size(), kMinEncodedFrameSize);
   Heartbeat hb;
-  EXPECT_EQ(test::encode(hb).size(), kMinEncodedFrameSize);
+  EXPECT_EQ(test::encode(hb).size(), 21U);
 }
 
 TEST(FrameCodec, SensorRoundTripBoundaryValues) {
   const std::vector<SensorFrame> cases = {
       sensor(0, 0, {0}),
       sensor(kU32Max, std::numeric_limits<int64_t>::max(), {kI32Max, kI32Min, -1, 0}),
+      sensor(3, 4, {kI32Max, kI32Min, -1, 0, 1, 2, 3, 4, 5, 6, 7, kI32Min}),  // all 12
       sensor(kU32Max - 1, std::numeric_limits<int64_t>::min(), {kI32Min}),
       sensor(0x01020304, -1, {kI32Max, kI32Min}),
       sensor(7, 1'700'000'000'123'456'789, {0, 0, 0}),  // zero counts: COBS must stuff them
@@ -71,6 +76,7 @@ TEST(FrameCodec, ActuatorRoundTripBoundaryValues) {
       actuator(kU32Max, kU32Max, {32767, -32767, 0, 1}),
       actuator(1, kU32Max, {-1}),
       actuator(0x80000000U, 0x7FFFFFFFU, {-32767, 32767, -32767}),
+      actuator(5, 6, {1, -2, 3, -4, 5, -6, 7, -8, 32767, -32767, 0, 12}),  // all 12
   };
   for (const auto& a : cases) EXPECT_EQ(round_trip(a), Frame(a));
 }
@@ -84,8 +90,17 @@ TEST(FrameCodec, HeartbeatRoundTrip) {
   dut.role = Role::kDut;
   dut.seq = 0;
   dut.uptime_ms = kU32Max;
+  dut.plant_id = PlantId::kTwoWheeledRobot;
+  dut.port_table_hash = 0xFEDCBA98;
   EXPECT_EQ(round_trip(rig), Frame(rig));
   EXPECT_EQ(round_trip(dut), Frame(dut));
+  // Undeclared (0) and undefined plant ids are carried as they are: the receiver judges them.
+  Heartbeat odd = dut;
+  odd.plant_id = static_cast<PlantId>(0xFF);
+  odd.port_table_hash = kU32Max;
+  EXPECT_EQ(round_trip(odd), Frame(odd));
+  EXPECT_EQ(Heartbeat{}.plant_id, PlantId::kUndeclared);
+  EXPECT_EQ(Heartbeat{}.port_table_hash, 0U);
 }
 
 TEST(FrameCodec, SeqWrapsAcrossFrames) {
@@ -143,8 +158,19 @@ TEST(FrameCodec, HeartbeatVersionIsSentAsGiven) {
   EXPECT_EQ(decoder.stats().version_errors, 1U);
 }
 
+TEST(FrameCodec, Version1HeartbeatIsAVersionError) {
+  // A v1 peer's heartbeat: version 1, role, seq, uptime_ms (10-byte payload), valid CRC.
+  Bytes body{0x03, 0x01, 0x01};
+  test::put_le(body, 7, 4);
+  test::put_le(body, 8, 4);
+  FrameDecoder decoder;
+  EXPECT_TRUE(test::decode_all(test::wire(test::with_crc(body)), decoder).empty());
+  EXPECT_EQ(decoder.stats().version_errors, 1U);
+  EXPECT_EQ(decoder.stats().errors(), 1U);
+}
+
 TEST(FrameCodec, TooSmallOutputReturnsZero) {
-  const Frame f = sensor(1, 2, {3, 4, 5, 6});
+  const Frame f = sensor(1, 2, {3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14});
   const std::size_t needed = test::encode(f).size();
   for (std::size_t size = 0; size < needed; ++size) {
     Bytes out(size);
@@ -168,7 +194,10 @@ TEST(FrameCodec, WireLayoutIsLittleEndianWithCrcAndDelimiters) {
   h.role = Role::kDut;
   h.seq = 0x11121314;
   h.uptime_ms = 0x21222324;
-  Bytes hbody{0x03, 0x01, 0x01, 0x14, 0x13, 0x12, 0x11, 0x24, 0x23, 0x22, 0x21};
+  h.plant_id = PlantId::kCartPendulum;
+  h.port_table_hash = 0x31323334;
+  Bytes hbody{0x03, 0x02, 0x01, 0x14, 0x13, 0x12, 0x11, 0x24,
+              0x23, 0x22, 0x21, 0x02, 0x34, 0x33, 0x32, 0x31};
   EXPECT_EQ(test::encode(h), test::wire(test::with_crc(hbody)));
 }
 
@@ -184,12 +213,14 @@ TEST(FrameCodec, DocumentedExampleBytes) {
                                 0x01, 0x02, 0x01, 0x03, 0xC0, 0x7C, 0x01, 0x00};
   EXPECT_EQ(test::encode(actuator(7, 1000, {-16384})), expected_actuator);
 
-  const Bytes expected_heartbeat{0x00, 0x03, 0x03, 0x01, 0x02, 0x2A, 0x01, 0x01,
-                                 0x03, 0x88, 0x13, 0x01, 0x03, 0x6C, 0x6B, 0x00};
+  const Bytes expected_heartbeat{0x00, 0x03, 0x03, 0x02, 0x02, 0x2A, 0x01, 0x01, 0x03, 0x88, 0x13,
+                                 0x01, 0x08, 0x01, 0x78, 0x56, 0x34, 0x12, 0x4D, 0x7A, 0x00};
   Heartbeat hb;
   hb.role = Role::kRig;
   hb.seq = 42;
   hb.uptime_ms = 5000;
+  hb.plant_id = PlantId::kReactionWheelPendulum;
+  hb.port_table_hash = 0x12345678;
   EXPECT_EQ(test::encode(hb), expected_heartbeat);
 }
 

@@ -21,6 +21,8 @@ Bytes heartbeat_body(uint8_t version, uint8_t role) {
   Bytes b{0x03, version, role};
   test::put_le(b, 9, 4);
   test::put_le(b, 1000, 4);
+  b.push_back(static_cast<uint8_t>(PlantId::kCartPendulum));
+  test::put_le(b, 0xA5A5A5A5, 4);
   return b;
 }
 
@@ -91,11 +93,11 @@ TEST(FrameDecoder, ErrorClassification) {
   expect_single_error(test::wire(test::with_crc({})), &S::length_errors, "crc only");
   expect_single_error(test::wire(test::with_crc(sensor_body(0, 0))), &S::length_errors,
                       "sensor 0 channels");
-  expect_single_error(test::wire(test::with_crc(sensor_body(5, 4))), &S::length_errors,
-                      "sensor 5 channels");
-  // Five full channels do not fit the largest chunk at all.
-  expect_single_error(test::wire(test::with_crc(sensor_body(5, 5))), &S::oversize,
-                      "sensor 5 channels, all sent");
+  expect_single_error(test::wire(test::with_crc(sensor_body(kMaxChannels + 1, kMaxChannels))),
+                      &S::length_errors, "sensor 13 channels");
+  // Thirteen full channels do not fit the largest chunk at all.
+  expect_single_error(test::wire(test::with_crc(sensor_body(kMaxChannels + 1, kMaxChannels + 1))),
+                      &S::oversize, "sensor 13 channels, all sent");
   expect_single_error(test::wire(test::with_crc(sensor_body(2, 1))), &S::length_errors,
                       "sensor count/length mismatch");
   expect_single_error(test::wire(test::with_crc(sensor_body(2, 3))), &S::length_errors,
@@ -108,9 +110,9 @@ TEST(FrameDecoder, ErrorClassification) {
                       "actuator 0 channels");
   expect_single_error(test::wire(test::with_crc(actuator_body(3, 4))), &S::length_errors,
                       "actuator mismatch");
-  expect_single_error(test::wire(test::with_crc(actuator_body(9, 9))), &S::length_errors,
-                      "actuator 9 channels");
-  Bytes long_hb = heartbeat_body(1, 0);
+  expect_single_error(test::wire(test::with_crc(actuator_body(13, 13))), &S::length_errors,
+                      "actuator 13 channels");
+  Bytes long_hb = heartbeat_body(kProtocolVersion, 0);
   long_hb.push_back(0x55);
   expect_single_error(test::wire(test::with_crc(long_hb)), &S::length_errors, "heartbeat long");
   expect_single_error(test::wire(test::with_crc({0x03})), &S::length_errors, "heartbeat empty");
@@ -119,16 +121,17 @@ TEST(FrameDecoder, ErrorClassification) {
   expect_single_error(test::wire(test::with_crc({0x04, 1, 2, 3})), &S::unknown_type, "type 4");
   expect_single_error(test::wire(test::with_crc({0xFF})), &S::unknown_type, "type ff");
 
-  expect_single_error(test::wire(test::with_crc(heartbeat_body(2, 0))), &S::version_errors,
-                      "version 2");
+  expect_single_error(test::wire(test::with_crc(heartbeat_body(1, 0))), &S::version_errors,
+                      "version 1");
   expect_single_error(test::wire(test::with_crc(heartbeat_body(0, 1))), &S::version_errors,
                       "version 0");
-  Bytes v2_longer = heartbeat_body(2, 0);
-  v2_longer.insert(v2_longer.end(), {1, 2, 3, 4});
-  expect_single_error(test::wire(test::with_crc(v2_longer)), &S::version_errors,
-                      "version 2, other size");
+  Bytes v3_longer = heartbeat_body(3, 0);
+  v3_longer.insert(v3_longer.end(), {1, 2, 3, 4});
+  expect_single_error(test::wire(test::with_crc(v3_longer)), &S::version_errors,
+                      "version 3, other size");
 
-  expect_single_error(test::wire(test::with_crc(heartbeat_body(1, 2))), &S::value_errors, "role 2");
+  expect_single_error(test::wire(test::with_crc(heartbeat_body(kProtocolVersion, 2))),
+                      &S::value_errors, "role 2");
 
   expect_single_error(Bytes(kMaxEncodedChunkSize + 1, 0x42), &S::oversize, "oversize");
 }

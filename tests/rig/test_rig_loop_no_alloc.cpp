@@ -15,6 +15,7 @@
 #include <variant>
 
 #include "alloc_counter.hpp"
+#include "hil/link/frame_visit.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
@@ -56,10 +57,14 @@ void run_fake_dut(const std::string& tty, std::atomic<bool>& stop) {
   int64_t next = start;
   while (!stop.load()) {
     link.poll([&](const hil::link::Frame& f) {
-      if (const auto* s = std::get_if<hil::link::SensorFrame>(&f)) {
-        last_seq = s->seq;
-        have = true;
-      }
+      hil::link::visit_frame(f, hil::link::Overloaded{
+                                    [&](const hil::link::SensorFrame& s) {
+                                      last_seq = s.seq;
+                                      have = true;
+                                    },
+                                    [](const hil::link::ActuatorFrame&) {},
+                                    [](const hil::link::Heartbeat&) {},
+                                });
     });
     const double t = static_cast<double>(hil::rt::monotonic_ns() - start) * 1e-9;
     if (have && hil::rt::monotonic_ns() >= next && (t < 0.8 || t > 1.2)) {

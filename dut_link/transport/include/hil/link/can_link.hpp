@@ -1,7 +1,7 @@
 #pragma once
 // DutLink over a SocketCAN raw socket (classic CAN or CAN FD), the CAN mapping of can_codec.hpp.
 //
-// - Receive filter: only the 16-ID block of the base (standard IDs, no RTR) and every error frame
+// - Receive filter: only the 32-ID block of the base (standard IDs, no RTR) and every error frame
 //   class reach the socket; IDs outside the block are dropped by the kernel and never counted.
 // - Receive timestamps: SO_TIMESTAMPNS (kernel, CLOCK_REALTIME) converted to CLOCK_MONOTONIC with
 //   the REALTIME - MONOTONIC offset sampled at each receive() call (two vDSO reads, ~50 ns

@@ -1,7 +1,8 @@
 #include "hil/link/can_codec.hpp"
 
 #include <bit>
-#include <variant>
+
+#include "hil/link/frame_visit.hpp"
 
 namespace hil::link {
 namespace {
@@ -34,7 +35,7 @@ constexpr std::size_t sensor_fd_len(std::size_t n) noexcept {
 constexpr std::size_t actuator_fd_len(std::size_t n) noexcept {
   return 9 + 2 * n;
 }
-constexpr std::size_t kHeartbeatFdLen = 10;
+constexpr std::size_t kHeartbeatFdLen = 15;
 
 void start(CanMessage& m, uint32_t id, std::size_t len, bool fd) noexcept {
   m.id = id;
@@ -55,86 +56,114 @@ bool padding_is_zero(const CanMessage& m, std::size_t from) noexcept {
 
 std::size_t can_messages_for(const Frame& f, CanFormat format) noexcept {
   if (format == CanFormat::kFd) return 1;
-  if (const auto* s = std::get_if<SensorFrame>(&f)) return s->channel_count;
-  if (const auto* a = std::get_if<ActuatorFrame>(&f)) return a->channel_count;
-  return 1;
+  return visit_frame(f, Overloaded{
+                            [](const SensorFrame& s) -> std::size_t { return s.channel_count; },
+                            [](const ActuatorFrame& a) -> std::size_t { return a.channel_count; },
+                            [](const Heartbeat&) -> std::size_t { return 2; },
+                        });
 }
+
+namespace {
+
+std::size_t encode_sensor(const SensorFrame& s, uint32_t base, bool fd,
+                          std::span<CanMessage, kMaxCanMessagesPerFrame> out) noexcept {
+  if (!valid_channel_count(s.channel_count)) return 0;
+  const std::size_t n = s.channel_count;
+  if (fd) {
+    CanMessage& m = out[0];
+    start(m, base + static_cast<uint32_t>(CanSlot::kSensor0), sensor_fd_len(n), true);
+    put_le(m.data, 0, s.seq, 4);
+    put_le(m.data, 4, static_cast<uint64_t>(s.rig_time_ns), 8);
+    m.data[12] = s.channel_count;
+    for (std::size_t i = 0; i < n; ++i)
+      put_le(m.data, 13 + 4 * i, static_cast<uint32_t>(s.counts[i]), 4);
+    return 1;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t ch = n - 1 - k;  // highest channel first, channel 0 completes
+    CanMessage& m = out[k];
+    start(m, base + static_cast<uint32_t>(CanSlot::kSensor0) + static_cast<uint32_t>(ch), 8, false);
+    put_le(m.data, 0, s.seq, 4);
+    put_le(m.data, 4, static_cast<uint32_t>(s.counts[ch]), 4);
+  }
+  return n;
+}
+
+std::size_t encode_actuator(const ActuatorFrame& a, uint32_t base, bool fd,
+                            std::span<CanMessage, kMaxCanMessagesPerFrame> out) noexcept {
+  if (!valid_channel_count(a.channel_count)) return 0;
+  const std::size_t n = a.channel_count;
+  if (fd) {
+    CanMessage& m = out[0];
+    start(m, base + static_cast<uint32_t>(CanSlot::kActuator0), actuator_fd_len(n), true);
+    put_le(m.data, 0, a.dut_seq, 4);
+    put_le(m.data, 4, a.sensor_seq, 4);
+    m.data[8] = a.channel_count;
+    for (std::size_t i = 0; i < n; ++i) {
+      put_le(m.data, 9 + 2 * i, static_cast<uint16_t>(clamp_duty(a.duty_q15[i])), 2);
+    }
+    return 1;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t ch = n - 1 - k;
+    CanMessage& m = out[k];
+    start(m, base + static_cast<uint32_t>(CanSlot::kActuator0) + static_cast<uint32_t>(ch), 8,
+          false);
+    put_le(m.data, 0, a.sensor_seq, 4);
+    put_le(m.data, 4, static_cast<uint16_t>(clamp_duty(a.duty_q15[ch])), 2);
+    put_le(m.data, 6, a.dut_seq & 0xFFFFu, 2);
+  }
+  return n;
+}
+
+std::size_t encode_heartbeat(const Heartbeat& h, uint32_t base, bool fd,
+                             std::span<CanMessage, kMaxCanMessagesPerFrame> out) noexcept {
+  if (h.role != Role::kRig && h.role != Role::kDut) return 0;
+  const bool rig = h.role == Role::kRig;
+  const uint32_t id =
+      base + static_cast<uint32_t>(rig ? CanSlot::kHeartbeatRig : CanSlot::kHeartbeatDut);
+  if (fd) {
+    CanMessage& m = out[0];
+    start(m, id, kHeartbeatFdLen, true);
+    m.data[0] = h.protocol_version;
+    m.data[1] = static_cast<uint8_t>(h.role);
+    put_le(m.data, 2, h.seq, 4);
+    put_le(m.data, 6, h.uptime_ms, 4);
+    m.data[10] = static_cast<uint8_t>(h.plant_id);
+    put_le(m.data, 11, h.port_table_hash, 4);
+    return 1;
+  }
+  // Classic: 8 bytes hold no more than the v1 fields, so the extension goes first and the main
+  // message (with the version, checked first by the receiver) completes the heartbeat.
+  CanMessage& ext = out[0];
+  start(ext,
+        base + static_cast<uint32_t>(rig ? CanSlot::kHeartbeatRigExt : CanSlot::kHeartbeatDutExt),
+        8, false);
+  put_le(ext.data, 0, h.seq & 0xFFFFu, 2);
+  ext.data[2] = static_cast<uint8_t>(h.plant_id);
+  put_le(ext.data, 4, h.port_table_hash, 4);
+  CanMessage& m = out[1];
+  start(m, id, 8, false);
+  m.data[0] = h.protocol_version;
+  m.data[1] = static_cast<uint8_t>(h.role);
+  put_le(m.data, 2, h.seq & 0xFFFFu, 2);
+  put_le(m.data, 4, h.uptime_ms, 4);
+  return 2;
+}
+
+}  // namespace
 
 std::size_t encode_can(const Frame& f, const CanMapping& mapping,
                        std::span<CanMessage, kMaxCanMessagesPerFrame> out) noexcept {
   if (!valid_can_id_base(mapping.id_base)) return 0;
   const uint32_t base = mapping.id_base;
   const bool fd = mapping.format == CanFormat::kFd;
-
-  if (const auto* s = std::get_if<SensorFrame>(&f)) {
-    if (!valid_channel_count(s->channel_count)) return 0;
-    const std::size_t n = s->channel_count;
-    if (fd) {
-      CanMessage& m = out[0];
-      start(m, base + static_cast<uint32_t>(CanSlot::kSensor0), sensor_fd_len(n), true);
-      put_le(m.data, 0, s->seq, 4);
-      put_le(m.data, 4, static_cast<uint64_t>(s->rig_time_ns), 8);
-      m.data[12] = s->channel_count;
-      for (std::size_t i = 0; i < n; ++i)
-        put_le(m.data, 13 + 4 * i, static_cast<uint32_t>(s->counts[i]), 4);
-      return 1;
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t ch = n - 1 - k;  // highest channel first, channel 0 completes
-      CanMessage& m = out[k];
-      start(m, base + static_cast<uint32_t>(CanSlot::kSensor0) + static_cast<uint32_t>(ch), 8,
-            false);
-      put_le(m.data, 0, s->seq, 4);
-      put_le(m.data, 4, static_cast<uint32_t>(s->counts[ch]), 4);
-    }
-    return n;
-  }
-
-  if (const auto* a = std::get_if<ActuatorFrame>(&f)) {
-    if (!valid_channel_count(a->channel_count)) return 0;
-    const std::size_t n = a->channel_count;
-    if (fd) {
-      CanMessage& m = out[0];
-      start(m, base + static_cast<uint32_t>(CanSlot::kActuator0), actuator_fd_len(n), true);
-      put_le(m.data, 0, a->dut_seq, 4);
-      put_le(m.data, 4, a->sensor_seq, 4);
-      m.data[8] = a->channel_count;
-      for (std::size_t i = 0; i < n; ++i) {
-        put_le(m.data, 9 + 2 * i, static_cast<uint16_t>(clamp_duty(a->duty_q15[i])), 2);
-      }
-      return 1;
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t ch = n - 1 - k;
-      CanMessage& m = out[k];
-      start(m, base + static_cast<uint32_t>(CanSlot::kActuator0) + static_cast<uint32_t>(ch), 8,
-            false);
-      put_le(m.data, 0, a->sensor_seq, 4);
-      put_le(m.data, 4, static_cast<uint16_t>(clamp_duty(a->duty_q15[ch])), 2);
-      put_le(m.data, 6, a->dut_seq & 0xFFFFu, 2);
-    }
-    return n;
-  }
-
-  const auto& h = std::get<Heartbeat>(f);
-  if (h.role != Role::kRig && h.role != Role::kDut) return 0;
-  const uint32_t id = base + static_cast<uint32_t>(h.role == Role::kRig ? CanSlot::kHeartbeatRig
-                                                                        : CanSlot::kHeartbeatDut);
-  CanMessage& m = out[0];
-  if (fd) {
-    start(m, id, kHeartbeatFdLen, true);
-    m.data[0] = h.protocol_version;
-    m.data[1] = static_cast<uint8_t>(h.role);
-    put_le(m.data, 2, h.seq, 4);
-    put_le(m.data, 6, h.uptime_ms, 4);
-  } else {
-    start(m, id, 8, false);
-    m.data[0] = h.protocol_version;
-    m.data[1] = static_cast<uint8_t>(h.role);
-    put_le(m.data, 2, h.seq & 0xFFFFu, 2);
-    put_le(m.data, 4, h.uptime_ms, 4);
-  }
-  return 1;
+  return visit_frame(f,
+                     Overloaded{
+                         [&](const SensorFrame& s) { return encode_sensor(s, base, fd, out); },
+                         [&](const ActuatorFrame& a) { return encode_actuator(a, base, fd, out); },
+                         [&](const Heartbeat& h) { return encode_heartbeat(h, base, fd, out); },
+                     });
 }
 
 uint32_t CanDecoder::SeqExtender::extend(uint16_t lo) noexcept {
@@ -149,9 +178,10 @@ uint32_t CanDecoder::SeqExtender::extend(uint16_t lo) noexcept {
 }
 
 bool CanDecoder::collect(Assembly& a, uint32_t seq, uint32_t channel, int32_t value) noexcept {
-  const auto bit = static_cast<uint8_t>(1u << channel);
+  const auto bit = static_cast<uint16_t>(1u << channel);
   // A part continues the frame only if it has the same seq and is below every channel so far.
-  const bool continues = a.active && a.seq == seq && a.mask != 0 && bit < (a.mask & -a.mask);
+  const auto lowest = static_cast<uint16_t>(a.mask & (~a.mask + 1u));
+  const bool continues = a.active && a.seq == seq && a.mask != 0 && bit < lowest;
   if (!continues) {
     if (a.active) stats_.incomplete += static_cast<uint64_t>(std::popcount(a.mask));
     a = Assembly{};
@@ -163,7 +193,7 @@ bool CanDecoder::collect(Assembly& a, uint32_t seq, uint32_t channel, int32_t va
   if (channel != 0) return false;
   const int n = std::bit_width(a.mask);
   a.active = false;
-  if (a.mask != static_cast<uint8_t>((1u << n) - 1u)) {
+  if (a.mask != static_cast<uint16_t>((1u << n) - 1u)) {
     stats_.incomplete += static_cast<uint64_t>(std::popcount(a.mask));
     return false;
   }
@@ -247,8 +277,26 @@ bool CanDecoder::feed_actuator(const CanMessage& m, uint32_t channel, Frame& out
   return true;
 }
 
+void CanDecoder::feed_heartbeat_ext(const CanMessage& m, Role role) noexcept {
+  if (m.len != kCanClassicMaxLen) {
+    ++stats_.length_errors;
+    return;
+  }
+  if (m.data[3] != 0) {
+    ++stats_.value_errors;
+    return;
+  }
+  HeartbeatExt& e = heartbeat_ext_[static_cast<std::size_t>(role)];
+  if (e.active) ++stats_.incomplete;  // its main message never came
+  e.active = true;
+  e.seq_lo = static_cast<uint16_t>(get_le(m.data, 0, 2));
+  e.plant_id = static_cast<PlantId>(m.data[2]);  // any value: the receiver judges it
+  e.port_table_hash = static_cast<uint32_t>(get_le(m.data, 4, 4));
+}
+
 bool CanDecoder::feed_heartbeat(const CanMessage& m, Role role, Frame& out) noexcept {
-  // Version first, so a later version's heartbeat of another size is still a version mismatch.
+  // Version first, so another version's heartbeat (v1: one classic message, 12-byte FD) is a
+  // version mismatch whatever its size.
   if (m.len == 0) {
     ++stats_.length_errors;
     return false;
@@ -272,11 +320,23 @@ bool CanDecoder::feed_heartbeat(const CanMessage& m, Role role, Frame& out) noex
   h.role = role;
   auto& ext = heartbeat_seq_[static_cast<std::size_t>(role)];
   if (classic) {
-    h.seq = ext.extend(static_cast<uint16_t>(get_le(m.data, 2, 2)));
+    const auto seq_lo = static_cast<uint16_t>(get_le(m.data, 2, 2));
+    HeartbeatExt& e = heartbeat_ext_[static_cast<std::size_t>(role)];
+    if (!e.active || e.seq_lo != seq_lo) {
+      stats_.incomplete += e.active ? 2u : 1u;  // this message, and a stale extension
+      e.active = false;
+      return false;
+    }
+    e.active = false;
+    h.seq = ext.extend(seq_lo);
     h.uptime_ms = static_cast<uint32_t>(get_le(m.data, 4, 4));
+    h.plant_id = e.plant_id;
+    h.port_table_hash = e.port_table_hash;
   } else {
     h.seq = static_cast<uint32_t>(get_le(m.data, 2, 4));
     h.uptime_ms = static_cast<uint32_t>(get_le(m.data, 6, 4));
+    h.plant_id = static_cast<PlantId>(m.data[10]);
+    h.port_table_hash = static_cast<uint32_t>(get_le(m.data, 11, 4));
   }
   out = h;
   return true;
@@ -298,6 +358,10 @@ bool CanDecoder::feed(const CanMessage& m, Frame& out) noexcept {
     ok = feed_heartbeat(m, Role::kRig, out);
   } else if (slot == static_cast<uint32_t>(CanSlot::kHeartbeatDut)) {
     ok = feed_heartbeat(m, Role::kDut, out);
+  } else if (slot == static_cast<uint32_t>(CanSlot::kHeartbeatRigExt)) {
+    feed_heartbeat_ext(m, Role::kRig);
+  } else if (slot == static_cast<uint32_t>(CanSlot::kHeartbeatDutExt)) {
+    feed_heartbeat_ext(m, Role::kDut);
   } else {
     ++stats_.unknown_id;
   }

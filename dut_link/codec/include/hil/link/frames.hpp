@@ -1,17 +1,23 @@
 #pragma once
-// DUT wire protocol v1: the messages exchanged between the rig and the device under test.
-// The byte layout on the wire is defined in docs/protocol.md and implemented in frame_codec.hpp.
+// DUT wire protocol v2: the messages exchanged between the rig and the device under test.
+// The byte layout on the wire is defined in docs/protocol.md and implemented in frame_codec.hpp
+// (serial) and can_codec.hpp (CAN). Dispatch on a Frame with hil::link::visit_frame
+// (frame_visit.hpp), one handler per type.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <variant>
 
+#include "hil/link/ports.hpp"
+
 namespace hil::link {
 
-inline constexpr uint8_t kProtocolVersion = 1;
-// Encoders per sensor frame / duties per actuator frame.
-inline constexpr std::size_t kMaxChannels = 4;
+// v2: 12 channels (v1: 4), heartbeat carries plant_id and port_table_hash.
+inline constexpr uint8_t kProtocolVersion = 2;
+// Sensor channels per sensor frame / duties per actuator frame. The two-wheeled robot needs 9
+// (2 wheel encoders, 6 MPU6050 axes, a battery ADC); the rest is headroom.
+inline constexpr std::size_t kMaxChannels = 12;
 
 enum class FrameType : uint8_t { kSensor = 0x01, kActuator = 0x02, kHeartbeat = 0x03 };
 enum class Role : uint8_t { kRig = 0, kDut = 1 };
@@ -22,7 +28,7 @@ struct SensorFrame {
   int64_t rig_time_ns = 0;  // rig CLOCK_MONOTONIC when sampled
   uint8_t channel_count =
       0;  // 1..kMaxChannels; channels >= channel_count are not sent (decode as 0)
-  std::array<int32_t, kMaxChannels> counts{};  // wrapping int32 encoder counts
+  std::array<int32_t, kMaxChannels> counts{};  // codes as declared by the plant's ports.hpp table
 
   bool operator==(const SensorFrame&) const = default;
 };
@@ -38,12 +44,16 @@ struct ActuatorFrame {
   bool operator==(const ActuatorFrame&) const = default;
 };
 
-// Both directions, every 100 ms: liveness and protocol version.
+// Both directions, every 100 ms: liveness, protocol version and the port contract.
 struct Heartbeat {
   uint8_t protocol_version = kProtocolVersion;
   Role role = Role::kRig;
   uint32_t seq = 0;        // sender's heartbeat counter, +1 per heartbeat, wraps
   uint32_t uptime_ms = 0;  // sender's time since start, wraps
+  // The plant the sender is built for and hil::link::port_table_hash of its port tables; 0 = not
+  // declared. Any value is carried; judging it is the receiver's business.
+  PlantId plant_id = PlantId::kUndeclared;
+  uint32_t port_table_hash = 0;
 
   bool operator==(const Heartbeat&) const = default;
 };

@@ -12,9 +12,9 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
-#include <variant>
 
 #include "hil/link/can_frame_log.hpp"
+#include "hil/link/frame_visit.hpp"
 
 namespace hil::link {
 namespace {
@@ -49,7 +49,7 @@ CanLink::CanLink(const CanLinkConfig& config)
   if (!valid_can_id_base(config.id_base)) {
     throw std::runtime_error(
         "--can-id-base " + std::to_string(config.id_base) +
-        ": must be a multiple of 16 in 0x000..0x7F0 (16 standard IDs from it)");
+        ": must be a multiple of 32 in 0x000..0x7E0 (32 standard IDs from it)");
   }
   ifreq ifr{};
   if (!fill_ifreq(ifr, config.iface)) {
@@ -212,20 +212,30 @@ bool CanLink::send(const Frame& f) noexcept {
     tx_[tx_head_ % kTxRingMessages] = TxEntry{msgs[i], i + 1 == n};
     ++tx_head_;
   }
-  if (const auto* s = std::get_if<SensorFrame>(&f)) {
-    sent_sensor_ = true;
-    last_sensor_seq_ = s->seq;
-  }
+  visit_frame(f, Overloaded{
+                     [this](const SensorFrame& s) {
+                       sent_sensor_ = true;
+                       last_sensor_seq_ = s.seq;
+                     },
+                     [](const ActuatorFrame&) {},
+                     [](const Heartbeat&) {},
+                 });
   flush();
   return true;
 }
 
 bool CanLink::plausible(const Frame& f) noexcept {
-  const auto* a = std::get_if<ActuatorFrame>(&f);
-  if (a == nullptr || !sent_sensor_) return true;
-  if (last_sensor_seq_ - a->sensor_seq < kSensorSeqWindow) return true;
-  ++can_stats_.implausible_seq;
-  return false;
+  // Only an actuator frame answers a sensor frame we sent; it must answer a recent one.
+  const bool ok = visit_frame(f, Overloaded{
+                                     [](const SensorFrame&) { return true; },
+                                     [this](const ActuatorFrame& a) {
+                                       return !sent_sensor_ ||
+                                              last_sensor_seq_ - a.sensor_seq < kSensorSeqWindow;
+                                     },
+                                     [](const Heartbeat&) { return true; },
+                                 });
+  if (!ok) ++can_stats_.implausible_seq;
+  return ok;
 }
 
 void CanLink::handle_error_frame(uint32_t can_id, const uint8_t* data) noexcept {

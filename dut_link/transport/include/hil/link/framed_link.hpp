@@ -16,6 +16,7 @@
 //   pty slave path whose master went away may later name a different pty.
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -80,7 +81,9 @@ class FramedLink final : public DutLink {
   SerialPort& port() noexcept { return port_; }
 
  private:
-  static constexpr std::size_t kMaxPendingFrames = kTxBufferBytes / kMinEncodedFrameSize;
+  // At least as many entries as the smallest frames that fit the TX ring, rounded up to a power of 2.
+  static constexpr std::size_t kMaxPendingFrames =
+      std::bit_ceil(kTxBufferBytes / kMinEncodedFrameSize);
   static_assert((kTxBufferBytes & (kTxBufferBytes - 1)) == 0, "ring size must be a power of two");
   static_assert((kMaxPendingFrames & (kMaxPendingFrames - 1)) == 0,
                 "frame-end ring size must be a power of two");

@@ -1,6 +1,7 @@
 #include "hil/link/frame_codec.hpp"
 
 #include "hil/link/crc16.hpp"
+#include "hil/link/frame_visit.hpp"
 
 namespace hil::link {
 namespace {
@@ -47,37 +48,42 @@ bool valid_channel_count(uint8_t n) noexcept {
 
 // Type byte + payload into `w`; false if the frame cannot be encoded.
 bool write_body(const Frame& f, Writer& w) noexcept {
-  if (const auto* s = std::get_if<SensorFrame>(&f)) {
-    if (!valid_channel_count(s->channel_count)) return false;
-    w.u8(static_cast<uint8_t>(FrameType::kSensor));
-    w.u32(s->seq);
-    w.u64(static_cast<uint64_t>(s->rig_time_ns));
-    w.u8(s->channel_count);
-    for (std::size_t i = 0; i < s->channel_count; ++i) w.u32(static_cast<uint32_t>(s->counts[i]));
-    return true;
-  }
-  if (const auto* a = std::get_if<ActuatorFrame>(&f)) {
-    if (!valid_channel_count(a->channel_count)) return false;
-    w.u8(static_cast<uint8_t>(FrameType::kActuator));
-    w.u32(a->dut_seq);
-    w.u32(a->sensor_seq);
-    w.u8(a->channel_count);
-    for (std::size_t i = 0; i < a->channel_count; ++i) {
-      const int16_t duty = a->duty_q15[i] < -kDutyQ15Max ? -kDutyQ15Max : a->duty_q15[i];
-      w.u16(static_cast<uint16_t>(duty));
-    }
-    return true;
-  }
-  if (const auto* h = std::get_if<Heartbeat>(&f)) {
-    if (h->role != Role::kRig && h->role != Role::kDut) return false;
-    w.u8(static_cast<uint8_t>(FrameType::kHeartbeat));
-    w.u8(h->protocol_version);
-    w.u8(static_cast<uint8_t>(h->role));
-    w.u32(h->seq);
-    w.u32(h->uptime_ms);
-    return true;
-  }
-  return false;
+  return visit_frame(f, Overloaded{
+                            [&](const SensorFrame& s) {
+                              if (!valid_channel_count(s.channel_count)) return false;
+                              w.u8(static_cast<uint8_t>(FrameType::kSensor));
+                              w.u32(s.seq);
+                              w.u64(static_cast<uint64_t>(s.rig_time_ns));
+                              w.u8(s.channel_count);
+                              for (std::size_t i = 0; i < s.channel_count; ++i)
+                                w.u32(static_cast<uint32_t>(s.counts[i]));
+                              return true;
+                            },
+                            [&](const ActuatorFrame& a) {
+                              if (!valid_channel_count(a.channel_count)) return false;
+                              w.u8(static_cast<uint8_t>(FrameType::kActuator));
+                              w.u32(a.dut_seq);
+                              w.u32(a.sensor_seq);
+                              w.u8(a.channel_count);
+                              for (std::size_t i = 0; i < a.channel_count; ++i) {
+                                const int16_t duty =
+                                    a.duty_q15[i] < -kDutyQ15Max ? -kDutyQ15Max : a.duty_q15[i];
+                                w.u16(static_cast<uint16_t>(duty));
+                              }
+                              return true;
+                            },
+                            [&](const Heartbeat& h) {
+                              if (h.role != Role::kRig && h.role != Role::kDut) return false;
+                              w.u8(static_cast<uint8_t>(FrameType::kHeartbeat));
+                              w.u8(h.protocol_version);
+                              w.u8(static_cast<uint8_t>(h.role));
+                              w.u32(h.seq);
+                              w.u32(h.uptime_ms);
+                              w.u8(static_cast<uint8_t>(h.plant_id));
+                              w.u32(h.port_table_hash);
+                              return true;
+                            },
+                        });
 }
 
 }  // namespace
@@ -171,6 +177,8 @@ bool FrameDecoder::finish_chunk(Frame& out) noexcept {
       h.role = static_cast<Role>(role);
       h.seq = r.u32();
       h.uptime_ms = r.u32();
+      h.plant_id = static_cast<PlantId>(r.u8());  // any value: the receiver judges it
+      h.port_table_hash = r.u32();
       out = h;
       ++stats_.frames_ok;
       return true;

@@ -1,9 +1,10 @@
 #pragma once
-// Frame <-> bytes on the wire (protocol v1, docs/protocol.md).
+// Frame <-> bytes on the wire (protocol v2, docs/protocol.md).
 // Wire: 0x00, COBS(type byte + little-endian payload + CRC-16/CCITT-FALSE over type+payload,
 // little-endian), 0x00. The leading 0x00 makes the receiver resynchronise after a truncated frame
 // or garbage; two 0x00 in a row are an empty chunk and ignored.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -17,7 +18,8 @@ namespace hil::link {
 // Payload sizes (after the type byte, before the CRC).
 inline constexpr std::size_t kSensorPayloadFixedSize = 13;   // seq, rig_time_ns, channel_count
 inline constexpr std::size_t kActuatorPayloadFixedSize = 9;  // dut_seq, sensor_seq, channel_count
-inline constexpr std::size_t kHeartbeatPayloadSize = 10;     // version, role, seq, uptime_ms
+// version, role, seq, uptime_ms, plant_id, port_table_hash
+inline constexpr std::size_t kHeartbeatPayloadSize = 15;
 inline constexpr std::size_t kCrcSize = 2;
 // Largest unstuffed frame: type + sensor payload with kMaxChannels counts + CRC.
 inline constexpr std::size_t kMaxRawFrameSize =
@@ -26,9 +28,12 @@ inline constexpr std::size_t kMaxRawFrameSize =
 inline constexpr std::size_t kMaxEncodedChunkSize = cobs_max_encoded_size(kMaxRawFrameSize);
 // Worst case on the wire, including the leading and trailing 0x00.
 inline constexpr std::size_t kMaxEncodedFrameSize = kMaxEncodedChunkSize + 2;
-// Smallest frame on the wire (a heartbeat), including both delimiters.
-inline constexpr std::size_t kMinEncodedFrameSize =
-    cobs_max_encoded_size(1 + kHeartbeatPayloadSize + kCrcSize) + 2;
+// Smallest frame on the wire, including both delimiters: since v2 a one-channel actuator frame
+// (14 raw bytes; a heartbeat has 18). COBS adds exactly one byte to a chunk this short.
+inline constexpr std::size_t kMinRawFrameSize =
+    std::min({1 + kSensorPayloadFixedSize + 4 + kCrcSize, 1 + kActuatorPayloadFixedSize + 2 + kCrcSize,
+              1 + kHeartbeatPayloadSize + kCrcSize});
+inline constexpr std::size_t kMinEncodedFrameSize = kMinRawFrameSize + 1 + 2;
 
 // Writes the complete wire form of `f` (both delimiters) into `out`. Returns the bytes written, or
 // 0 if `out` is too small, channel_count is outside 1..kMaxChannels or a heartbeat's role is not
