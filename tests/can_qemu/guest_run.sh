@@ -77,12 +77,12 @@ ip link add dev vcan1 type vcan && ip link set vcan1 mtu 72 && ip link set vcan1
 (
   wait_started $out/s3_rig.log || exit 1
   sleep 1
-  i=0; while [ $i -lt 10 ]; do cansend vcan1 10A#0102030405060708; i=$((i+1)); done   # reserved ID
-  i=0; while [ $i -lt 10 ]; do cansend vcan1 104#0102; i=$((i+1)); done               # actuator, 2 bytes
-  i=0; while [ $i -lt 5 ]; do cansend vcan1 109#0201000000000000; i=$((i+1)); done   # heartbeat v2
-  i=0; while [ $i -lt 5 ]; do cansend vcan1 109#0100000000000000; i=$((i+1)); done   # DUT heartbeat, role rig
-  i=0; while [ $i -lt 10 ]; do cansend vcan1 104#FFFFFF7F00400000; i=$((i+1)); done   # actuator, seq never sent
-  cangen vcan1 -I 10F -L r -D r -g 1 -n 200              # reserved in-block ID: 200 unknown IDs
+  i=0; while [ $i -lt 10 ]; do cansend vcan1 11C#0102030405060708; i=$((i+1)); done   # reserved ID
+  i=0; while [ $i -lt 10 ]; do cansend vcan1 10C#0102; i=$((i+1)); done               # actuator, 2 bytes
+  i=0; while [ $i -lt 5 ]; do cansend vcan1 119#0101000000000000; i=$((i+1)); done   # heartbeat v1
+  i=0; while [ $i -lt 5 ]; do cansend vcan1 119#0200000000000000; i=$((i+1)); done   # DUT heartbeat, role rig
+  i=0; while [ $i -lt 10 ]; do cansend vcan1 10C#FFFFFF7F00400000; i=$((i+1)); done   # actuator, seq never sent
+  cangen vcan1 -I 11F -L r -D r -g 1 -n 200              # reserved in-block ID: 200 unknown IDs
   cangen vcan1 -e -I r -L r -D r -g 1 -n 1500            # random extended IDs: the kernel filter drops them
 ) &
 inj=$!

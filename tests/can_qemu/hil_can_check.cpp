@@ -1,10 +1,11 @@
 // hil-can-check: the verdicts inside the qemu guest (built static: the guest has only busybox).
 //   hil-can-check json FILE PATH<OP>VALUE ...   OP: < <= > >= == (PATH: a.b.c into the JSON)
 //   hil-can-check logs CANDUMP_LOG RIG_LOG ID_BASE
-//     Every data message of the 16-ID block in the rig's log is in candump's, ID by ID in the
-//     same order with the same bytes (each ID has one sender, so per-ID order is the bus order);
-//     candump may only have more after the rig's last message (the rig stopped reading); prints
-//     the largest timestamp difference. Exit 0 = pass, 1 = fail (with a reason), 2 = usage.
+//     Every data message of the ID block (hil::link::kCanIdBlockSize IDs from ID_BASE) in the
+//     rig's log is in candump's, ID by ID in the same order with the same bytes (each ID has one
+//     sender, so per-ID order is the bus order); candump may only have more after the rig's last
+//     message (the rig stopped reading); prints the largest timestamp difference.
+//     Exit 0 = pass, 1 = fail (with a reason), 2 = usage.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +14,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "hil/link/can_codec.hpp"
 
 namespace {
 
@@ -83,7 +86,7 @@ bool load_log(const std::string& file, uint32_t base, std::map<uint32_t, std::ve
     const std::size_t hash = f.find('#');
     if (hash != 3) continue;  // extended IDs, error frames
     const auto id = static_cast<uint32_t>(std::stoul(f.substr(0, 3), nullptr, 16));
-    if (id < base || id >= base + 16) continue;
+    if (id < base || id >= base + hil::link::kCanIdBlockSize) continue;
     out[id].push_back(Entry{t, f.substr(hash + 1)});
     ++total;
   }
@@ -97,7 +100,7 @@ int check_logs(const std::string& candump, const std::string& rig, uint32_t base
   if (!load_log(rig, base, b, nb)) return fail("cannot read " + rig);
   std::printf(
       "hil-can-check: candump %zu messages, rig log %zu messages in the block 0x%03X..0x%03X\n", na,
-      nb, base, base + 15);
+      nb, base, base + hil::link::kCanIdBlockSize - 1);
   if (nb == 0) return fail("the rig logged nothing");
   // The rig stops reading when its loop ends, the DUT keeps sending until it is stopped: candump
   // may hold more messages after the rig's last one, never fewer or different ones before it.

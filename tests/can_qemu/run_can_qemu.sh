@@ -160,7 +160,7 @@ rig = list(can.CanutilsLogReader(out + "/s1_rig_can.log"))
 dump_files = glob.glob(out + "/s1_candump/candump-*.log")
 if not dump_files:
     sys.exit("python-can check: no candump log in " + out)
-dump = [m for m in can.CanutilsLogReader(dump_files[0]) if 0x100 <= m.arbitration_id < 0x110 and not m.is_error_frame]
+dump = [m for m in can.CanutilsLogReader(dump_files[0]) if 0x100 <= m.arbitration_id < 0x120 and not m.is_error_frame]
 rig = [m for m in rig if not m.is_error_frame]
 if not rig:
     sys.exit("python-can check: empty rig log")

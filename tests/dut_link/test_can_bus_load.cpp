@@ -31,10 +31,12 @@ TEST(CanBusLoad, DefaultTrafficAtFiveHundredKilobitNeedsSixtyPercent) {
       cfg;  // classic, 2 sensor channels at 1 kHz, 1 actuator at 200 Hz, 10 Hz heartbeats
   cfg.bitrate = 500000;
   const CanBusLoad l = estimate_can_bus_load(cfg);
-  // (2000 + 200 + 10 + 10) frames/s x 135 bits / 500 kbit/s
-  EXPECT_NEAR(l.load, 2220.0 * 135.0 / 500000.0, 1e-9);
+  // (2000 + 200 + 2 x 10 + 2 x 10) frames/s x 135 bits / 500 kbit/s (v2: a classic heartbeat is
+  // two messages)
+  EXPECT_NEAR(l.load, 2240.0 * 135.0 / 500000.0, 1e-9);
   ASSERT_EQ(l.streams.size(), 4u);
   EXPECT_DOUBLE_EQ(l.streams[0].messages_per_s, 2000.0);
+  EXPECT_DOUBLE_EQ(l.streams[2].messages_per_s, 20.0);
   cfg.bitrate = 250000;
   EXPECT_GT(estimate_can_bus_load(cfg).load, 1.0);
   cfg.format = CanFormat::kFd;
@@ -43,6 +45,9 @@ TEST(CanBusLoad, DefaultTrafficAtFiveHundredKilobitNeedsSixtyPercent) {
   const CanBusLoad fd = estimate_can_bus_load(cfg);
   EXPECT_LT(fd.load, l.load);
   EXPECT_DOUBLE_EQ(fd.streams[0].messages_per_s, 1000.0);
+  EXPECT_DOUBLE_EQ(fd.streams[3].messages_per_s, 10.0);
+  EXPECT_EQ(fd.streams[3].bits.nominal_bits, can_frame_bits_worst_case(16, true).nominal_bits);
+  EXPECT_EQ(fd.streams[3].bits.data_bits, can_frame_bits_worst_case(16, true).data_bits);
 }
 
 TEST(CanFrameLog, LinesAreInCandumpLogFormat) {

@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "hil/link/frame_codec.hpp"
+
 namespace hil::link {
 namespace {
 
@@ -42,12 +44,15 @@ CanBusLoad estimate_can_bus_load(const CanTrafficConfig& cfg) {
   const bool fd = cfg.format == CanFormat::kFd;
   const double nominal = cfg.bitrate;
   const double data_rate = cfg.data_bitrate == 0 ? nominal : cfg.data_bitrate;
-  // Payload lengths per message (classic: 8 bytes; FD: padded serial payload, section 13).
-  const std::size_t sensor_len = fd ? can_fd_padded_len(13 + 4 * cfg.sensor_channels) : 8;
-  const std::size_t actuator_len = fd ? can_fd_padded_len(9 + 2 * cfg.actuator_channels) : 8;
-  const std::size_t heartbeat_len = fd ? can_fd_padded_len(10) : 8;
+  // Payload lengths per message (classic: 8 bytes; FD: padded serial payload, "CAN mapping").
+  const std::size_t sensor_len =
+      fd ? can_fd_padded_len(kSensorPayloadFixedSize + 4 * cfg.sensor_channels) : 8;
+  const std::size_t actuator_len =
+      fd ? can_fd_padded_len(kActuatorPayloadFixedSize + 2 * cfg.actuator_channels) : 8;
+  const std::size_t heartbeat_len = fd ? can_fd_padded_len(kHeartbeatPayloadSize) : 8;
   const double sensor_msgs = fd ? 1.0 : static_cast<double>(cfg.sensor_channels);
   const double actuator_msgs = fd ? 1.0 : static_cast<double>(cfg.actuator_channels);
+  const double heartbeat_msgs = fd ? 1.0 : 2.0;  // classic: extension + main message
 
   CanBusLoad out;
   const auto add = [&](const char* name, double per_s, std::size_t len) {
@@ -61,8 +66,8 @@ CanBusLoad estimate_can_bus_load(const CanTrafficConfig& cfg) {
   };
   add("sensor (rig -> DUT)", cfg.sensor_rate_hz * sensor_msgs, sensor_len);
   add("actuator (DUT -> rig)", cfg.actuator_rate_hz * actuator_msgs, actuator_len);
-  add("heartbeat rig", cfg.heartbeat_rate_hz, heartbeat_len);
-  add("heartbeat DUT", cfg.heartbeat_rate_hz, heartbeat_len);
+  add("heartbeat rig", cfg.heartbeat_rate_hz * heartbeat_msgs, heartbeat_len);
+  add("heartbeat DUT", cfg.heartbeat_rate_hz * heartbeat_msgs, heartbeat_len);
   return out;
 }
 
