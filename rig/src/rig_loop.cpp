@@ -46,49 +46,50 @@ void RigLoop::emit(RigEventKind kind, int64_t now_ns, int64_t value) noexcept {
 
 void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
   const int64_t now_ns = rx_time_ns;
-  link::visit_frame(
-      frame,
-      link::Overloaded{
-          [&](const link::ActuatorFrame& a) {
-            ++results_.actuator_frames;
-            const std::size_t n = std::min<std::size_t>(a.channel_count, plant_.actuator_count());
-            for (std::size_t i = 0; i < n; ++i) duty_[i] = link::duty_from_q15(a.duty_q15[i]);
-            // Lost actuator frames: forward jumps of dut_seq (a jump backwards is a restarted DUT).
-            if (have_dut_seq_) {
-              const uint32_t d = a.dut_seq - last_dut_seq_;
-              if (d > 1 && d < (1u << 31)) actuator_lost_ += d - 1;
-            }
-            have_dut_seq_ = true;
-            last_dut_seq_ = a.dut_seq;
-            // The DUT's control period: time between consecutive actuator frames (rig receive
-            // times).
-            if (results_.actuator_frames > 1) interval_dut_period_.add(now_ns - last_actuator_ns_);
-            const SentFrame& sent = sent_[a.sensor_seq % sent_.size()];
-            if (sent.sent_ns >= 0 && sent.seq == a.sensor_seq) {
-              last_dut_latency_ns_ = now_ns - sent.sent_ns;
-              results_.dut_latency.record(last_dut_latency_ns_);
-              interval_dut_latency_.add(last_dut_latency_ns_);
-            } else {
-              ++results_
-                    .unmatched_actuator_frames;  // answers a frame we never sent, or one too old
-            }
-            if (results_.actuator_frames == 1) emit(RigEventKind::kDutFirstFrame, now_ns);
-            if (!dut_alive_ && results_.actuator_frames > 1) {
-              emit(RigEventKind::kDutBack, now_ns, now_ns - last_actuator_ns_);
-            }
-            dut_alive_ = true;
-            last_actuator_ns_ = now_ns;
-            if (!results_.plant_started) {
-              results_.plant_started = true;
-              started_flag_.store(true, std::memory_order_release);
-              emit(RigEventKind::kPlantStarted, now_ns);
-            }
-          },
-          [&](const link::Heartbeat&) { ++results_.heartbeats_received; },
-          // Sensor frames from the DUT side make no sense; the codec counts them as received
-          // frames.
-          [](const link::SensorFrame&) {},
-      });
+  // One handler per frame type; only an actuator frame goes on below.
+  using ActuatorPtr = const link::ActuatorFrame*;
+  const ActuatorPtr a = link::visit_frame(
+      frame, link::Overloaded{
+                 [](const link::ActuatorFrame& f) -> ActuatorPtr { return &f; },
+                 [this](const link::Heartbeat&) -> ActuatorPtr {
+                   ++results_.heartbeats_received;
+                   return nullptr;
+                 },
+                 // From the DUT side it makes no sense; the codec counts it as a received frame.
+                 [](const link::SensorFrame&) -> ActuatorPtr { return nullptr; },
+             });
+  if (a == nullptr) return;
+  ++results_.actuator_frames;
+  const std::size_t n = std::min<std::size_t>(a->channel_count, plant_.actuator_count());
+  for (std::size_t i = 0; i < n; ++i) duty_[i] = link::duty_from_q15(a->duty_q15[i]);
+  // Lost actuator frames: forward jumps of dut_seq (a jump backwards is a restarted DUT).
+  if (have_dut_seq_) {
+    const uint32_t d = a->dut_seq - last_dut_seq_;
+    if (d > 1 && d < (1u << 31)) actuator_lost_ += d - 1;
+  }
+  have_dut_seq_ = true;
+  last_dut_seq_ = a->dut_seq;
+  // The DUT's control period: time between consecutive actuator frames (rig receive times).
+  if (results_.actuator_frames > 1) interval_dut_period_.add(now_ns - last_actuator_ns_);
+  const SentFrame& sent = sent_[a->sensor_seq % sent_.size()];
+  if (sent.sent_ns >= 0 && sent.seq == a->sensor_seq) {
+    last_dut_latency_ns_ = now_ns - sent.sent_ns;
+    results_.dut_latency.record(last_dut_latency_ns_);
+    interval_dut_latency_.add(last_dut_latency_ns_);
+  } else {
+    ++results_.unmatched_actuator_frames;  // answers a frame we never sent, or one too old
+  }
+  if (results_.actuator_frames == 1) emit(RigEventKind::kDutFirstFrame, now_ns);
+  if (!dut_alive_ && results_.actuator_frames > 1) {
+    emit(RigEventKind::kDutBack, now_ns, now_ns - last_actuator_ns_);
+  }
+  dut_alive_ = true;
+  last_actuator_ns_ = now_ns;
+  if (!results_.plant_started) {
+    results_.plant_started = true;
+    started_flag_.store(true, std::memory_order_release);
+    emit(RigEventKind::kPlantStarted, now_ns);
+  }
 }
 
 void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {

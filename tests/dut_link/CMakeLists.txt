@@ -32,3 +32,20 @@ add_test(NAME CodecFreestanding.NoHeapNoThrowNoIo
                  "-DOBJECTS=$<TARGET_OBJECTS:hil_codec_freestanding>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_codec_symbols.cmake)
 set_tests_properties(CodecFreestanding.NoHeapNoThrowNoIo PROPERTIES LABELS dut_link)
+
+# visit_frame dispatch: a generic handler or a missing one does not compile (the output must name
+# the reason; a complete visitor is the control).
+set(HIL_VISIT_PROBE ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+    -I${PROJECT_SOURCE_DIR}/dut_link/codec/include)
+add_test(NAME CodecVisit.CompleteHandlersCompile
+         COMMAND ${HIL_VISIT_PROBE} ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/complete_handlers.cpp)
+add_test(NAME CodecVisit.GenericHandlerDoesNotCompile
+         COMMAND ${HIL_VISIT_PROBE} ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/generic_handler.cpp)
+set_tests_properties(CodecVisit.GenericHandlerDoesNotCompile PROPERTIES
+                     PASS_REGULAR_EXPRESSION "no generic \\(auto\\) handler")
+add_test(NAME CodecVisit.MissingHandlerDoesNotCompile
+         COMMAND ${HIL_VISIT_PROBE} ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/missing_handler.cpp)
+set_tests_properties(CodecVisit.MissingHandlerDoesNotCompile PROPERTIES
+                     PASS_REGULAR_EXPRESSION "invoke_result.*ActuatorFrame")
+set_tests_properties(CodecVisit.CompleteHandlersCompile CodecVisit.GenericHandlerDoesNotCompile
+                     CodecVisit.MissingHandlerDoesNotCompile PROPERTIES LABELS dut_link)
