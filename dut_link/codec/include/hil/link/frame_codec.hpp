@@ -31,8 +31,8 @@ inline constexpr std::size_t kMaxEncodedFrameSize = kMaxEncodedChunkSize + 2;
 // Smallest frame on the wire, including both delimiters: since v2 a one-channel actuator frame
 // (14 raw bytes; a heartbeat has 18). COBS adds exactly one byte to a chunk this short.
 inline constexpr std::size_t kMinRawFrameSize =
-    std::min({1 + kSensorPayloadFixedSize + 4 + kCrcSize, 1 + kActuatorPayloadFixedSize + 2 + kCrcSize,
-              1 + kHeartbeatPayloadSize + kCrcSize});
+    std::min({1 + kSensorPayloadFixedSize + 4 + kCrcSize,
+              1 + kActuatorPayloadFixedSize + 2 + kCrcSize, 1 + kHeartbeatPayloadSize + kCrcSize});
 inline constexpr std::size_t kMinEncodedFrameSize = kMinRawFrameSize + 1 + 2;
 
 // Writes the complete wire form of `f` (both delimiters) into `out`. Returns the bytes written, or

@@ -81,7 +81,7 @@ class FramedLink final : public DutLink {
   SerialPort& port() noexcept { return port_; }
 
  private:
-  // At least as many entries as the smallest frames that fit the TX ring, rounded up to a power of 2.
+  // As many entries as the smallest frames that fit the TX ring, rounded up to a power of 2.
   static constexpr std::size_t kMaxPendingFrames =
       std::bit_ceil(kTxBufferBytes / kMinEncodedFrameSize);
   static_assert((kTxBufferBytes & (kTxBufferBytes - 1)) == 0, "ring size must be a power of two");
