@@ -5,6 +5,7 @@
 #include <random>
 
 #include "hil/link/can_codec.hpp"
+#include "hil/link/frame_visit.hpp"
 
 namespace {
 
@@ -332,15 +333,14 @@ TEST(CanCodec, RandomMessagesAreAllAccountedFor) {
     if (rng() % 2 == 0) m.data[0] = kProtocolVersion;
     Frame f;
     if (d.feed(m, f)) {
+      // Messages the frame took: classic one per channel, heartbeat extension + main; FD one.
       const bool classic = m.len == 8;
-      if (classic && std::holds_alternative<SensorFrame>(f))
-        parts_in_frames += std::get<SensorFrame>(f).channel_count;
-      else if (classic && std::holds_alternative<ActuatorFrame>(f))
-        parts_in_frames += std::get<ActuatorFrame>(f).channel_count;
-      else if (classic && std::holds_alternative<Heartbeat>(f))
-        parts_in_frames += 2;  // extension + main message
-      else
-        parts_in_frames += 1;
+      parts_in_frames += visit_frame(
+          f, Overloaded{
+                 [&](const SensorFrame& s) -> uint64_t { return classic ? s.channel_count : 1; },
+                 [&](const ActuatorFrame& a) -> uint64_t { return classic ? a.channel_count : 1; },
+                 [&](const Heartbeat&) -> uint64_t { return classic ? 2 : 1; },
+             });
     }
   }
   const auto& s = d.stats();
