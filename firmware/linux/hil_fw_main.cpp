@@ -17,6 +17,7 @@
 
 #include "hil/fw/controller.hpp"
 #include "hil/link/can_link.hpp"
+#include "hil/link/frame_visit.hpp"
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/plant/registry.hpp"
@@ -137,12 +138,19 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
     if (first_output_ns == 0) first_output_ns = monotonic_ns();
   };
   auto on_frame = [&](const hil::link::Frame& frame) {
-    if (const auto* s = std::get_if<hil::link::SensorFrame>(&frame)) {
-      controller.on_sensor(s->seq, std::span<const int32_t>(s->counts.data(), s->channel_count));
-      if (controller.has_sensor() && sensor_trigger && s->seq % opt.sensor_divider == 0) {
-        send_output();
-      }
-    }
+    hil::link::visit_frame(
+        frame,
+        hil::link::Overloaded{
+            [&](const hil::link::SensorFrame& s) {
+              controller.on_sensor(s.seq,
+                                   std::span<const int32_t>(s.counts.data(), s.channel_count));
+              if (controller.has_sensor() && sensor_trigger && s.seq % opt.sensor_divider == 0) {
+                send_output();
+              }
+            },
+            [](const hil::link::ActuatorFrame&) {},
+            [](const hil::link::Heartbeat&) {},
+        });
     last_rig_frame_ns = monotonic_ns();
   };
 
