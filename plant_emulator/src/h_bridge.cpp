@@ -7,10 +7,8 @@
 
 namespace hil::plant {
 
-HBridge::HBridge(const HBridgeParams& params)
-    : params_(params),
-      supply_V_(params.supply_V),
-      dead_time_duty_(params.dead_time_s * params.pwm_frequency_hz) {
+HBridgeModel::HBridgeModel(const HBridgeParams& params)
+    : params_(params), dead_time_duty_(params.dead_time_s * params.pwm_frequency_hz) {
   // Negated comparisons so that NaN is rejected too.
   if (!(params.supply_V > 0.0 && params.supply_V <= 1000.0)) {
     throw std::invalid_argument("HBridgeParams: supply_V = " + std::to_string(params.supply_V) +
@@ -38,7 +36,7 @@ HBridge::HBridge(const HBridgeParams& params)
   }
 }
 
-double HBridge::effective_duty_for(double duty) const noexcept {
+double HBridgeModel::effective_duty_for(double duty) const noexcept {
   // A NaN from a broken controller must not reach the integrator: treat it as "off".
   const double saturated =
       std::isnan(duty) ? 0.0 : std::clamp(duty, -params_.max_duty, params_.max_duty);
@@ -47,14 +45,22 @@ double HBridge::effective_duty_for(double duty) const noexcept {
   return std::copysign(std::max(0.0, magnitude - dead_time_duty_), saturated);
 }
 
-double HBridge::set_duty(double duty) noexcept {
-  duty_ = std::isnan(duty) ? 0.0 : std::clamp(duty, -params_.max_duty, params_.max_duty);
-  effective_duty_ = effective_duty_for(duty_);
-  return duty_;
+HBridgeState HBridgeModel::initial_state() const noexcept {
+  HBridgeState state;
+  state.supply_V_ = params_.supply_V;
+  set_duty(state, 0.0);
+  return state;
 }
 
-void HBridge::set_supply_V(double supply_V) noexcept {
-  if (std::isfinite(supply_V) && supply_V >= 0.0) supply_V_ = supply_V;
+double HBridgeModel::set_duty(HBridgeState& state, double duty) const noexcept {
+  state.duty_ = std::isnan(duty) ? 0.0 : std::clamp(duty, -params_.max_duty, params_.max_duty);
+  state.effective_duty_ = effective_duty_for(state.duty_);
+  state.open_circuit_ = open_circuit_for(state.effective_duty_);
+  return state.duty_;
+}
+
+void HBridgeModel::set_supply_V(HBridgeState& state, double supply_V) const noexcept {
+  if (std::isfinite(supply_V) && supply_V >= 0.0) state.supply_V_ = supply_V;
 }
 
 }  // namespace hil::plant

@@ -20,7 +20,7 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 double accel_lsb_per_g(double full_scale_g) {
   if (full_scale_g == 2.0 || full_scale_g == 4.0 || full_scale_g == 8.0 || full_scale_g == 16.0) {
-    return Mpu6050Imu::kAccelLsbPerGAt2g * 2.0 / full_scale_g;
+    return Mpu6050Model::kAccelLsbPerGAt2g * 2.0 / full_scale_g;
   }
   reject("accel_full_scale_g", full_scale_g, "2 | 4 | 8 | 16");
 }
@@ -51,14 +51,13 @@ const Mpu6050Params& validated(const Mpu6050Params& p) {
 
 }  // namespace
 
-Mpu6050Imu::Mpu6050Imu(const Mpu6050Params& params)
+Mpu6050Model::Mpu6050Model(const Mpu6050Params& params)
     : params_(validated(params)),
       accel_lsb_per_m_s2_(accel_lsb_per_g(params.accel_full_scale_g) / params.gravity_m_s2),
       gyro_lsb_per_rad_s_(gyro_lsb_per_dps(params.gyro_full_scale_dps) * kDegPerRad),
       accel_noise_std_m_s2_(0.0),
       gyro_noise_std_rad_s_(0.0),
-      sample_period_s_(1.0 / params.sample_rate_hz),
-      noise_(params.noise_seed) {
+      sample_period_s_(1.0 / params.sample_rate_hz) {
   const double bandwidth_hz =
       params.noise_bandwidth_hz > 0.0 ? params.noise_bandwidth_hz : 0.5 * params.sample_rate_hz;
   accel_noise_std_m_s2_ =
@@ -66,7 +65,7 @@ Mpu6050Imu::Mpu6050Imu(const Mpu6050Params& params)
   gyro_noise_std_rad_s_ = params.gyro_noise_density_dps_rtHz / kDegPerRad * std::sqrt(bandwidth_hz);
 }
 
-std::int16_t Mpu6050Imu::to_register(double value, double lsb_per_unit) noexcept {
+std::int16_t Mpu6050Model::to_register(double value, double lsb_per_unit) noexcept {
   const double counts = std::round(value * lsb_per_unit);
   if (std::isnan(counts)) return 0;
   if (counts >= 32767.0) return 32767;
@@ -74,31 +73,38 @@ std::int16_t Mpu6050Imu::to_register(double value, double lsb_per_unit) noexcept
   return static_cast<std::int16_t>(counts);
 }
 
-void Mpu6050Imu::sample(const std::array<double, 3>& specific_force_m_s2,
-                        const std::array<double, 3>& angular_rate_rad_s) noexcept {
+void Mpu6050Model::sample(Mpu6050State& state, const std::array<double, 3>& specific_force_m_s2,
+                          const std::array<double, 3>& angular_rate_rad_s) const noexcept {
   for (std::size_t axis = 0; axis < 3; ++axis) {
     const double accel = specific_force_m_s2[axis] +
                          params_.accel_bias_g[axis] * params_.gravity_m_s2 +
-                         noise_.sample(accel_noise_std_m_s2_);
+                         state.noise_.sample(accel_noise_std_m_s2_);
     const double rate = angular_rate_rad_s[axis] + params_.gyro_bias_dps[axis] / kDegPerRad +
-                        noise_.sample(gyro_noise_std_rad_s_);
-    accel_raw_[axis] = to_register(accel, accel_lsb_per_m_s2_);
-    gyro_raw_[axis] = to_register(rate, gyro_lsb_per_rad_s_);
+                        state.noise_.sample(gyro_noise_std_rad_s_);
+    state.accel_raw_[axis] = to_register(accel, accel_lsb_per_m_s2_);
+    state.gyro_raw_[axis] = to_register(rate, gyro_lsb_per_rad_s_);
   }
 }
 
-void Mpu6050Imu::update(double time_s, const std::array<double, 3>& specific_force_m_s2,
-                        const std::array<double, 3>& angular_rate_rad_s) noexcept {
-  if (!sample_due(time_s)) return;
-  sample(specific_force_m_s2, angular_rate_rad_s);
-  next_sample_s_ = (std::floor(time_s / sample_period_s_ + 1e-9) + 1.0) * sample_period_s_;
+void Mpu6050Model::update(Mpu6050State& state, double time_s,
+                          const std::array<double, 3>& specific_force_m_s2,
+                          const std::array<double, 3>& angular_rate_rad_s) const noexcept {
+  if (!sample_due(state, time_s)) return;
+  sample(state, specific_force_m_s2, angular_rate_rad_s);
+  state.next_sample_s_ = (std::floor(time_s / sample_period_s_ + 1e-9) + 1.0) * sample_period_s_;
 }
 
-void Mpu6050Imu::reset() noexcept {
-  accel_raw_ = {};
-  gyro_raw_ = {};
-  next_sample_s_ = 0.0;
-  noise_.reseed(params_.noise_seed);
+Mpu6050State Mpu6050Model::initial_state() const noexcept {
+  Mpu6050State state;
+  reset(state);
+  return state;
+}
+
+void Mpu6050Model::reset(Mpu6050State& state) const noexcept {
+  state.accel_raw_ = {};
+  state.gyro_raw_ = {};
+  state.next_sample_s_ = 0.0;
+  state.noise_.reseed(params_.noise_seed);
 }
 
 }  // namespace hil::plant

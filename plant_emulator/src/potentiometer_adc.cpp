@@ -31,14 +31,13 @@ const PotentiometerAdcParams& validated(const PotentiometerAdcParams& p) {
 
 }  // namespace
 
-PotentiometerAdc::PotentiometerAdc(const PotentiometerAdcParams& params)
+PotentiometerAdcModel::PotentiometerAdcModel(const PotentiometerAdcParams& params)
     : params_(validated(params)),
       max_code_(static_cast<std::int32_t>((std::int64_t{1} << params.bits) - 1)),
       quantum_((params.value_at_full - params.value_at_zero) / static_cast<double>(max_code_)),
-      codes_per_unit_(1.0 / quantum_),
-      noise_(params.noise_seed) {}
+      codes_per_unit_(1.0 / quantum_) {}
 
-double PotentiometerAdc::value(std::int32_t code) const noexcept {
+double PotentiometerAdcModel::value(std::int32_t code) const noexcept {
   return params_.value_at_zero + static_cast<double>(code) * quantum_;
 }
 

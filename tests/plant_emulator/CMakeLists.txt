@@ -13,6 +13,7 @@ add_executable(test_plant_emulator
   rwp_interface_test.cpp
   rwp_linearisation_test.cpp
   rwp_realtime_test.cpp
+  snapshot_test.cpp
   two_wheeled_robot_test.cpp
 )
 target_link_libraries(test_plant_emulator PRIVATE hil_plant GTest::gtest GTest::gtest_main)

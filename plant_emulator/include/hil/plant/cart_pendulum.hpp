@@ -15,6 +15,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string_view>
 
@@ -27,6 +28,38 @@
 #include "hil/plant/potentiometer_adc.hpp"
 
 namespace hil::plant {
+
+// The cart-pendulum's constants: parameters, derived constants and the parts' models. Immutable
+// once built, so that several plants can share one (shared_ptr<const CartPendulumModel>).
+struct CartPendulumModel {
+  // Throws std::invalid_argument if a parameter is out of range (validate_cart_pendulum_params).
+  explicit CartPendulumModel(const CartPendulumParams& params);
+
+  CartPendulumParams params;
+  double m, d, jo, mgd;  // pendulum mass, pivot to CoM, inertia about pivot, m g d
+  DcMotor motor;
+  bool motor_drive;
+  bool current_state;
+  std::size_t state_size;
+  HBridgeModel hbridge;
+  PotentiometerAdcModel position_adc;
+  PotentiometerAdcModel angle_adc;
+};
+
+// The cart-pendulum's mutable part, all that a snapshot holds.
+struct CartPendulumData {
+  Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();
+  HBridgeState hbridge;
+  double servo_reference = 0.0;  // sat(u), servo drive
+  GaussianNoise position_noise;  // the ADCs' noise generators
+  GaussianNoise angle_noise;
+  std::array<std::int32_t, 2> sensors{};  // converted at the end of the last step
+  int cart_held = 0;
+  int pendulum_held = 0;
+  std::uint64_t impacts = 0;
+  double time_s = 0.0;
+  double time_compensation_s = 0.0;
+};
 
 class CartPendulum final : public Plant {
  public:
@@ -51,13 +84,15 @@ class CartPendulum final : public Plant {
   void step(double dt_s) noexcept override;
   // RT-safe. ADC codes of the x and theta potentiometers (converted at the end of the last step).
   void read_sensors(std::span<int32_t> counts) const noexcept override;
-  std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
-  double time_s() const noexcept override { return time_s_; }
-  double balance_angle_rad() const noexcept override { return x_[kTheta]; }
+  std::span<const double> state() const noexcept override {
+    return {data_.x.data(), model_->state_size};
+  }
+  double time_s() const noexcept override { return data_.time_s; }
+  double balance_angle_rad() const noexcept override { return data_.x[kTheta]; }
   // Throws std::invalid_argument unless x0 has state_names().size() finite entries inside the
   // stops (|x| <= travel, |theta| <= angle limit).
   void reset(std::span<const double> x0) override;
-  double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
+  double nominal_step_s() const noexcept override { return 1.0 / model_->params.rate_hz; }
   std::size_t input_count() const noexcept override { return 1; }
   // The free dynamics (no stop active).
   bool evaluate_derivative(std::span<const double> x, std::span<const double> duty,
@@ -73,12 +108,26 @@ class CartPendulum final : public Plant {
   double total_energy_J() const noexcept;  // cart + pendulum kinetic + potential (+ L i^2/2)
   double horizontal_momentum_Ns() const noexcept;  // (M + m) x_d + m d cos(th) th_d
   double tip_position_m() const noexcept;          // y = x + L sin(theta), the paper's output
-  int cart_held() const noexcept { return cart_held_; }
-  int pendulum_held() const noexcept { return pendulum_held_; }
-  std::uint64_t impact_count() const noexcept { return impacts_; }
-  const CartPendulumParams& params() const noexcept { return params_; }
-  const PotentiometerAdc& position_adc() const noexcept { return position_adc_; }
-  const PotentiometerAdc& angle_adc() const noexcept { return angle_adc_; }
+  int cart_held() const noexcept { return data_.cart_held; }
+  int pendulum_held() const noexcept { return data_.pendulum_held; }
+  std::uint64_t impact_count() const noexcept { return data_.impacts; }
+  const CartPendulumParams& params() const noexcept { return model_->params; }
+  const PotentiometerAdcModel& position_adc() const noexcept { return model_->position_adc; }
+  const PotentiometerAdcModel& angle_adc() const noexcept { return model_->angle_adc; }
+
+  // Model / data split (snapshot and replay). A plant on a shared model; throws
+  // std::invalid_argument if model is null or its initial state is outside the stops.
+  explicit CartPendulum(std::shared_ptr<const CartPendulumModel> model);
+  const std::shared_ptr<const CartPendulumModel>& model() const noexcept { return model_; }
+  // Setup-time: the data a new plant of this model starts with (storage for save()).
+  CartPendulumData make_data() const;
+  // RT-safe, allocation-free: copy the mutable data out / back in (state, time, holds, H-bridge,
+  // servo reference, ADC codes and noise generators).
+  void save(CartPendulumData& out) const noexcept { out = data_; }
+  void restore(const CartPendulumData& in) noexcept { data_ = in; }
+  std::unique_ptr<PlantSnapshot> make_snapshot() const override;
+  bool save_snapshot(PlantSnapshot& snapshot) const noexcept override;
+  bool restore_snapshot(const PlantSnapshot& snapshot) noexcept override;
 
  private:
   State rk4(const State& x, double dt_s) const noexcept;
@@ -88,23 +137,8 @@ class CartPendulum final : public Plant {
   void impact_pendulum(double side) noexcept;
   void convert_sensors() noexcept;
 
-  CartPendulumParams params_;
-  double m_, d_, jo_, mgd_;  // pendulum mass, pivot to CoM, inertia about pivot, m g d
-  DcMotor motor_;
-  bool motor_drive_;
-  bool current_state_;
-  std::size_t state_size_;
-  HBridge hbridge_;
-  double servo_reference_ = 0.0;  // sat(u), servo drive
-  PotentiometerAdc position_adc_;
-  PotentiometerAdc angle_adc_;
-  std::array<std::int32_t, 2> sensors_{};
-  State x_;
-  int cart_held_ = 0;
-  int pendulum_held_ = 0;
-  std::uint64_t impacts_ = 0;
-  double time_s_ = 0.0;
-  double time_compensation_s_ = 0.0;
+  std::shared_ptr<const CartPendulumModel> model_;
+  CartPendulumData data_;
 };
 
 }  // namespace hil::plant

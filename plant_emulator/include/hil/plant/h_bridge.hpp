@@ -24,36 +24,74 @@ struct HBridgeParams {
   double pwm_frequency_hz = 20000.0;  // (0, 1e7]; dead_time_s * pwm_frequency_hz must be < 1
 };
 
-class HBridge {
+// The bridge's mutable part: the commanded duty, what of it reaches the motor, the present supply.
+// Plain data, so that a plant can snapshot it; only HBridgeModel changes it.
+class HBridgeState {
  public:
-  // Throws std::invalid_argument unless supply_V in (0, 1000], max_duty in (0, 1] and the dead
-  // zone / dead time are in range.
-  explicit HBridge(const HBridgeParams& params = HBridgeParams{});
-
-  // RT-safe. Applies duty saturated to [-max_duty, max_duty] (NaN counts as 0) and returns the
-  // duty commanded after saturation; voltage_V() also applies dead zone and dead time.
-  double set_duty(double duty) noexcept;
-  // RT-safe. What set_duty(duty) would make effective_duty() (saturation, dead zone, dead time).
-  double effective_duty_for(double duty) const noexcept;
-  // RT-safe. A battery's present voltage; ignored unless finite and >= 0.
-  void set_supply_V(double supply_V) noexcept;
-
   double duty() const noexcept { return duty_; }
   double effective_duty() const noexcept { return effective_duty_; }
   double voltage_V() const noexcept { return supply_V_ * effective_duty_; }
   double supply_V() const noexcept { return supply_V_; }
   // True when the motor terminals are open (kCoast at zero duty): no current can flow.
-  bool open_circuit() const noexcept {
-    return params_.zero_mode == HBridgeParams::ZeroDutyMode::kCoast && effective_duty_ == 0.0;
+  bool open_circuit() const noexcept { return open_circuit_; }
+
+ private:
+  friend class HBridgeModel;
+  double duty_ = 0.0;
+  double effective_duty_ = 0.0;
+  double supply_V_ = 0.0;
+  bool open_circuit_ = false;
+};
+
+// The bridge's constants (parameters and the dead-time duty); several plants may share one.
+class HBridgeModel {
+ public:
+  // Throws std::invalid_argument unless supply_V in (0, 1000], max_duty in (0, 1] and the dead
+  // zone / dead time are in range.
+  explicit HBridgeModel(const HBridgeParams& params = HBridgeParams{});
+
+  // Zero duty at the configured supply.
+  HBridgeState initial_state() const noexcept;
+  // RT-safe. Applies duty saturated to [-max_duty, max_duty] (NaN counts as 0) and returns the
+  // duty commanded after saturation; the effective duty also has dead zone and dead time.
+  double set_duty(HBridgeState& state, double duty) const noexcept;
+  // RT-safe. What set_duty(duty) would make effective_duty() (saturation, dead zone, dead time).
+  double effective_duty_for(double duty) const noexcept;
+  // RT-safe. Whether an effective duty leaves the terminals open (kCoast at zero).
+  bool open_circuit_for(double effective_duty) const noexcept {
+    return params_.zero_mode == HBridgeParams::ZeroDutyMode::kCoast && effective_duty == 0.0;
   }
+  // RT-safe. A battery's present voltage; ignored unless finite and >= 0.
+  void set_supply_V(HBridgeState& state, double supply_V) const noexcept;
   const HBridgeParams& params() const noexcept { return params_; }
 
  private:
   HBridgeParams params_;
-  double duty_ = 0.0;
-  double effective_duty_ = 0.0;
-  double supply_V_;
   double dead_time_duty_;
+};
+
+// A bridge with its own state, for use outside a plant (the plants keep model and state apart).
+class HBridge {
+ public:
+  explicit HBridge(const HBridgeParams& params = HBridgeParams{})
+      : model_(params), state_(model_.initial_state()) {}
+
+  double set_duty(double duty) noexcept { return model_.set_duty(state_, duty); }
+  double effective_duty_for(double duty) const noexcept { return model_.effective_duty_for(duty); }
+  void set_supply_V(double supply_V) noexcept { model_.set_supply_V(state_, supply_V); }
+
+  double duty() const noexcept { return state_.duty(); }
+  double effective_duty() const noexcept { return state_.effective_duty(); }
+  double voltage_V() const noexcept { return state_.voltage_V(); }
+  double supply_V() const noexcept { return state_.supply_V(); }
+  bool open_circuit() const noexcept { return state_.open_circuit(); }
+  const HBridgeParams& params() const noexcept { return model_.params(); }
+  const HBridgeModel& model() const noexcept { return model_; }
+  const HBridgeState& state() const noexcept { return state_; }
+
+ private:
+  HBridgeModel model_;
+  HBridgeState state_;
 };
 
 }  // namespace hil::plant

@@ -5,8 +5,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string_view>
+
+#include "hil/plant/plant_snapshot.hpp"
 
 namespace hil::plant {
 
@@ -54,6 +57,14 @@ class Plant {
   virtual double energy_J() const noexcept { return std::numeric_limits<double>::quiet_NaN(); }
   // Names of the sensor channels, in read_sensors order (empty if not described).
   virtual std::span<const std::string_view> sensor_names() const noexcept { return {}; }
+
+  // Snapshot and replay of a run. Setup-time (allocates): storage for this plant's mutable data
+  // (holding the present data); nullptr if the plant has no snapshot.
+  virtual std::unique_ptr<PlantSnapshot> make_snapshot() const { return nullptr; }
+  // RT-safe, allocation-free: copy the mutable data into / out of a snapshot of this plant's
+  // model (any plant sharing the model). False, and nothing changed, for another model's snapshot.
+  virtual bool save_snapshot(PlantSnapshot& /*snapshot*/) const noexcept { return false; }
+  virtual bool restore_snapshot(const PlantSnapshot& /*snapshot*/) noexcept { return false; }
 };
 
 }  // namespace hil::plant

@@ -19,6 +19,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string_view>
 
@@ -33,6 +34,32 @@
 #include "hil/plant/rwp_params.hpp"
 
 namespace hil::plant {
+
+// The pendulum's constants: parameters, derived constants and the parts' models. Immutable once
+// built, so that several plants can share one (shared_ptr<const RwpModel>).
+struct RwpModel {
+  // Throws std::invalid_argument if a parameter is out of range (validate_rwp_params).
+  explicit RwpModel(const RwpParams& params);
+
+  RwpParams params;
+  double gravity_torque_scale_Nm;  // M g d
+  DcMotor motor;
+  bool backlash;
+  std::size_t state_size;
+  HBridgeModel hbridge;
+  QuadratureEncoder pendulum_encoder;
+  QuadratureEncoder motor_encoder;
+  double contact_omega_rad_s;  // sqrt(k (1/J_m + 1/J_w)), backlash only
+};
+
+// The pendulum's mutable part, all that a snapshot holds (the encoders have no state of their own:
+// they read the angles).
+struct RwpData {
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // first state_size: state
+  double time_s = 0.0;
+  double time_compensation_s = 0.0;  // Kahan summation keeps time exact-ish over long runs
+  HBridgeState hbridge;
+};
 
 class ReactionWheelPendulum final : public Plant {
  public:
@@ -62,19 +89,21 @@ class ReactionWheelPendulum final : public Plant {
   void step(double dt_s) noexcept override;
   // RT-safe. counts[0] = pendulum encoder, counts[1] = motor-shaft encoder.
   void read_sensors(std::span<int32_t> counts) const noexcept override;
-  std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
-  double time_s() const noexcept override { return time_s_; }
+  std::span<const double> state() const noexcept override {
+    return {data_.x.data(), model_->state_size};
+  }
+  double time_s() const noexcept override { return data_.time_s; }
   // RT-safe. theta wrapped to [-pi, pi) (state()[0] keeps the unwrapped angle).
   double balance_angle_rad() const noexcept override;
   // Accepts state_names().size() entries; with backlash also 4 (the gearbox output then starts
   // engaged at the centre of the play, moving with the wheel).
   void reset(std::span<const double> x0) override;
-  double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
+  double nominal_step_s() const noexcept override { return 1.0 / model_->params.rate_hz; }
   std::size_t input_count() const noexcept override { return 1; }
   bool evaluate_derivative(std::span<const double> x, std::span<const double> duty,
                            std::span<double> dx) const noexcept override;
   double energy_J() const noexcept override { return total_energy_J(); }
-  bool has_backlash() const noexcept { return backlash_; }
+  bool has_backlash() const noexcept { return model_->backlash; }
 
   // RT-safe. dx/dt of the rigid model at state x with motor terminal voltage voltage_V (ignored
   // when open_circuit).
@@ -93,12 +122,25 @@ class ReactionWheelPendulum final : public Plant {
   double motor_current_A() const noexcept;             // armature current at the present voltage
   double motor_torque_Nm() const noexcept;             // tau, on the wheel (and -tau on the body)
   double wheel_speed_relative_rad_s() const noexcept;  // omega_w - theta_d (what the motor sees)
-  double motor_voltage_V() const noexcept { return hbridge_.voltage_V(); }
+  double motor_voltage_V() const noexcept { return data_.hbridge.voltage_V(); }
 
-  const RwpParams& params() const noexcept { return params_; }
-  const HBridge& h_bridge() const noexcept { return hbridge_; }
-  const QuadratureEncoder& pendulum_encoder() const noexcept { return pendulum_encoder_; }
-  const QuadratureEncoder& motor_encoder() const noexcept { return motor_encoder_; }
+  const RwpParams& params() const noexcept { return model_->params; }
+  const HBridgeState& h_bridge() const noexcept { return data_.hbridge; }
+  const QuadratureEncoder& pendulum_encoder() const noexcept { return model_->pendulum_encoder; }
+  const QuadratureEncoder& motor_encoder() const noexcept { return model_->motor_encoder; }
+
+  // Model / data split (snapshot and replay). A plant on a shared model; throws
+  // std::invalid_argument if model is null.
+  explicit ReactionWheelPendulum(std::shared_ptr<const RwpModel> model);
+  const std::shared_ptr<const RwpModel>& model() const noexcept { return model_; }
+  // Setup-time: the data a new plant of this model starts with (storage for save()).
+  RwpData make_data() const;
+  // RT-safe, allocation-free: copy the mutable data out / back in (the state, time, H-bridge).
+  void save(RwpData& out) const noexcept { out = data_; }
+  void restore(const RwpData& in) noexcept { data_ = in; }
+  std::unique_ptr<PlantSnapshot> make_snapshot() const override;
+  bool save_snapshot(PlantSnapshot& snapshot) const noexcept override;
+  bool restore_snapshot(const PlantSnapshot& snapshot) noexcept override;
 
  private:
   // Speed the motor's back-emf and friction act on (wheel side of the gearbox).
@@ -113,18 +155,8 @@ class ReactionWheelPendulum final : public Plant {
   int contact_side(const BacklashState& x) const noexcept;  // -1, 0 (in the play), +1
   void step_with_backlash(double dt_s, double voltage_V, bool open_circuit) noexcept;
 
-  RwpParams params_;
-  double gravity_torque_scale_Nm_;  // M g d
-  DcMotor motor_;
-  bool backlash_;
-  std::size_t state_size_;
-  HBridge hbridge_;
-  QuadratureEncoder pendulum_encoder_;
-  QuadratureEncoder motor_encoder_;
-  double contact_omega_rad_s_;  // sqrt(k (1/J_m + 1/J_w)), backlash only
-  BacklashState x_;             // the first state_size_ entries are the state
-  double time_s_ = 0.0;
-  double time_compensation_s_ = 0.0;  // Kahan summation keeps time exact-ish over long runs
+  std::shared_ptr<const RwpModel> model_;
+  RwpData data_;
 };
 
 }  // namespace hil::plant

@@ -14,6 +14,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string_view>
 
@@ -28,6 +29,39 @@
 #include "hil/plant/two_wheeled_robot_params.hpp"
 
 namespace hil::plant {
+
+// The robot's constants: parameters, derived constants and the parts' models. Immutable once
+// built, so that several plants can share one (shared_ptr<const TwoWheeledRobotModel>).
+struct TwoWheeledRobotModel {
+  // Throws std::invalid_argument if a parameter is out of range
+  // (validate_two_wheeled_robot_params).
+  explicit TwoWheeledRobotModel(const TwoWheeledRobotParams& params);
+
+  TwoWheeledRobotParams params;
+  double a, b, c, mgl;  // the Lagrange coefficients (header comment of TwoWheeledRobot), m_p g L
+  DcMotor motor;
+  bool current_state;
+  std::size_t state_size;
+  HBridgeModel hbridge;
+  QuadratureEncoder encoder;
+  Mpu6050Model imu;
+  PotentiometerAdcModel battery_adc;
+  double stiff_rate_1_s;  // fastest linear decay rate, for the sub-step count
+};
+
+// The robot's mutable part, all that a snapshot holds.
+struct TwoWheeledRobotData {
+  Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();
+  HBridgeState hbridge;
+  Mpu6050State imu;
+  GaussianNoise battery_noise;  // the battery ADC's noise generator
+  // Sub-steps for the last dt (recomputed only when dt changes).
+  double substep_dt_s = 0.0;
+  int substeps = 1;
+  std::array<std::int32_t, 9> sensors{};
+  double time_s = 0.0;
+  double time_compensation_s = 0.0;
+};
 
 class TwoWheeledRobot final : public Plant {
  public:
@@ -52,11 +86,13 @@ class TwoWheeledRobot final : public Plant {
   // RT-safe, allocation-free. RK4, then encoders, IMU (at its sample rate) and battery ADC.
   void step(double dt_s) noexcept override;
   void read_sensors(std::span<int32_t> counts) const noexcept override;
-  std::span<const double> state() const noexcept override { return {x_.data(), state_size_}; }
-  double time_s() const noexcept override { return time_s_; }
-  double balance_angle_rad() const noexcept override { return x_[kPsi]; }
+  std::span<const double> state() const noexcept override {
+    return {data_.x.data(), model_->state_size};
+  }
+  double time_s() const noexcept override { return data_.time_s; }
+  double balance_angle_rad() const noexcept override { return data_.x[kPsi]; }
   void reset(std::span<const double> x0) override;
-  double nominal_step_s() const noexcept override { return 1.0 / params_.rate_hz; }
+  double nominal_step_s() const noexcept override { return 1.0 / model_->params.rate_hz; }
   std::size_t input_count() const noexcept override { return 1; }
   bool evaluate_derivative(std::span<const double> x, std::span<const double> duty,
                            std::span<double> dx) const noexcept override;
@@ -66,7 +102,9 @@ class TwoWheeledRobot final : public Plant {
   // without inductance).
   State derivative(const State& x, double voltage_V, bool open_circuit) const noexcept;
   // RT-safe. Battery voltage (the bridge supply), e.g. as it sags.
-  void set_battery_V(double battery_V) noexcept { hbridge_.set_supply_V(battery_V); }
+  void set_battery_V(double battery_V) noexcept {
+    model_->hbridge.set_supply_V(data_.hbridge, battery_V);
+  }
 
   double total_energy_J() const noexcept;      // 1/2 q_d' M q_d + m_p g L cos(psi) (+ L i^2)
   double wheel_momentum_Nms() const noexcept;  // dT/d(theta_d) = a th_d - b cos(psi) psi_d
@@ -74,10 +112,24 @@ class TwoWheeledRobot final : public Plant {
   // along the body).
   void imu_truth(std::array<double, 3>& specific_force_m_s2,
                  std::array<double, 3>& angular_rate_rad_s) const noexcept;
-  const TwoWheeledRobotParams& params() const noexcept { return params_; }
-  const Mpu6050Imu& imu() const noexcept { return imu_; }
-  const QuadratureEncoder& wheel_encoder() const noexcept { return encoder_; }
-  const PotentiometerAdc& battery_adc() const noexcept { return battery_adc_; }
+  const TwoWheeledRobotParams& params() const noexcept { return model_->params; }
+  const Mpu6050Model& imu() const noexcept { return model_->imu; }
+  const QuadratureEncoder& wheel_encoder() const noexcept { return model_->encoder; }
+  const PotentiometerAdcModel& battery_adc() const noexcept { return model_->battery_adc; }
+
+  // Model / data split (snapshot and replay). A plant on a shared model; throws
+  // std::invalid_argument if model is null.
+  explicit TwoWheeledRobot(std::shared_ptr<const TwoWheeledRobotModel> model);
+  const std::shared_ptr<const TwoWheeledRobotModel>& model() const noexcept { return model_; }
+  // Setup-time: the data a new plant of this model starts with (storage for save()).
+  TwoWheeledRobotData make_data() const;
+  // RT-safe, allocation-free: copy the mutable data out / back in (state, time, H-bridge incl.
+  // battery voltage, IMU registers, sample clock and noise, battery ADC noise, sensor values).
+  void save(TwoWheeledRobotData& out) const noexcept { out = data_; }
+  void restore(const TwoWheeledRobotData& in) noexcept { data_ = in; }
+  std::unique_ptr<PlantSnapshot> make_snapshot() const override;
+  bool save_snapshot(PlantSnapshot& snapshot) const noexcept override;
+  bool restore_snapshot(const PlantSnapshot& snapshot) noexcept override;
 
  private:
   struct Accelerations {
@@ -96,23 +148,8 @@ class TwoWheeledRobot final : public Plant {
                                                bool open_circuit) const noexcept;
   void update_sensors() noexcept;
 
-  TwoWheeledRobotParams params_;
-  double a_, b_, c_, mgl_;
-  DcMotor motor_;
-  bool current_state_;
-  std::size_t state_size_;
-  HBridge hbridge_;
-  QuadratureEncoder encoder_;
-  Mpu6050Imu imu_;
-  PotentiometerAdc battery_adc_;
-  double stiff_rate_1_s_;  // fastest linear decay rate, for the sub-step count
-  // Sub-steps for the last dt (recomputed only when dt changes).
-  double substep_dt_s_ = 0.0;
-  int substeps_ = 1;
-  std::array<std::int32_t, kSensorCount> sensors_{};
-  State x_;
-  double time_s_ = 0.0;
-  double time_compensation_s_ = 0.0;
+  std::shared_ptr<const TwoWheeledRobotModel> model_;
+  TwoWheeledRobotData data_;
 };
 
 // Seed 002 eq. 57-58 exactly as printed, with the parameters (input U in volts, state
