@@ -1,5 +1,6 @@
 // hil-plant-bench: one plant step (RK4 incl. sensors) per plant through the Plant interface, and
-// the same equations as a minimal hand-written loop; prints the abstraction-overhead ratio.
+// the same equations as a minimal hand-written loop; prints the abstraction-overhead ratio. Also
+// the cost of a snapshot save + restore pair per plant.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -51,6 +52,33 @@ void BM_Plant_cart_pendulum(benchmark::State& state) {
 void BM_Plant_two_wheeled_robot(benchmark::State& state) {
   hil::plant::TwoWheeledRobot plant{hil::plant::TwoWheeledRobotParams{}};
   run_plant(state, plant, {0.0, 0.01, 0.0, 0.0});
+}
+
+// A save_snapshot / restore_snapshot pair through the Plant interface (the storage is made at setup
+// time): what replaying a run from a snapshot costs on the loop thread.
+void run_snapshot(benchmark::State& state, Plant& plant) {
+  const auto snapshot = plant.make_snapshot();
+  const std::array<double, 1> duty{0.05};
+  plant.set_actuators(duty);
+  plant.step(kDt);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(plant.save_snapshot(*snapshot));
+    benchmark::DoNotOptimize(plant.restore_snapshot(*snapshot));
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_Snapshot_rwp(benchmark::State& state) {
+  hil::plant::ReactionWheelPendulum plant{hil::plant::RwpParams{}};
+  run_snapshot(state, plant);
+}
+void BM_Snapshot_cart_pendulum(benchmark::State& state) {
+  hil::plant::CartPendulum plant{hil::plant::CartPendulumParams{}};
+  run_snapshot(state, plant);
+}
+void BM_Snapshot_two_wheeled_robot(benchmark::State& state) {
+  hil::plant::TwoWheeledRobot plant{hil::plant::TwoWheeledRobotParams{}};
+  run_snapshot(state, plant);
 }
 
 // ---- The same equations, hand-written: plain doubles, no virtual calls, no Eigen. ----
@@ -210,6 +238,9 @@ BENCHMARK(BM_Plant_cart_pendulum);
 BENCHMARK(BM_Hand_cart_pendulum);
 BENCHMARK(BM_Plant_two_wheeled_robot);
 BENCHMARK(BM_Hand_two_wheeled_robot);
+BENCHMARK(BM_Snapshot_rwp);
+BENCHMARK(BM_Snapshot_cart_pendulum);
+BENCHMARK(BM_Snapshot_two_wheeled_robot);
 
 // Collects the CPU time per iteration of every run so that the ratios can be printed at the end:
 // the median over the repetitions (--benchmark_repetitions=N; the machine may be loaded, so

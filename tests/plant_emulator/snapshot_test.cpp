@@ -22,7 +22,10 @@ namespace hil::plant {
 namespace {
 
 const std::filesystem::path kPresets = std::filesystem::path(HIL_SOURCE_DIR) / "config/plants";
-constexpr int kLeadSteps = 2500;    // N: before the snapshot
+// The duty changes every kHoldSteps (a 1 kHz controller on a 10 kHz plant); N is not a multiple,
+// so the replay starts with a duty held from before the snapshot.
+constexpr int kHoldSteps = 10;
+constexpr int kLeadSteps = 2505;    // N: before the snapshot
 constexpr int kReplaySteps = 3000;  // M: recorded twice
 constexpr double kDt = 1e-4;
 
@@ -37,15 +40,18 @@ struct Trace {
   std::vector<double> time_s;
 };
 
-// Steps the plant with duty_at(first + k); battery, when set, is the robot's supply per step.
+// Steps the plant with duty_at(step) set every kHoldSteps; before_step(step) runs first.
 template <class Step>
 Trace run(Plant& plant, int first, int steps, Step&& before_step) {
   Trace t;
   std::vector<std::int32_t> sensors(plant.sensor_count());
   for (int k = 0; k < steps; ++k) {
-    const double duty[1] = {duty_at(first + k)};
-    before_step(first + k);
-    plant.set_actuators(duty);
+    const int step = first + k;
+    before_step(step);
+    if (step % kHoldSteps == 0) {
+      const double duty[1] = {duty_at(step)};
+      plant.set_actuators(duty);
+    }
     plant.step(kDt);
     plant.read_sensors(sensors);
     const auto x = plant.state();
@@ -151,8 +157,9 @@ TEST(PlantSnapshotTest, TwoWheeledRobotReplaysBitForBitWithNoiseAndBattery) {
     SCOPED_TRACE(preset);
     TwoWheeledRobot plant{noisy_robot(preset)};
     // A sagging battery: the bridge's supply is part of the data.
-    check_replay<TwoWheeledRobot, TwoWheeledRobotData>(
-        plant, [&plant](int k) { plant.set_battery_V(8.4 - 1e-4 * k); });
+    check_replay<TwoWheeledRobot, TwoWheeledRobotData>(plant, [&plant](int k) {
+      if (k % 50 == 0) plant.set_battery_V(8.4 - 1e-4 * k);
+    });
   }
 }
 
