@@ -170,20 +170,30 @@ TEST(PlantSnapshotTest, PlantsSharingAModelEvolveIndependently) {
   TwoWheeledRobot alone{noisy_robot("two_wheeled_robot.toml")};  // its own model, same params
   EXPECT_EQ(a.model().get(), b.model().get());
   std::vector<std::int32_t> sb(b.sensor_count()), salone(alone.sensor_count());
-  for (int k = 0; k < 4000; ++k) {
+  // 50 ms: the robot is still near upright, so that its IMU registers are not saturated.
+  constexpr int kSharedSteps = 500;
+  // The reference runs first on its own, then a and b interleaved: state kept in common (in the
+  // model or static) would make b differ from it.
+  std::vector<std::int32_t> trace_b, trace_alone;
+  for (int k = 0; k < kSharedSteps; ++k) {
+    const double db[1] = {duty_at(k)};
+    alone.set_actuators(db);
+    alone.step(kDt);
+    alone.read_sensors(salone);
+    trace_alone.insert(trace_alone.end(), salone.begin(), salone.end());
+  }
+  for (int k = 0; k < kSharedSteps; ++k) {
     const double da[1] = {0.8}, db[1] = {duty_at(k)};
     a.set_actuators(da);
     a.step(kDt);
     b.set_actuators(db);
     b.step(kDt);
-    alone.set_actuators(db);
-    alone.step(kDt);
+    b.read_sensors(sb);
+    trace_b.insert(trace_b.end(), sb.begin(), sb.end());
   }
-  b.read_sensors(sb);
-  alone.read_sensors(salone);
+  EXPECT_TRUE(trace_b == trace_alone) << "sensors of b depend on a";
   const std::vector<double> xb(b.state().begin(), b.state().end());
   EXPECT_TRUE(xb == std::vector<double>(alone.state().begin(), alone.state().end()));
-  EXPECT_EQ(sb, salone);
   EXPECT_NE(a.state()[TwoWheeledRobot::kTheta], b.state()[TwoWheeledRobot::kTheta]);
 
   // A snapshot moves between plants of one model; another model's is refused and changes nothing.
