@@ -6,10 +6,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string_view>
 
 #include "hil/link/ports.hpp"
+#include "hil/plant/plant_snapshot.hpp"
 
 namespace hil::plant {
 
@@ -59,6 +61,13 @@ class Plant {
   // Total mechanical (plus stored elastic/magnetic) energy of the present state, J; NaN if the
   // plant does not define it.
   virtual double energy_J() const noexcept { return std::numeric_limits<double>::quiet_NaN(); }
+  // Snapshot and replay of a run. Setup-time (allocates): storage for this plant's mutable data
+  // (holding the present data); nullptr if the plant has no snapshot.
+  virtual std::unique_ptr<PlantSnapshot> make_snapshot() const { return nullptr; }
+  // RT-safe, allocation-free: copy the mutable data into / out of a snapshot of this plant's
+  // model (any plant sharing the model). False, and nothing changed, for another model's snapshot.
+  virtual bool save_snapshot(PlantSnapshot& /*snapshot*/) const noexcept { return false; }
+  virtual bool restore_snapshot(const PlantSnapshot& /*snapshot*/) noexcept { return false; }
 };
 
 // A scalar of the plant's state that a run is judged on (e.g. the angle from upright), in the unit
