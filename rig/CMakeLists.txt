@@ -25,5 +25,5 @@ target_link_libraries(hil_rig_core PRIVATE PkgConfig::SYSTEMD)
 hil_warnings(hil_rig_core)
 
 add_executable(hil-rig src/hil_rig_main.cpp)
-target_link_libraries(hil-rig PRIVATE hil_rig_core CLI11::CLI11)
+target_link_libraries(hil-rig PRIVATE hil_rig_core hil_rt_config CLI11::CLI11)
 hil_warnings(hil-rig)

@@ -30,7 +30,7 @@ for rate in 1000 10000; do
   "$bin/hil-monitor" --dds-config config/dds-loopback.xml --rig "$name" --exit-on-end-of-run \
     --idle-timeout 10 --quiet --report-json "$out/monitor-$rate.json" "$@" >"$out/monitor-$rate.log" 2>&1 &
   mon=$!
-  "$bin/hil-rig" --rig-name "$name" --link pty --dut-cmd "$bin/hil-fw --link {tty}" \
+  "$bin/hil-rig" --rig-name "$name" --link pty --dut-cmd "$bin/hil-fw --device {tty}" \
     --duration "$secs" --telemetry-rate-hz "$rate" --dds-config config/dds-loopback.xml \
     --wait-for-monitor 20 --publisher-priority 10 --quiet --report-json "$out/rig-$rate.json" >"$out/rig-$rate.log" 2>&1
   wait "$mon"

@@ -16,7 +16,7 @@ build/bin/hil-monitor --dds-config "$dds" --rig main --exit-on-end-of-run --quie
 monitor_pid=$!
 rig_status=0
 build/bin/hil-rig --rig-name main --plant rwp --link pty \
-  --dut-cmd "build/bin/hil-fw --link {tty}" --duration "$duration" --initial-angle-deg 5 \
+  --dut-cmd "build/bin/hil-fw --device {tty}" --duration "$duration" --initial-angle-deg 5 \
   --dds-config "$dds" --wait-for-monitor 10 --report-json out/rig.json || rig_status=$?
 monitor_status=0
 wait "$monitor_pid" || monitor_status=$?

@@ -6,6 +6,7 @@
 #include <poll.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -19,9 +20,12 @@
 #include "hil/link/can_link.hpp"
 #include "hil/link/frame_visit.hpp"
 #include "hil/link/framed_link.hpp"
+#include "hil/link/link_cli.hpp"
+#include "hil/link/make_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/plant/registry.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/exit_codes.hpp"
 #include "hil/rt/stop_signals.hpp"
 #include "hil/rt/thread_config.hpp"
 
@@ -38,12 +42,16 @@ class CallbackHandler final : public hil::link::FrameHandler {
   OnFrame& f_;
 };
 
+hil::link::LinkOptions serial_link() {
+  hil::link::LinkOptions o;
+  o.kind = hil::link::LinkKind::kSerial;
+  return o;
+}
+
 struct Options {
-  std::string link_path;
-  // --link can:IFACE: SocketCAN (docs/can.md) with these settings.
-  uint32_t can_id_base = hil::link::kCanIdBaseDefault;
-  bool can_fd = false;
-  int baud = 921600;  // 1 kHz sensor frames need ~280 kbaud; see docs/protocol.md
+  // --link serial --device PATH (a tty, or the pty slave the rig hands over as {tty}) or
+  // --link can --can-iface NAME, spelled as in hil-rig.
+  hil::link::LinkOptions link = serial_link();
   std::string plant = "rwp";
   std::string plant_config;   // default: config/plants/<the plant's preset>, found as hil-rig does
   double rate_hz = 0.0;       // control rate; 0 = the controller's own (rwp: 200 Hz)
@@ -55,10 +63,41 @@ struct Options {
   // an MCU timer interrupt would); sensor: control runs when every Nth sensor frame arrives (N =
   // divider).
   std::string trigger = "timer";
-  uint32_t sensor_divider = 5;
+  uint32_t sensor_frames_per_control = 5;
   bool quiet = false;
   int priority = 70;  // SCHED_FIFO: an MCU's control loop is deterministic, so is its stand-in
 };
+
+// The old spellings `--link PATH` and `--link can:IFACE` (before hil-fw and hil-rig shared the
+// link options) become `--link serial --device PATH` and `--link can --can-iface IFACE`, with a
+// note; kept for one release.
+std::vector<std::string> rewrite_deprecated_link(int argc, char** argv) {
+  std::vector<std::string> out;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    std::string value;
+    if (arg == "--link" && i + 1 < argc) {
+      value = argv[++i];
+    } else if (arg.rfind("--link=", 0) == 0) {
+      value = arg.substr(7);
+    } else {
+      out.push_back(arg);
+      continue;
+    }
+    if (value == "serial" || value == "can" || value == "pty") {
+      out.insert(out.end(), {"--link", value});
+    } else if (value.rfind("can:", 0) == 0) {
+      std::fprintf(stderr,
+                   "hil-fw: --link can:IFACE is deprecated; use --link can --can-iface %s\n",
+                   value.substr(4).c_str());
+      out.insert(out.end(), {"--link", "can", "--can-iface", value.substr(4)});
+    } else {
+      std::fprintf(stderr, "hil-fw: --link PATH is deprecated; use --device %s\n", value.c_str());
+      out.insert(out.end(), {"--link", "serial", "--device", value});
+    }
+  }
+  return out;
+}
 
 int run(const Options& opt, hil::rt::StopSignals& stop) {
   using hil::rt::monotonic_ns;
@@ -72,27 +111,8 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
       for (const auto& n : grant.notes) std::fprintf(stderr, "hil-fw: rt: %s\n", n.c_str());
     }
   }
-  // The link: a serial device / pty slave, or a SocketCAN interface ("can:IFACE").
-  std::unique_ptr<hil::link::DutLink> link_owner;
-  hil::link::FramedLink* serial = nullptr;
-  hil::link::CanLink* can = nullptr;
-  if (opt.link_path.rfind("can:", 0) == 0) {
-    hil::link::CanLinkConfig cc;
-    cc.iface = opt.link_path.substr(4);
-    cc.id_base = opt.can_id_base;
-    cc.fd = opt.can_fd;
-    auto c = std::make_unique<hil::link::CanLink>(cc);
-    can = c.get();
-    link_owner = std::move(c);
-  } else {
-    auto f = std::make_unique<hil::link::FramedLink>(
-        hil::link::SerialPort::open_device(opt.link_path, opt.baud));
-    serial = f.get();
-    link_owner = std::move(f);
-  }
-  hil::link::DutLink& link = *link_owner;
-  // The fd to wait on; a serial device's fd changes when it is reopened after a hang-up.
-  const auto wait_fd = [&] { return can != nullptr ? can->fd() : serial->port().fd(); };
+  hil::link::OpenLink open = hil::link::make_link(opt.link);
+  hil::link::DutLink& link = *open.link;
 
   // The plant's reference controller, configured from its preset (encoder resolution, ADC
   // calibration); the plant object is only read for its parameters.
@@ -104,6 +124,7 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
   const auto controller_owner =
       entry.make_controller(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
   hil::fw::Controller& controller = *controller_owner;
+  const uint32_t port_table_hash = hil::plant::port_table_hash(entry, *plant);
 
   const int64_t period_ns = static_cast<int64_t>(std::llround(1e9 * controller.control_period_s()));
   const int64_t start_ns = monotonic_ns();
@@ -139,18 +160,18 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
   };
   auto on_frame = [&](const hil::link::Frame& frame) {
     hil::link::visit_frame(
-        frame,
-        hil::link::Overloaded{
-            [&](const hil::link::SensorFrame& s) {
-              controller.on_sensor(s.seq,
-                                   std::span<const int32_t>(s.counts.data(), s.channel_count));
-              if (controller.has_sensor() && sensor_trigger && s.seq % opt.sensor_divider == 0) {
-                send_output();
-              }
-            },
-            [](const hil::link::ActuatorFrame&) {},
-            [](const hil::link::Heartbeat&) {},
-        });
+        frame, hil::link::Overloaded{
+                   [&](const hil::link::SensorFrame& s) {
+                     controller.on_sensor(
+                         s.seq, std::span<const int32_t>(s.counts.data(), s.channel_count));
+                     if (controller.has_sensor() && sensor_trigger &&
+                         s.seq % opt.sensor_frames_per_control == 0) {
+                       send_output();
+                     }
+                   },
+                   [](const hil::link::ActuatorFrame&) {},
+                   [](const hil::link::Heartbeat&) {},
+               });
     last_rig_frame_ns = monotonic_ns();
   };
 
@@ -173,6 +194,8 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
       hb.role = hil::link::Role::kDut;
       hb.seq = hb_seq++;
       hb.uptime_ms = static_cast<uint32_t>((now - start_ns) / 1'000'000);
+      hb.plant_id = entry.id;  // the rig refuses a DUT built for another plant
+      hb.port_table_hash = port_table_hash;
       link.send(hb);
       next_heartbeat += heartbeat_period_ns;
     }
@@ -180,10 +203,11 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
         now - last_rig_frame_ns > static_cast<int64_t>(opt.rig_timeout_s * 1e9)) {
       if (!rig_lost_reported)
         std::fprintf(stderr, "hil-fw: rig silent for %.1f s, exiting\n", opt.rig_timeout_s);
-      return 3;
+      return hil::rt::kExitPeerMissing;
     }
     if (link.state() == hil::link::LinkState::kDown && !rig_lost_reported) {
-      std::fprintf(stderr, "hil-fw: link %s hung up (rig gone?)\n", opt.link_path.c_str());
+      std::fprintf(stderr, "hil-fw: link %s hung up (rig gone?)\n",
+                   std::string(link.name()).c_str());
       rig_lost_reported = true;
     }
     // Sleep until the next tick or until bytes arrive, whichever is first. A hung-up pty reports
@@ -192,7 +216,7 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
     if (link.state() == hil::link::LinkState::kDown) {
       hil::rt::sleep_until_ns(monotonic_ns() + 10'000'000);
     } else if (wait_ns > 0) {
-      pollfd pfd{wait_fd(), POLLIN, 0};
+      pollfd pfd{open.fd(), POLLIN, 0};
       const timespec timeout = hil::rt::to_timespec(wait_ns);
       ::ppoll(&pfd, 1, &timeout, nullptr);
     }
@@ -206,6 +230,8 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-fw: reference DUT firmware (the plant's reference controller), host build"};
+  app.footer(hil::rt::exit_code_table());
+  app.option_defaults()->always_capture_default();
   Options opt;
   const std::vector<std::string> plants(hil::plant::plant_names().begin(),
                                         hil::plant::plant_names().end());
@@ -214,15 +240,8 @@ int main(int argc, char** argv) {
   app.add_option("--plant-config", opt.plant_config,
                  "plant TOML the controller is configured from (default "
                  "config/plants/<plant>.toml)");
-  app.add_option("--link", opt.link_path,
-                 "serial device or pty slave path, or can:IFACE for SocketCAN")
-      ->required();
-  app.add_option("--can-id-base", opt.can_id_base,
-                 "with --link can:IFACE: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
-      ->check(CLI::Range(0u, 0x7F0u));
-  app.add_flag("--can-fd", opt.can_fd,
-               "with --link can:IFACE: send CAN FD frames (interface MTU 72)");
-  app.add_option("--baud", opt.baud, "baud rate")->check(CLI::PositiveNumber);
+  hil::link::add_link_options(app, opt.link,
+                              {hil::link::LinkKind::kSerial, hil::link::LinkKind::kCan});
   app.add_option("--rate-hz", opt.rate_hz, "control rate in Hz (default: the controller's own)")
       ->check(CLI::Range(1.0, 10000.0));
   app.add_option(
@@ -244,23 +263,43 @@ int main(int argc, char** argv) {
                  "what starts a control period: timer (own clock at the control rate) or sensor "
                  "(every Nth sensor frame)")
       ->check(CLI::IsMember({"timer", "sensor"}));
-  app.add_option("--sensor-divider", opt.sensor_divider,
+  app.add_option("--sensor-frames-per-control", opt.sensor_frames_per_control,
                  "with --trigger sensor: run on every Nth sensor frame")
+      ->check(CLI::Range(1u, 1000u));
+  // The old name (it meant something else in hil-rig): kept for one release.
+  app.add_option_function<uint32_t>("--sensor-divider",
+                                    [&opt](uint32_t n) {
+                                      std::fprintf(stderr,
+                                                   "hil-fw: --sensor-divider is deprecated; use "
+                                                   "--sensor-frames-per-control\n");
+                                      opt.sensor_frames_per_control = n;
+                                    })
+      ->group("")
       ->check(CLI::Range(1u, 1000u));
   app.add_option("--priority", opt.priority, "SCHED_FIFO priority (0 = stay SCHED_OTHER)")
       ->check(CLI::Range(0, 99));
   app.add_flag("--quiet", opt.quiet, "no informational messages");
-  CLI11_PARSE(app, argc, argv);
+  std::vector<std::string> args = rewrite_deprecated_link(argc, argv);
+  std::reverse(args.begin(), args.end());  // CLI11 takes them last to first
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;
+  }
   if (opt.skip_every == 1) {
     std::fprintf(stderr,
                  "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
-    return 2;
+    return hil::rt::kExitUsage;
+  }
+  if (opt.link.kind == hil::link::LinkKind::kSerial && opt.link.device.empty()) {
+    std::fprintf(stderr, "hil-fw: --link serial needs --device PATH\n");
+    return hil::rt::kExitUsage;
   }
   hil::rt::StopSignals stop;
   try {
     return run(opt, stop);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-fw: %s\n", e.what());
-    return 1;
+    return hil::rt::kExitRuntimeError;
   }
 }

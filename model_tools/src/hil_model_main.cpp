@@ -21,6 +21,7 @@
 #include "hil/model/state_space.hpp"
 #include "hil/model/transfer_function.hpp"
 #include "hil/plant/registry.hpp"
+#include "hil/rt/cli_parse.hpp"
 
 namespace {
 
@@ -258,6 +259,8 @@ std::string tf_text(const hil::model::TransferFunction& tf) {
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-model: linearize, c2d, lqr, tf and closed-loop sim over the HIL plants"};
+  app.footer(hil::rt::exit_code_table());
+  app.option_defaults()->always_capture_default();
   app.require_subcommand(1);
   bool as_json = false;
   app.add_flag("--json", as_json, "print JSON");
@@ -322,7 +325,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   sim->add_flag("--json", as_json, "print JSON");
 
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;
 
   try {
     json out;

@@ -39,7 +39,9 @@
 #include "hil/monitor/telemetry_monitor.hpp"
 #include "hil/monitor/telemetry_subscriber.hpp"
 #include "hil/monitor/telemetry_topic.hpp"
+#include "hil/rt/cli_parse.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/exit_codes.hpp"
 #include "hil/rt/heap_reserve.hpp"
 #include "hil/rt/stop_signals.hpp"
 
@@ -97,6 +99,8 @@ std::string event_source() {
 int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"hil-monitor: receive HIL rig telemetry over DDS (topic hil_telemetry)"};
+  app.footer(hil::rt::exit_code_table());
+  app.option_defaults()->always_capture_default();
   app.add_option("--dds-config", opt.dds_config,
                  "Cyclone DDS XML config; sets CYCLONEDDS_URI (otherwise the caller's "
                  "CYCLONEDDS_URI applies), e.g. config/dds-loopback.xml");
@@ -134,10 +138,10 @@ int main(int argc, char** argv) {
   app.add_option("--record-max-bytes", opt.record_max_bytes,
                  "start a new --record file when one would exceed this size")
       ->check(CLI::Range(uint64_t{4096}, uint64_t{1} << 50));
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;
   if (opt.check && opt.checks_file.empty()) {
     fmt::print(stderr, "hil-monitor: --check needs --checks FILE\n");
-    return 2;
+    return hil::rt::kExitUsage;
   }
   // Before DDS starts its threads (they keep the malloc arena they start on).
   if (opt.heap_reserve_mib > 0) {
@@ -153,7 +157,7 @@ int main(int argc, char** argv) {
       hil::monitor::use_dds_config(opt.dds_config);
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: --dds-config: {}\n", e.what());
-      return 2;
+      return hil::rt::kExitUsage;
     }
   }
   // Opened now so that a bad path fails before a long run, not after it.
@@ -163,7 +167,7 @@ int main(int argc, char** argv) {
     if (!report_file) {
       fmt::print(stderr, "hil-monitor: --report-json: cannot open '{}' for writing\n",
                  opt.report_json);
-      return 1;
+      return hil::rt::kExitRuntimeError;
     }
   }
 
@@ -174,7 +178,7 @@ int main(int argc, char** argv) {
           hil::monitor::load_checks_config(opt.checks_file));
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: --checks: {}\n", e.what());
-      return 2;
+      return hil::rt::kExitUsage;
     }
   }
   std::unique_ptr<hil::monitor::CsvRecorder> recorder;
@@ -183,7 +187,7 @@ int main(int argc, char** argv) {
       recorder = std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes);
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: {}\n", e.what());
-      return 1;
+      return hil::rt::kExitRuntimeError;
     }
   }
 
@@ -199,7 +203,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "hil-monitor: DDS setup failed: {}\n", e.what());
-    return 2;
+    return hil::rt::kExitUsage;
   }
   hil::monitor::TelemetrySubscriber& subscriber = *dds;
   const double cpu_start_s = cpu_seconds();
@@ -347,14 +351,14 @@ int main(int argc, char** argv) {
     const double elapsed_s = static_cast<double>(hil::rt::monotonic_ns() - start_ns) / 1e9;
     const double cpu_s = cpu_seconds() - cpu_start_s;
     const uint64_t dds_lost = subscriber.dds_samples_lost();
-    int exit_code = 0;
+    int exit_code = hil::rt::kExitOk;
     nlohmann::json recording = nullptr;
     if (recorder) {
       try {
         recorder->close();
       } catch (const std::exception& e) {
         fmt::print(stderr, "hil-monitor: {}\n", e.what());
-        exit_code = 1;
+        exit_code = hil::rt::kExitRuntimeError;
       }
       recording = {{"rows", recorder->rows()},
                    {"files", recorder->files()},
@@ -396,26 +400,26 @@ int main(int argc, char** argv) {
       report_file.close();
       if (!report_file) {
         fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);
-        exit_code = 1;
+        exit_code = hil::rt::kExitRuntimeError;
       }
     }
     if (opt.exit_on_end_of_run && !monitor.any_received()) {
       fmt::print(stderr, "hil-monitor: no telemetry received{}\n",
                  opt.rig.empty() ? std::string() : fmt::format(" from rig '{}'", opt.rig));
-      exit_code = 2;
+      exit_code = hil::rt::kExitPeerMissing;
     }
     if (opt.check && exit_code == 0) {
       if (checker->intervals_checked() == 0) {
         fmt::print(stderr, "hil-monitor: --check: nothing was checked (no rig statistics)\n");
-        exit_code = 4;
+        exit_code = hil::rt::kExitNotJudged;
       } else if (checker->any_failed()) {
         fmt::print(stderr, "hil-monitor: --check: checks FAILED\n");
-        exit_code = 3;
+        exit_code = hil::rt::kExitFailed;
       }
     }
     return exit_code;
   } catch (const std::exception& e) {
     fmt::print(stderr, "hil-monitor: DDS error: {}\n", e.what());
-    return 2;
+    return hil::rt::kExitRuntimeError;
   }
 }

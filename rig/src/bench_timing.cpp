@@ -88,7 +88,7 @@ void run_rig_segment(const BenchTimingOptions& o, double seconds, Histogram& int
   loop->start();
   // On a bench the DUT is another board; here it is a process, kept off the loop's CPU.
   const std::string pin = side_cpu >= 0 ? fmt::format("taskset -c {} ", side_cpu) : "";
-  dut.start(pin + o.fw_path + " --link {tty} --quiet", std::string(link.name()));
+  dut.start(pin + o.fw_path + " --device {tty} --quiet", std::string(link.name()));
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   loop->stop();
   stop.store(true);

@@ -18,6 +18,7 @@
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
 #include "hil/rt/exit_codes.hpp"
+#include "hil/rt/toml_config.hpp"
 
 namespace {
 
@@ -76,6 +77,11 @@ int run(const hil::rig::RigOptions& opt) {
     report_json.close();
     if (!report_json) throw std::runtime_error("cannot write --report-json " + opt.report_json);
   }
+  if (report["dut_plant"]["refused"].get<bool>()) {
+    spdlog::error(
+        "the DUT was built for another plant or port table (dut_wrong_plant): run failed");
+    return hil::rt::kExitFailed;
+  }
   return exit_code(end, opt);
 }
 
@@ -89,7 +95,7 @@ int main(int argc, char** argv) {
   hil::rig::BenchTimingOptions bench;
   CLI::App* bench_cmd = hil::rig::add_bench_timing_command(app, bench);
   // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
-  // keys are the long option names above, e.g. dut-cmd = "hil-fw --link {tty}". See
+  // keys are the long option names above, e.g. dut-cmd = "hil-fw --device {tty}". See
   // config/rig-example.toml.
   app.set_config("--config", "", "read options from this TOML file (keys: the long option names)");
   app.allow_config_extras(CLI::config_extras_mode::error);
@@ -98,7 +104,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const CLI::Option* config = app.get_config_ptr();
     if (config != nullptr && config->count() > 0 && e.get_exit_code() != 0) {
-      std::cerr << "hil-rig: in --config " << config->as<std::string>() << ": ";
+      // The file's errors in the wording of every other configuration error (file, key, range).
+      std::cerr
+          << "hil-rig: "
+          << hil::rt::config::config_error_from_cli(config->as<std::string>(), e.what()).what()
+          << "\n";
+      return hil::rt::kExitUsage;
     }
     // CLI11's own codes (105-114) all mean a bad option: one code for them (exit_codes.hpp).
     return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;

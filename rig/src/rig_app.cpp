@@ -89,6 +89,10 @@ RigApp::RigApp(RigOptions options) : opt_(std::move(options)) {
   loop_config_.wait_for_dut_ns = static_cast<int64_t>(opt_.wait_for_dut_s * 1e9);
   loop_config_.zero_duty_when_silent = opt_.on_dut_silent == "zero";
   loop_config_.settle_window_start_s = opt_.duration_s / 2.0;
+  loop_config_.plant_id = entry.id;
+  loop_config_.port_table_hash = plant::port_table_hash(entry, *plant_);
+  spdlog::info("plant {}: id {}, port table {:#010x} (declared in the rig's heartbeats)",
+               entry.name, static_cast<int>(entry.id), loop_config_.port_table_hash);
   loop_config_.judged = judged_->value;
   loop_config_.judged_threshold = judged_->default_threshold;
   // --duration 0: run until SIGINT/SIGTERM (the systemd service).
@@ -280,6 +284,13 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
                     {"heap_bytes", heap.heap_bytes},
                     {"in_use_bytes", heap.in_use_bytes},
                     {"mmap_bytes", heap.mmap_bytes}};
+  const RigLoopResults& r = wiring_->task().results();
+  report["dut_plant"] = {{"rig_plant_id", static_cast<int>(loop_config_.plant_id)},
+                         {"rig_port_table_hash", loop_config_.port_table_hash},
+                         {"dut_plant_id", r.dut_plant_id},
+                         {"dut_port_table_hash", r.dut_port_table_hash},
+                         {"refused_actuator_frames", r.refused_actuator_frames},
+                         {"refused", pump_->events().count(RigEventKind::kDutWrongPlant) > 0}};
   if (link_.can != nullptr) {
     if (link_.can_log) link_.can_log->close();
     report["can"] = can_report_json(opt_, link_.can->can_stats(), link_.can_log.get());

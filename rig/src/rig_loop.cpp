@@ -52,14 +52,18 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
   const ActuatorPtr a = link::visit_frame(
       frame, link::Overloaded{
                  [](const link::ActuatorFrame& f) -> ActuatorPtr { return &f; },
-                 [this](const link::Heartbeat&) -> ActuatorPtr {
-                   ++results_.heartbeats_received;
+                 [this, now_ns](const link::Heartbeat& hb) -> ActuatorPtr {
+                   on_dut_heartbeat(hb, now_ns);
                    return nullptr;
                  },
                  // From the DUT side it makes no sense; the codec counts it as a received frame.
                  [](const link::SensorFrame&) -> ActuatorPtr { return nullptr; },
              });
   if (a == nullptr) return;
+  if (dut_refused_) {
+    ++results_.refused_actuator_frames;  // neither applied nor counted as the DUT being alive
+    return;
+  }
   ++results_.actuator_frames;
   const std::size_t n = std::min<std::size_t>(a->channel_count, plant_.actuator_count());
   for (std::size_t i = 0; i < n; ++i) duty_[i] = link::duty_from_q15(a->duty_q15[i]);
@@ -162,9 +166,27 @@ void RigLoop::telemetry_task(const rt::CycleInfo&) noexcept {
   window_exec_max_ns_ = 0;
 }
 
+// The plant check: a DUT built for another plant (or another port layout, e.g. other encoder
+// resolution) is refused for as long as its heartbeats say so; one event per refusal.
+void RigLoop::on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) noexcept {
+  ++results_.heartbeats_received;
+  results_.dut_plant_id = static_cast<uint8_t>(hb.plant_id);
+  results_.dut_port_table_hash = hb.port_table_hash;
+  const bool wrong = hb.plant_id != link::PlantId::kUndeclared &&
+                     (hb.plant_id != cfg_.plant_id || hb.port_table_hash != cfg_.port_table_hash);
+  if (wrong && !dut_refused_) {
+    emit(RigEventKind::kDutWrongPlant, rx_time_ns,
+         static_cast<int64_t>((uint64_t{static_cast<uint8_t>(hb.plant_id)} << 32) |
+                              hb.port_table_hash));
+  }
+  dut_refused_ = wrong;
+}
+
 void RigLoop::heartbeat_task(const rt::CycleInfo& info) noexcept {
   link::Heartbeat hb;
   hb.role = link::Role::kRig;
+  hb.plant_id = cfg_.plant_id;
+  hb.port_table_hash = cfg_.port_table_hash;
   hb.seq = heartbeat_seq_++;
   hb.uptime_ms = static_cast<uint32_t>((info.woke_ns - start_ns_) / 1'000'000);
   link_.send(hb);

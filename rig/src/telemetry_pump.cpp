@@ -95,20 +95,15 @@ void TelemetryPump::drain() {
       e.sim_time_s = ev.sim_time_s;
       monitor::set_fixed(e.kind, to_string(ev.kind));
       e.value = static_cast<double>(ev.value) / 1e6;
-      monitor::set_fixed(e.text,
-                         fmt::format("{} at t_sim={:.3f} s", to_string(ev.kind), ev.sim_time_s));
+      monitor::set_fixed(e.text, describe(ev));
       rig_topics_->publish(e);
     }
     const auto level = ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kLinkDown ||
-                               ev.kind == RigEventKind::kDutWaitTimedOut
+                               ev.kind == RigEventKind::kDutWaitTimedOut ||
+                               ev.kind == RigEventKind::kDutWrongPlant
                            ? spdlog::level::warn
                            : spdlog::level::info;
-    if (ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kDutBack) {
-      spdlog::log(level, "event {} at t_sim={:.3f} s (silent for {:.1f} ms)", to_string(ev.kind),
-                  ev.sim_time_s, static_cast<double>(ev.value) / 1e6);
-    } else {
-      spdlog::log(level, "event {} at t_sim={:.3f} s", to_string(ev.kind), ev.sim_time_s);
-    }
+    spdlog::log(level, "event {}", describe(ev));
   }
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "hil/rt/cli_parse.hpp"
 #include "hil/soak/soak_analysis.hpp"
 #include "hil/soak/soak_config.hpp"
 #include "hil/soak/soak_record.hpp"
@@ -62,6 +63,8 @@ int write_report(const std::string& from, const std::string& out, const hil::soa
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-soak: soak runs of the HIL rig (RSS / fd trends, timing, errors, logs)"};
+  app.footer(hil::rt::exit_code_table());
+  app.option_defaults()->always_capture_default();
   app.require_subcommand(1);
   std::string config_path, out_dir, out_root, from_dir, bin_dir = own_dir();
   // Unique per run: two soaks (or a soak and a rig) with one name on one DDS domain would mix
@@ -101,7 +104,7 @@ int main(int argc, char** argv) {
     sub->add_option("--note", note,
                     "note printed at the top of the report (overrides analysis.note)");
   }
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;
 
   try {
     hil::soak::SoakConfig cfg;

@@ -155,7 +155,7 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   std::string dut_cmd =
       // A real board never gives up on a silent rig; the host firmware's 2 s default would end a
       // soak at the first VM pause longer than that (seen on the development VM).
-      cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --link {tty} --rig-timeout 3600"
+      cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --device {tty} --rig-timeout 3600"
                               : cfg.run.dut_cmd;
   if (const auto at = dut_cmd.find("{bindir}"); at != std::string::npos)
     dut_cmd.replace(at, 8, opt.bin_dir);

@@ -171,3 +171,46 @@ TEST(ClosedLoop, PublisherPriorityAtTheLoopsPriorityIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A firmware built for another plant (hil-fw --plant cart_pendulum against an rwp rig): its
+// heartbeat declares the cart, the rig refuses its actuator frames with a named event, and the
+// run fails (exit 1) instead of "balancing" with a controller for the wrong machine.
+TEST(ClosedLoop, DutForAnotherPlantIsRefusedWithANamedEventAndTheRunFails) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process rig(
+      {HIL_RIG, "--rig-name", unique_rig_name("wrongplant"), "--plant", "rwp", "--link", "pty",
+       "--dut-cmd", std::string(HIL_FW) + " --plant cart_pendulum --link serial --device {tty}",
+       "--duration", "1", "--wait-for-dut", "1", "--no-telemetry", "--report-json",
+       dir + "/rig.json"},
+      dir + "/rig.log");
+  const std::string log_path = dir + "/rig.log";
+  ASSERT_EQ(rig.wait(30s), 1) << hil::test::read_file(log_path);
+  const std::string log = hil::test::read_file(log_path);
+  EXPECT_NE(log.find("dut_wrong_plant"), std::string::npos) << log;
+  EXPECT_NE(log.find("the DUT declares plant id 2"), std::string::npos) << log;
+  const json r = load_json(dir + "/rig.json");
+  EXPECT_TRUE(r["dut_plant"]["refused"].get<bool>());
+  EXPECT_EQ(r["dut_plant"]["rig_plant_id"].get<int>(), 1);
+  EXPECT_EQ(r["dut_plant"]["dut_plant_id"].get<int>(), 2);
+  EXPECT_GT(r["dut_plant"]["refused_actuator_frames"].get<uint64_t>(), 0u);
+  EXPECT_EQ(events_of(r, "dut_wrong_plant").size(), 1u);
+}
+
+// The same firmware for the right plant is accepted (the check does not refuse everything).
+TEST(ClosedLoop, DutForThisPlantIsAcceptedAndDeclaresTheSamePortTable) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process rig({HIL_RIG, "--rig-name", unique_rig_name("rightplant"), "--plant", "rwp", "--link",
+               "pty", "--dut-cmd", std::string(HIL_FW) + " --plant rwp --device {tty}",
+               "--duration", "1", "--no-telemetry", "--report-json", dir + "/rig.json"},
+              dir + "/rig.log");
+  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  const json r = load_json(dir + "/rig.json");
+  EXPECT_FALSE(r["dut_plant"]["refused"].get<bool>());
+  EXPECT_EQ(r["dut_plant"]["dut_plant_id"].get<int>(), 1);
+  EXPECT_EQ(r["dut_plant"]["dut_port_table_hash"], r["dut_plant"]["rig_port_table_hash"]);
+  EXPECT_EQ(r["dut_plant"]["refused_actuator_frames"].get<uint64_t>(), 0u);
+}
+
+}  // namespace

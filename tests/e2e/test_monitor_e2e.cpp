@@ -252,7 +252,7 @@ TEST(MonitorE2E, LateFirmwareFailsCheckWithDeadlineMissOnDutResponse) {
   const RunResult r = run_rig_and_monitor(dir, rig, 7, 1000, "--inject-delay-us 4500",
                                           {"--checks", write_checks(dir), "--check"});
   SCOPED_TRACE(read_file(dir + "/monitor.log"));
-  EXPECT_EQ(r.monitor_rc, 3) << r.monitor["checks"].dump(2);
+  EXPECT_EQ(r.monitor_rc, 1) << r.monitor["checks"].dump(2);
   const json& c = r.monitor["checks"]["rigs"][rig];
   EXPECT_GT(c["dut_response"]["violations"].get<uint64_t>(), 0u) << c.dump(2);
   EXPECT_GT(c["dut_response"]["worst"].get<double>(), 4.4);  // the median answer is >= 4.5 ms
@@ -278,7 +278,7 @@ TEST(MonitorE2E, SkippingFirmwareFailsCheckWithDeadlineMissOnDutPeriod) {
   const RunResult r = run_rig_and_monitor(dir, rig, 7, 1000, "--skip-every 4",
                                           {"--checks", write_checks(dir), "--check"});
   SCOPED_TRACE(read_file(dir + "/monitor.log"));
-  EXPECT_EQ(r.monitor_rc, 3) << r.monitor["checks"].dump(2);
+  EXPECT_EQ(r.monitor_rc, 1) << r.monitor["checks"].dump(2);
   const json& c = r.monitor["checks"]["rigs"][rig];
   EXPECT_GT(c["dut_period"]["violations"].get<uint64_t>(), 0u) << c.dump(2);
   EXPECT_GT(c["dut_period"]["worst"].get<double>(), 1.5);  // ~1.67 ms off

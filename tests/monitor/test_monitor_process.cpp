@@ -63,13 +63,14 @@ TEST(MonitorProcess, BadOptionValueNamesOptionAndRange) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(MonitorProcess, NoSamplesWithExitOnEndOfRunExitsTwo) {
+// Exit 5: the peer (the rig) never sent anything (README, exit codes).
+TEST(MonitorProcess, NoSamplesWithExitOnEndOfRunExitsPeerMissing) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string report = dir + "/report.json";
   Process monitor({kMonitor, "--dds-config", kConfig, "--rig", unique_rig("silent"),
                    "--exit-on-end-of-run", "--duration", "1", "--report-json", report},
                   dir + "/monitor.log");
-  EXPECT_EQ(monitor.wait(seconds(15)), 2);
+  EXPECT_EQ(monitor.wait(seconds(15)), 5);
   const std::string log = read_file(dir + "/monitor.log");
   EXPECT_NE(log.find("no telemetry received from rig"), std::string::npos) << log;
   const nlohmann::json j = nlohmann::json::parse(read_file(report));

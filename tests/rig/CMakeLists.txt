@@ -15,5 +15,13 @@ target_link_libraries(test_event_log PRIVATE hil_rig_core hil_test_alloc_counter
 hil_warnings(test_event_log)
 gtest_discover_tests(test_event_log DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30)
 
-target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_plant_registry hil_link hil_monitor
-  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt CLI11::CLI11)
+# RigLoop cycle by cycle on a fake clock, fake DUT link and fake plant (no thread, no wall clock).
+add_executable(test_rig_loop test_rig_loop.cpp)
+target_link_libraries(test_rig_loop PRIVATE hil_rig_core hil_test_fakes GTest::gtest_main)
+hil_warnings(test_rig_loop)
+gtest_discover_tests(test_rig_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+add_executable(test_rig_judging test_rig_judging.cpp)
+target_link_libraries(test_rig_judging PRIVATE hil_rig_core GTest::gtest_main)
+hil_warnings(test_rig_judging)
+gtest_discover_tests(test_rig_judging DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

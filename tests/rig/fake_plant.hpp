@@ -36,7 +36,14 @@ class FakePlant final : public plant::Plant {
   }
   std::span<const double> state() const noexcept override { return x_; }
   double time_s() const noexcept override { return time_s_; }
-  double balance_angle_rad() const noexcept override { return x_[1]; }
+  std::span<const link::PortDescriptor> sensor_ports() const noexcept override {
+    return sensor_ports_;
+  }
+  std::span<const link::PortDescriptor> actuator_ports() const noexcept override {
+    return actuator_ports_;
+  }
+  // The judged quantity (RigLoopConfig::judged) a test may use.
+  static double angle_rad(const plant::Plant& p) noexcept { return p.state()[1]; }
   void reset(std::span<const double> x0) override {
     if (x0.size() != x_.size()) throw std::invalid_argument("fake plant: x0 needs 2 entries");
     x_ = {x0[0], x0[1]};
@@ -55,6 +62,10 @@ class FakePlant final : public plant::Plant {
 
  private:
   static constexpr std::array<std::string_view, 2> names_{"steps", "angle_rad"};
+  static constexpr std::array<link::PortDescriptor, 1> sensor_ports_{
+      {{"steps", link::PortKind::kQuadratureCounts, 32, "1", 1.0, 0, 1, "plant steps so far"}}};
+  static constexpr std::array<link::PortDescriptor, 1> actuator_ports_{
+      {{"duty", link::PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, "recorded only"}}};
   std::array<double, 2> x_{};
   double time_s_ = 0;
   double duty_ = 0, last_step_duty_ = 0;

@@ -416,3 +416,91 @@ TEST(RigLoop, LinkDownAndUpEventsAtTheCycleTheStateChanges) {
 }
 
 }  // namespace
+
+namespace {
+
+Heartbeat dut_heartbeat(hil::link::PlantId plant, uint32_t hash) {
+  Heartbeat hb;
+  hb.role = hil::link::Role::kDut;
+  hb.plant_id = plant;
+  hb.port_table_hash = hash;
+  return hb;
+}
+
+RigLoopConfig rwp_rig() {
+  RigLoopConfig cfg = no_wait();
+  cfg.plant_id = hil::link::PlantId::kReactionWheelPendulum;
+  cfg.port_table_hash = 0x1234abcdu;
+  return cfg;
+}
+
+TEST(RigLoop, HeartbeatsDeclareTheRigsPlantAndPortTable) {
+  auto rig = make_rig(rwp_rig());
+  rig->run_to(2);
+  const auto beats = rig->link.sent_of_type<Heartbeat>();
+  ASSERT_EQ(beats.size(), 1u);
+  EXPECT_EQ(beats[0].second.plant_id, hil::link::PlantId::kReactionWheelPendulum);
+  EXPECT_EQ(beats[0].second.port_table_hash, 0x1234abcdu);
+}
+
+// A DUT whose heartbeat declares another plant is refused from that heartbeat on: one event
+// naming what it declared, its actuator frames neither applied nor counted, the plant not started
+// by them; a heartbeat that declares the right plant (a reflashed DUT) lifts the refusal.
+TEST(RigLoop, DutDeclaringAnotherPlantIsRefusedWithOneEventUntilItDeclaresThisOne) {
+  RigLoopConfig cfg = rwp_rig();
+  cfg.wait_for_dut_ns = 1'000'000'000;  // the plant waits for an accepted answer
+  auto rig = make_rig(cfg);
+  const int64_t hb_ns = LoopRig::time_of(5);
+  rig->link.deliver_at(hb_ns, dut_heartbeat(hil::link::PlantId::kCartPendulum, 0x55aa55aau));
+  rig->link.deliver_at(LoopRig::time_of(11), answer(0, 1, 0.5));
+  rig->link.deliver_at(LoopRig::time_of(21), dut_heartbeat(hil::link::PlantId::kCartPendulum,
+                                                           0x55aa55aau));  // still wrong: no event
+  rig->link.deliver_at(LoopRig::time_of(25), answer(1, 2, 0.5));
+  rig->run_to(30);
+  const int64_t declared = (int64_t{2} << 32) | 0x55aa55aa;
+  EXPECT_EQ(rig->take_events(), (std::vector<Event>{{Kind::kDutWrongPlant, hb_ns, declared}}));
+  const auto& r = rig->loop.results();
+  EXPECT_EQ(r.refused_actuator_frames, 2u);
+  EXPECT_EQ(r.actuator_frames, 0u);
+  EXPECT_EQ(r.dut_plant_id, 2u);
+  EXPECT_EQ(r.dut_port_table_hash, 0x55aa55aau);
+  EXPECT_FALSE(rig->loop.plant_started());
+  EXPECT_EQ(rig->plant.steps(), 0u);
+
+  // Reflashed: the right plant and table.
+  rig->link.deliver_at(LoopRig::time_of(40), dut_heartbeat(cfg.plant_id, cfg.port_table_hash));
+  rig->link.deliver_at(LoopRig::time_of(45), answer(2, 4, 0.25));
+  rig->run_to(50);
+  EXPECT_EQ(rig->take_events(),
+            (std::vector<Event>{{Kind::kDutFirstFrame, LoopRig::time_of(45), 0},
+                                {Kind::kPlantStarted, LoopRig::time_of(45), 0}}));
+  EXPECT_EQ(rig->loop.results().actuator_frames, 1u);
+  EXPECT_EQ(rig->plant.last_step_duty(), wire(0.25));
+}
+
+TEST(RigLoop, DutWithTheRightPlantButAnotherPortTableIsRefused) {
+  auto rig = make_rig(rwp_rig());
+  rig->take_events();  // plant_started at on_start (no wait for the DUT)
+  rig->link.deliver_at(LoopRig::time_of(3),
+                       dut_heartbeat(hil::link::PlantId::kReactionWheelPendulum, 0x1234abceu));
+  rig->link.deliver_at(LoopRig::time_of(4), answer(0, 0, 0.5));
+  rig->run_to(10);
+  const int64_t declared = (int64_t{1} << 32) | 0x1234abce;
+  EXPECT_EQ(rig->take_events(),
+            (std::vector<Event>{{Kind::kDutWrongPlant, LoopRig::time_of(3), declared}}));
+  EXPECT_EQ(rig->loop.results().refused_actuator_frames, 1u);
+  EXPECT_EQ(rig->plant.last_step_duty(), 0.0);  // the refused frame's 0.5 never reached it
+}
+
+// A DUT that declares nothing (plant id 0: an older firmware) is accepted.
+TEST(RigLoop, DutDeclaringNoPlantIsAccepted) {
+  auto rig = make_rig(rwp_rig());
+  rig->link.deliver_at(LoopRig::time_of(3), dut_heartbeat(hil::link::PlantId::kUndeclared, 0));
+  rig->link.deliver_at(LoopRig::time_of(4), answer(0, 0, 0.5));
+  rig->run_to(10);
+  EXPECT_EQ(rig->loop.results().refused_actuator_frames, 0u);
+  EXPECT_EQ(rig->loop.results().actuator_frames, 1u);
+  EXPECT_EQ(rig->loop.results().heartbeats_received, 1u);
+}
+
+}  // namespace

@@ -2,6 +2,7 @@
 // Things that happen on the loop thread and must reach a human: they leave the loop as plain
 // records through a lock-free queue; the event thread logs them and keeps them for the report.
 #include <cstdint>
+#include <string>
 
 namespace hil::rig {
 
@@ -13,15 +14,21 @@ enum class RigEventKind : uint8_t {
   kLinkDown,       // the transport hung up (far side closed the tty)
   kLinkUp,         // the transport works again
   kDutWaitTimedOut,
+  // The DUT's heartbeat declares another plant or port table: its actuator frames are refused.
+  // value: (declared plant id << 32) | declared port-table hash.
+  kDutWrongPlant,
 };
 
 struct RigEvent {
   RigEventKind kind{};
   int64_t time_ns = 0;    // CLOCK_MONOTONIC
   double sim_time_s = 0;  // plant time when it happened
-  int64_t value = 0;      // kind-specific: silence duration in ns for kDutSilent/kDutBack
+  int64_t value = 0;  // kind-specific: silence in ns (kDutSilent/kDutBack), kDutWrongPlant above
 };
 
 const char* to_string(RigEventKind kind);
+// One line for logs and the hil_events topic, e.g. "dut_silent at t_sim=1.000 s (silent for
+// 52.0 ms)".
+std::string describe(const RigEvent& event);
 
 }  // namespace hil::rig

@@ -47,12 +47,21 @@ struct RigLoopConfig {
   double settle_window_start_s = 5.0;       // max |judged| is taken from this plant time on
   uint64_t max_plant_steps = 0;             // stop integrating after this many steps (0 = no limit)
   int64_t stats_period_ns = 1'000'000'000;  // timing snapshot export interval
+  // What the rig's heartbeats declare; a DUT whose heartbeat declares another plant or port table
+  // is refused (its actuator frames are ignored, kDutWrongPlant). A DUT that declares nothing
+  // (plant id 0) is accepted.
+  link::PlantId plant_id = link::PlantId::kUndeclared;
+  uint32_t port_table_hash = 0;
 };
 
 // Results the loop accumulates; read by others only after the loop thread has been joined.
 struct RigLoopResults {
   rt::LatencyHistogram dut_latency;  // sensor frame sent -> actuator frame answering it
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
+  uint64_t refused_actuator_frames = 0;  // from a DUT that declared another plant
+  // The DUT's last heartbeat declaration (0 = undeclared, or no heartbeat yet).
+  uint8_t dut_plant_id = 0;
+  uint32_t dut_port_table_hash = 0;
   uint64_t sensor_frames = 0, telemetry_pushed = 0;
   uint64_t plant_steps = 0;
   // The judged quantity (RigLoopConfig::judged) in its unit; "angle"/"rad" in the names because
@@ -94,6 +103,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
 
  private:
   void on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept override;
+  void on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) noexcept;
   void emit(RigEventKind kind, int64_t now_ns, int64_t value = 0) noexcept;
   // The tasks (RT-safe).
   void plant_task(const rt::CycleInfo& info) noexcept;
@@ -139,6 +149,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   int64_t last_actuator_ns_ = 0;
   int64_t last_dut_latency_ns_ = -1;
   bool dut_alive_ = false;
+  bool dut_refused_ = false;  // the DUT's last heartbeat declared another plant
   bool link_up_ = true;
   std::array<double, monitor::kMaxActuators> duty_{};
   // Telemetry aggregates since the previous sample.
