@@ -15,7 +15,9 @@ cd /tmp
 # seconds when the host is busy: --overrun-policy skip freezes the plant during a stall (instead
 # of running it uncontrolled to catch up) and --on-dut-silent hold keeps the last duty meanwhile.
 cfg="--plant-config $S/rwp_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 --initial-angle-deg 5 --wait-for-dut 10 --no-telemetry --quiet --priority 20 --overrun-policy skip --on-dut-silent hold"
-fw="$S/hil-fw --priority 10"
+# hil-fw configures its controller from the same preset (and declares its port-table hash, which
+# the rig checks): there is no config/plants/ beside the binaries in the guest.
+fw="$S/hil-fw --priority 10 --plant-config $S/rwp_qemu.toml"
 balanced="balance.last_time_above_threshold_s<2 balance.max_abs_angle_window_deg<0.5 balance.plant_time_s>=5.99 interrupted==0"
 # The injectors start once the rig's plant runs (its log says so), not after a fixed sleep: rig
 # start-up (heap reserve, mlockall) takes a guest-dependent time, and frames sent before the rig's
@@ -38,7 +40,7 @@ mkdir -p $out/s1_candump
 dump_pid=$!
 sleep 1
 $S/hil-rig --link can --can-iface vcan0 --can-bitrate 500000 --duration 6 $cfg --can-log $out/s1_rig_can.log \
-  --dut-cmd "$fw --link can:{tty}" --report-json $out/s1.json > $out/s1_rig.log 2>&1
+  --dut-cmd "$fw --link can --can-iface {tty}" --report-json $out/s1.json > $out/s1_rig.log 2>&1
 rc=$?
 sleep 1
 kill -INT $dump_pid; wait $dump_pid
@@ -60,7 +62,7 @@ done
 ip -details link show can0 | grep -E "bitrate|state" | head -2
 if [ $ok -eq 1 ]; then
   $S/hil-rig --link can --can-iface can0 --can-bitrate 500000 --duration 6 $cfg \
-    --dut-cmd "$fw --link can:can1" --report-json $out/s2.json > $out/s2_rig.log 2>&1
+    --dut-cmd "$fw --link can --can-iface can1" --report-json $out/s2.json > $out/s2_rig.log 2>&1
   rc=$?
   grep -E "CAN bus load|warn" $out/s2_rig.log
   [ $rc -eq 0 ] && $S/hil-can-check json $out/s2.json $balanced link.frames_bad==0 dut_latency.count\>900 can.bus_off==0
@@ -87,7 +89,7 @@ ip link add dev vcan1 type vcan && ip link set vcan1 mtu 72 && ip link set vcan1
 ) &
 inj=$!
 $S/hil-rig --link can --can-iface vcan1 --can-fd --can-bitrate 1000000 --can-data-bitrate 4000000 --duration 10 $cfg \
-  --dut-cmd "$fw --link can:{tty} --can-fd" --report-json $out/s3.json > $out/s3_rig.log 2>&1
+  --dut-cmd "$fw --link can --can-iface {tty} --can-fd" --report-json $out/s3.json > $out/s3_rig.log 2>&1
 rc=$?
 wait $inj
 grep -E "CAN bus load|warn" $out/s3_rig.log
@@ -123,7 +125,7 @@ ip link add dev vcan2 type vcan && ip link set vcan2 up
 ) &
 inj=$!
 $S/hil-rig --link can --can-iface vcan2 --can-bitrate 500000 --duration 12 $cfg \
-  --dut-cmd "$fw --link can:{tty}" --report-json $out/s5.json > $out/s5_rig.log 2>&1
+  --dut-cmd "$fw --link can --can-iface {tty}" --report-json $out/s5.json > $out/s5_rig.log 2>&1
 rc=$?
 wait $inj
 grep -E "warn|bus-off|down|up" $out/s5_rig.log | head -20
