@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "debug_leak.hpp"
+#include "hil/monitor/telemetry_topic.hpp"
 #include "hil/plant/registry.hpp"
 #include "hil/rig/can_report.hpp"
 #include "hil/rig/link_load.hpp"
@@ -60,6 +61,14 @@ std::string find_plant_config(const std::string& plant) {
 RigApp::RigApp(RigOptions options) : opt_(std::move(options)) {
   // Before DDS and the rig's threads start (threads keep the malloc arena they start on).
   reserve_heap(opt_.heap_reserve_mib, "");
+  if (!opt_.no_telemetry && opt_.heap_reserve_mib > 0 &&
+      (static_cast<std::size_t>(opt_.heap_reserve_mib) << 20) <
+          monitor::kTelemetryWriterHistoryBytes) {
+    spdlog::warn(
+        "--heap-reserve-mib {} is below a full telemetry writer history ({} MiB): RSS "
+        "will grow when a monitor stalls",
+        opt_.heap_reserve_mib, (monitor::kTelemetryWriterHistoryBytes >> 20) + 1);
+  }
   plant_config_ = opt_.plant_config.empty() ? find_plant_config(opt_.plant) : opt_.plant_config;
   const plant::PlantEntry& entry = plant::find_plant(opt_.plant);
   plant_ = plant::make_plant(opt_.plant, plant_config_);

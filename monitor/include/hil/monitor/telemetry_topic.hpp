@@ -24,6 +24,15 @@ inline constexpr std::size_t kMaxRigNameLength = 31;
 //   taken ones the reader's); it caps memory at a few MB per endpoint when one lags.
 inline constexpr int kTelemetryHistoryDepth = 10000;
 
+// What a full writer history costs the rig's heap. Cyclone DDS 0.10 serializes every sample into a
+// buffer it grows in 4 KiB steps (dds_ostream_grow), so each sample the writer still holds takes
+// 4 KiB however small it is (~250 B here), plus ~150 B of history node: heaptrack showed 40.96 MiB
+// of serialized samples and 1.44 MiB of nodes at the peak of a 120 s run. The writer history fills
+// whenever a reader stops acknowledging for depth samples (a stalled monitor; discovery at start).
+inline constexpr std::size_t kTelemetrySampleHeldBytes = 4096 + 256;
+inline constexpr std::size_t kTelemetryWriterHistoryBytes =
+    static_cast<std::size_t>(kTelemetryHistoryDepth) * kTelemetrySampleHeldBytes;
+
 // Readers announce the rig they watch in their USER_DATA QoS: "hil.rig=<name>", or "hil.rig=*"
 // for all rigs. TelemetryPublisher::wait_for_reader uses it to wait for a reader that wants its
 // samples: with volatile QoS a reader receives everything written after the *writer* matched it

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hil/link/make_link.hpp"
+#include "hil/monitor/telemetry_topic.hpp"
 #include "hil/rt/periodic_loop.hpp"
 
 namespace CLI {
@@ -13,6 +14,13 @@ class App;
 }  // namespace CLI
 
 namespace hil::rig {
+
+// The heap reserve must hold a full telemetry writer history (~41 MiB, see telemetry_topic.hpp)
+// on top of what start-up leaves free, or RSS grows whenever the monitor stalls long enough to fill
+// it: 32 MiB was too small and failed the CI soak's RSS slope check. 16 MiB on top for the status
+// and event writers and DDS's receive side.
+inline constexpr int kDefaultHeapReserveMib =
+    static_cast<int>(monitor::kTelemetryWriterHistoryBytes >> 20) + 1 + 16;
 
 struct RigOptions {
   std::string rig_name = "rig";
@@ -46,7 +54,7 @@ struct RigOptions {
   bool quiet = false;
   double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)
   double debug_leak_kib_per_s = 0;  // test hook for the soak's leak check (hidden option)
-  int heap_reserve_mib = 32;        // covers a full writer history (10 000 samples, ~1.5 KiB each)
+  int heap_reserve_mib = kDefaultHeapReserveMib;
 };
 
 // Declares every option of a rig run on `app` (defaults shown in --help).
