@@ -1,8 +1,6 @@
 // hil-rig: the real-time process. Emulates a plant, talks to the DUT over a serial link or CAN,
 // publishes telemetry over DDS and prints what the run showed. The work is in RigApp; this file
 // parses the options, opens the outputs and turns the outcome into the exit code.
-#include <signal.h>
-
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstring>
@@ -21,14 +19,6 @@
 #include "hil/rt/toml_config.hpp"
 
 namespace {
-
-sigset_t stop_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  return set;
-}
 
 // --report-json is opened before the run, so a bad path stops it before it starts.
 std::ofstream open_output(const std::string& path, const char* option) {
@@ -56,16 +46,15 @@ int exit_code(hil::rig::RunEnd end, const hil::rig::RigOptions& opt) {
 }
 
 int run(const hil::rig::RigOptions& opt) {
-  const sigset_t signals = stop_signals();
-  // Threads created from here on inherit the blocked mask; only the main thread takes the signals.
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Before any thread: threads inherit the blocked mask; only the main thread takes the signals.
+  hil::rt::StopSignals stop;
   std::ofstream report_json = open_output(opt.report_json, "--report-json");
-  hil::rig::RigApp app(opt);
+  hil::rig::RigApp app(opt, stop);
   if (const std::string refused = app.start(); !refused.empty()) {
     spdlog::error("{}", refused);
     return hil::rt::kExitRtRefused;
   }
-  const hil::rig::RunEnd end = app.wait(signals);
+  const hil::rig::RunEnd end = app.wait();
   const nlohmann::json report = app.stop(end);
   if (!opt.quiet) {
     if (report.contains("can")) std::cout << hil::rig::can_report_text(report["can"]);
@@ -121,6 +110,9 @@ int main(int argc, char** argv) {
   }
   try {
     return run(opt);
+  } catch (const hil::rig::InterruptedDuringSetUp& e) {
+    spdlog::warn("{}", e.what());
+    return hil::rt::kExitInterrupted;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return hil::rt::kExitRuntimeError;

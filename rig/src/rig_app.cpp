@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -58,7 +59,8 @@ std::string find_plant_config(const std::string& plant) {
   return plant::find_default_preset(plant::find_plant(plant)).string();
 }
 
-RigApp::RigApp(RigOptions options) : opt_(std::move(options)) {
+RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
+    : opt_(std::move(options)), stop_signals_(stop) {
   // Before DDS and the rig's threads start (threads keep the malloc arena they start on).
   reserve_heap(opt_.heap_reserve_mib, "");
   if (!opt_.no_telemetry && opt_.heap_reserve_mib > 0 &&
@@ -125,8 +127,17 @@ void RigApp::open_telemetry() {
   if (!opt_.dds_config.empty()) monitor::TelemetryPublisher::use_dds_config(opt_.dds_config);
   publisher_ = std::make_unique<monitor::TelemetryPublisher>(opt_.rig_name);
   if (opt_.wait_for_monitor_s > 0) {
-    const bool seen = publisher_->wait_for_reader(
-        std::chrono::milliseconds(static_cast<int64_t>(opt_.wait_for_monitor_s * 1000)));
+    // In slices, so that SIGINT/SIGTERM end the wait (it may be an hour).
+    const int64_t deadline_ns =
+        rt::monotonic_ns() + static_cast<int64_t>(opt_.wait_for_monitor_s * 1e9);
+    bool seen = false;
+    while (!seen && rt::monotonic_ns() < deadline_ns) {
+      if (stop_signals_.requested()) throw InterruptedDuringSetUp();
+      const int64_t slice_ns = std::min<int64_t>(200'000'000, deadline_ns - rt::monotonic_ns());
+      seen = publisher_->wait_for_reader(
+          std::chrono::milliseconds(std::max<int64_t>(1, slice_ns / 1'000'000)));
+    }
+    if (stop_signals_.requested()) throw InterruptedDuringSetUp();
     if (seen) {
       spdlog::info("telemetry reader matched");
     } else {
@@ -209,8 +220,7 @@ std::string RigApp::start() {
   return "";
 }
 
-RunEnd RigApp::wait(const sigset_t& signals) {
-  const timespec tick = rt::to_timespec(20'000'000);
+RunEnd RigApp::wait() {
   const int64_t hard_deadline =
       opt_.duration_s == 0
           ? INT64_MAX
@@ -220,13 +230,10 @@ RunEnd RigApp::wait(const sigset_t& signals) {
   RunEnd end = RunEnd::kFinished;
   while (!wiring_->task().finished()) {
     leak.tick();
-    const int sig = sigtimedwait(&signals, nullptr, &tick);
-    if (sig == SIGINT || sig == SIGTERM) {
-      // A second signal kills at once (default action).
-      spdlog::warn("signal {} received: stopping at the next cycle boundary", sig);
-      signal(SIGINT, SIG_DFL);
-      signal(SIGTERM, SIG_DFL);
-      pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);
+    if (stop_signals_.wait_ns(20'000'000)) {
+      // StopSignals: a second signal kills at once (default action).
+      spdlog::warn("signal {} received: stopping at the next cycle boundary",
+                   stop_signals_.signal_number());
       end = RunEnd::kInterrupted;
       break;
     }

@@ -155,6 +155,24 @@ TEST(ClosedLoop, SigtermStopsCleanlyWithReportAndTelemetryFlushed) {
             r["telemetry"]["pushed"].get<uint64_t>() + 1);
 }
 
+// SIGINT while the rig waits for a monitor (--wait-for-monitor may be an hour): it stops at
+// once, starts no DUT and exits 130 (issue 15: the wait used to ignore signals, then run anyway).
+TEST(ClosedLoop, SigintDuringWaitForMonitorStopsBeforeTheDutStarts) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string marker = dir + "/dut-started";
+  Process rig({HIL_RIG, "--rig-name", unique_rig_name("waitint"), "--link", "pty", "--dut-cmd",
+               "touch " + marker, "--duration", "5", "--dds-config", kDdsConfig,
+               "--wait-for-monitor", "600", "--report-json", dir + "/rig.json"},
+              dir + "/rig.log");
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(rig.running()) << hil::test::read_file(dir + "/rig.log");
+  rig.signal(SIGINT);
+  ASSERT_EQ(rig.wait(5s), 130) << hil::test::read_file(dir + "/rig.log");
+  EXPECT_NE(hil::test::read_file(dir + "/rig.log").find("interrupted during set-up"),
+            std::string::npos);
+  EXPECT_NE(access(marker.c_str(), F_OK), 0) << "the DUT was started after the interrupt";
+}
+
 // A publisher thread at or above the loop's priority could delay the loop: refused before
 // anything starts, naming the option and the allowed range.
 TEST(ClosedLoop, PublisherPriorityAtTheLoopsPriorityIsRefused) {

@@ -2,8 +2,6 @@
 // The rig process as one object: it owns the plant, the link, DDS, the loop and its queues, the
 // telemetry pump, the systemd notifier and the DUT process, and starts and stops them in one
 // order. hil-rig's main() parses options, runs a RigApp and writes what it reports.
-#include <signal.h>
-
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,6 +17,7 @@
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/systemd_notifier.hpp"
 #include "hil/rig/telemetry_pump.hpp"
+#include "hil/rt/stop_signals.hpp"
 #include "hil/rt/thread_config.hpp"
 
 namespace hil::rig {
@@ -29,11 +28,17 @@ std::string find_plant_config(const std::string& plant);
 // How the run ended.
 enum class RunEnd { kFinished, kInterrupted, kTimedOut };
 
+// SIGINT/SIGTERM during set-up (e.g. --wait-for-monitor): nothing was started.
+struct InterruptedDuringSetUp : std::runtime_error {
+  InterruptedDuringSetUp() : std::runtime_error("interrupted during set-up; nothing was started") {}
+};
+
 class RigApp {
  public:
   // Set-up (nothing runs yet): the heap reserve, plant, link, DDS participant, queues and loop.
-  // Throws on a bad configuration or an unavailable device, naming it.
-  explicit RigApp(RigOptions options);
+  // Throws on a bad configuration or an unavailable device, naming it, and
+  // InterruptedDuringSetUp when `stop` is requested while it waits (--wait-for-monitor).
+  RigApp(RigOptions options, rt::StopSignals& stop);
   ~RigApp();
   RigApp(const RigApp&) = delete;
   RigApp& operator=(const RigApp&) = delete;
@@ -42,9 +47,9 @@ class RigApp {
   // why the run must not go on (--require-rt and the real-time configuration was not granted; the
   // threads are stopped again).
   std::string start();
-  // Until the loop finishes the run, a SIGINT/SIGTERM in `signals` arrives (blocked in every
-  // thread), or the run takes far longer than it should.
-  RunEnd wait(const sigset_t& signals);
+  // Until the loop finishes the run, a stop is requested (SIGINT/SIGTERM), or the run takes far
+  // longer than it should.
+  RunEnd wait();
   // Stops in reverse order (loop, pump, DUT) and returns the report (JSON; docs/config.md).
   nlohmann::json stop(RunEnd end);
 
@@ -59,6 +64,7 @@ class RigApp {
   nlohmann::json make_run_report(RunEnd end);
 
   RigOptions opt_;
+  rt::StopSignals& stop_signals_;
   std::string plant_config_;
   std::unique_ptr<plant::Plant> plant_;
   double loop_rate_hz_ = 0;

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "hil/link/can_codec.hpp"
 #include "hil/link/make_link.hpp"
 #include "hil/link/serial_port.hpp"
 
@@ -43,9 +46,20 @@ inline void add_link_options(CLI::App& app, LinkOptions& o, const std::vector<Li
   if (std::find(kinds.begin(), kinds.end(), LinkKind::kCan) == kinds.end()) return;
   app.add_option("--can-iface", o.can_iface, "--link can: SocketCAN interface")
       ->capture_default_str();
-  app.add_option("--can-id-base", o.can_id_base,
-                 "--link can: first of the 16 standard IDs (multiple of 16, 0..0x7F0)")
-      ->check(CLI::Range(0u, 0x7F0u))
+  static constexpr uint32_t kMaxBase = kCanSffMaxId + 1 - kCanIdBlockSize;
+  app.add_option(
+         "--can-id-base", o.can_id_base,
+         fmt::format("--link can: first of the {} standard IDs (a multiple of {}, 0..{:#x})",
+                     kCanIdBlockSize, kCanIdBlockSize, kMaxBase))
+      ->check(
+          [](const std::string& text) -> std::string {
+            uint32_t base = 0;
+            if (CLI::detail::lexical_cast(text, base) && valid_can_id_base(base)) return "";
+            return fmt::format(
+                "'{}' is not a CAN ID block base; allowed a multiple of {} in 0..{:#x}", text,
+                kCanIdBlockSize, kMaxBase);
+          },
+          "BASE")
       ->capture_default_str();
   app.add_flag("--can-fd", o.can_fd, "--link can: send CAN FD frames (interface MTU 72)");
   app.add_option("--can-log", o.can_log,
