@@ -89,7 +89,7 @@ void add_rt_options(CLI::App& app, RigOptions& o) {
       "after an overrun: catch-up (run the missed periods late) or skip (drop them)");
   app.add_option("--heap-reserve-mib", o.heap_reserve_mib,
                  "pre-touched heap kept for DDS buffers and history caches, so that RSS stays flat "
-                 "in a long run (0: none)")
+                 "in a long run; the default holds a full telemetry writer history (0: none)")
       ->check(CLI::Range(0, 1024));
 }
 

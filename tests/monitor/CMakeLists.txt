@@ -55,3 +55,15 @@ target_link_libraries(test_monitor_burst PRIVATE
 hil_warnings(test_monitor_burst)
 gtest_discover_tests(test_monitor_burst DISCOVERY_TIMEOUT 30
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE LABELS "monitor;dds;process")
+
+# What a held telemetry sample costs the writer's heap (hil-rig's --heap-reserve-mib default).
+add_executable(test_writer_history_memory test_writer_history_memory.cpp)
+target_compile_definitions(test_writer_history_memory PRIVATE
+  HIL_MONITOR_EXE="$<TARGET_FILE:hil-monitor>"
+  HIL_DDS_LOOPBACK_CONFIG="${HIL_DDS_LOOPBACK_CONFIG}")
+add_dependencies(test_writer_history_memory hil-monitor)
+target_link_libraries(test_writer_history_memory PRIVATE hil_monitor hil_test_process fmt::fmt
+  GTest::gtest_main)
+hil_warnings(test_writer_history_memory)
+gtest_discover_tests(test_writer_history_memory DISCOVERY_TIMEOUT 30
+  PROPERTIES TIMEOUT 90 LABELS "monitor;dds;process")

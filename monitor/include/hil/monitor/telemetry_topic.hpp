@@ -26,10 +26,11 @@ inline constexpr int kTelemetryHistoryDepth = 10000;
 
 // What a full writer history costs the rig's heap. Cyclone DDS 0.10 serializes every sample into a
 // buffer it grows in 4 KiB steps (dds_ostream_grow), so each sample the writer still holds takes
-// 4 KiB however small it is (~250 B here), plus ~150 B of history node: heaptrack showed 40.96 MiB
+// 4 KiB however small it is (~250 B here), plus the serdata and history node: 4324 B per held
+// sample measured (tests/monitor/test_writer_history_memory.cpp): heaptrack showed 40.96 MiB
 // of serialized samples and 1.44 MiB of nodes at the peak of a 120 s run. The writer history fills
 // whenever a reader stops acknowledging for depth samples (a stalled monitor; discovery at start).
-inline constexpr std::size_t kTelemetrySampleHeldBytes = 4096 + 256;
+inline constexpr std::size_t kTelemetrySampleHeldBytes = 4096 + 512;
 inline constexpr std::size_t kTelemetryWriterHistoryBytes =
     static_cast<std::size_t>(kTelemetryHistoryDepth) * kTelemetrySampleHeldBytes;
 
