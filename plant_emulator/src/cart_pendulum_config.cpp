@@ -132,10 +132,7 @@ std::string cross_check(const P& p) {
     return "angle_sensor.value_at_full_rad = " + format_number(p.angle_adc.value_at_full) +
            ": equals value_at_zero_rad; allowed any other value";
   }
-  if (!(p.hbridge.dead_time_s * p.hbridge.pwm_frequency_hz < 1.0)) {
-    return "hbridge.dead_time_s = " + format_number(p.hbridge.dead_time_s) +
-           ": longer than a PWM period; allowed < 1 / pwm_frequency_hz";
-  }
+  if (std::string h = config_schema::hbridge_problem(p.hbridge); !h.empty()) return h;
   for (int i : {0, 2}) {
     const double limit = i == 0 ? p.travel_limit_m : p.angle_limit_rad;
     if (std::abs(p.initial_state[static_cast<std::size_t>(i)]) > limit) {
@@ -151,18 +148,11 @@ std::string cross_check(const P& p) {
 }  // namespace
 
 CartPendulumParams load_cart_pendulum_params(const std::filesystem::path& toml_file) {
-  P params = config_schema::load(toml_file, keys(), P{});
-  const std::string problem = cross_check(params);
-  if (!problem.empty()) {
-    config_schema::fail(toml_file.string(), problem.substr(0, problem.find(' ')), problem);
-  }
-  return params;
+  return config_schema::load_checked<P>(toml_file, keys(), cross_check);
 }
 
 void validate_cart_pendulum_params(const CartPendulumParams& params) {
-  config_schema::validate("CartPendulumParams", params, keys());
-  const std::string problem = cross_check(params);
-  if (!problem.empty()) throw std::invalid_argument("CartPendulumParams: " + problem);
+  config_schema::validate_checked<P>("CartPendulumParams", params, keys(), cross_check);
 }
 
 std::vector<ConfigKeyInfo> cart_pendulum_config_keys() {

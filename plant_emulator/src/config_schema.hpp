@@ -9,11 +9,13 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "config_text.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/config_keys.hpp"
+#include "hil/plant/h_bridge.hpp"
 #include "hil/rt/toml_config.hpp"
 
 namespace hil::plant::config_schema {
@@ -176,6 +178,37 @@ void validate(std::string_view what, const P& params, std::span<const KeySpec<P>
                                   spec.range.text());
     }
   }
+}
+
+// A preset's checks across keys: "" or "<key> = <value>: <why>; allowed <what>" (the first word
+// names the key, for the file's error).
+template <class P>
+using CrossCheck = std::string (*)(const P&);
+
+// load() plus the cross-key check, as a ConfigError naming file and key.
+template <class P>
+P load_checked(const std::filesystem::path& toml_file, std::span<const KeySpec<P>> keys,
+               CrossCheck<P> cross_check, P defaults = P{}) {
+  P params = load(toml_file, keys, std::move(defaults));
+  const std::string problem = cross_check(params);
+  if (!problem.empty()) fail(toml_file.string(), problem.substr(0, problem.find(' ')), problem);
+  return params;
+}
+
+// validate() plus the cross-key check: std::invalid_argument("<what>: <problem>").
+template <class P>
+void validate_checked(std::string_view what, const P& params, std::span<const KeySpec<P>> keys,
+                      CrossCheck<P> cross_check) {
+  validate(what, params, keys);
+  const std::string problem = cross_check(params);
+  if (!problem.empty()) throw std::invalid_argument(std::string(what) + ": " + problem);
+}
+
+// The H-bridge's dead time must fit in a PWM period (every plant with an H-bridge checks it).
+inline std::string hbridge_problem(const HBridgeParams& h) {
+  if (h.dead_time_s * h.pwm_frequency_hz < 1.0) return {};
+  return "hbridge.dead_time_s = " + format_number(h.dead_time_s) +
+         ": longer than a PWM period; allowed < 1 / pwm_frequency_hz";
 }
 
 template <class P>

@@ -96,26 +96,24 @@ std::span<const Key> keys() {
   return kKeys;
 }
 
+std::string cross_check(const RwpParams& p) {
+  if (p.backlash.dead_band_rad > 0.0 && !(p.motor_side_inertia_kgm2 > 0.0)) {
+    return "backlash.motor_side_inertia_kgm2 = " +
+           config_text::format_number(p.motor_side_inertia_kgm2) +
+           ": must be > 0 when backlash.dead_band_rad > 0; allowed (0, 100]";
+  }
+  // The H-bridge would throw on it later, naming neither file nor key (issue 15).
+  return config_schema::hbridge_problem(p.hbridge);
+}
+
 }  // namespace
 
 RwpParams load_rwp_params(const std::filesystem::path& toml_file) {
-  RwpParams params = config_schema::load(toml_file, keys(), RwpParams{});
-  if (params.backlash.dead_band_rad > 0.0 && !(params.motor_side_inertia_kgm2 > 0.0)) {
-    config_schema::fail(toml_file.string(), "backlash.motor_side_inertia_kgm2",
-                        "backlash.motor_side_inertia_kgm2 = " +
-                            config_text::format_number(params.motor_side_inertia_kgm2) +
-                            ": must be > 0 when backlash.dead_band_rad > 0; allowed (0, 100]");
-  }
-  return params;
+  return config_schema::load_checked<RwpParams>(toml_file, keys(), cross_check);
 }
 
 void validate_rwp_params(const RwpParams& params) {
-  config_schema::validate("RwpParams", params, keys());
-  if (params.backlash.dead_band_rad > 0.0 && !(params.motor_side_inertia_kgm2 > 0.0)) {
-    throw std::invalid_argument("RwpParams: backlash.motor_side_inertia_kgm2 = " +
-                                config_text::format_number(params.motor_side_inertia_kgm2) +
-                                ": must be > 0 when backlash.dead_band_rad > 0; allowed (0, 100]");
-  }
+  config_schema::validate_checked<RwpParams>("RwpParams", params, keys(), cross_check);
 }
 
 std::vector<ConfigKeyInfo> rwp_config_keys() {

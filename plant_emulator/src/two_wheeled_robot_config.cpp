@@ -134,10 +134,7 @@ std::string cross_check(const P& p) {
            ": not divisible by " + std::to_string(divisor) +
            " for this decoding; allowed a multiple of 4 (x1) or 2 (x2)";
   }
-  if (!(p.hbridge.dead_time_s * p.hbridge.pwm_frequency_hz < 1.0)) {
-    return "hbridge.dead_time_s = " + format_number(p.hbridge.dead_time_s) +
-           ": longer than a PWM period; allowed < 1 / pwm_frequency_hz";
-  }
+  if (std::string h = config_schema::hbridge_problem(p.hbridge); !h.empty()) return h;
   if (p.body_inertia_kgm2 *
           ((p.body_mass_kg + 2 * p.wheel_mass_kg) * p.wheel_radius_m * p.wheel_radius_m) <=
       0.0) {
@@ -150,18 +147,11 @@ std::string cross_check(const P& p) {
 }  // namespace
 
 TwoWheeledRobotParams load_two_wheeled_robot_params(const std::filesystem::path& toml_file) {
-  P params = config_schema::load(toml_file, keys(), P{});
-  const std::string problem = cross_check(params);
-  if (!problem.empty()) {
-    config_schema::fail(toml_file.string(), problem.substr(0, problem.find(' ')), problem);
-  }
-  return params;
+  return config_schema::load_checked<P>(toml_file, keys(), cross_check);
 }
 
 void validate_two_wheeled_robot_params(const TwoWheeledRobotParams& params) {
-  config_schema::validate("TwoWheeledRobotParams", params, keys());
-  const std::string problem = cross_check(params);
-  if (!problem.empty()) throw std::invalid_argument("TwoWheeledRobotParams: " + problem);
+  config_schema::validate_checked<P>("TwoWheeledRobotParams", params, keys(), cross_check);
 }
 
 std::vector<ConfigKeyInfo> two_wheeled_robot_config_keys() {

@@ -166,6 +166,16 @@ TEST_F(RwpConfigFile, OutOfRangeFloatAndNan) {
           "/preset.toml: encoders.motor_counts_per_rev = 0: out of range; allowed [1, 16777216]");
 }
 
+// A dead time longer than a PWM period loads as a ConfigError naming the key, like the cart's and
+// the robot's (it used to load, then the H-bridge threw naming neither file nor key).
+TEST_F(RwpConfigFile, DeadTimeLongerThanAPwmPeriodNamesTheKey) {
+  const auto path = edited("max_duty = 1.0", "max_duty = 1.0\ndead_time_s = 0.0001");
+  EXPECT_EQ(load_error(path), path.string() +
+                                  ": hbridge.dead_time_s = 0.0001: longer than a PWM period; "
+                                  "allowed < 1 / pwm_frequency_hz");
+  EXPECT_EQ(load_error(edited("max_duty = 1.0", "max_duty = 1.0\ndead_time_s = 0.00001")), "");
+}
+
 TEST_F(RwpConfigFile, UnknownKeyIsATypoNotADefault) {
   const auto path = edited("pivot_friction_Nms = 0.0012", "pivot_fricton_Nms = 0.0012");
   EXPECT_EQ(load_error(path),
