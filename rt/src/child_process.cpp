@@ -10,11 +10,11 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <utility>
+
+#include "hil/rt/proc_stat.hpp"
 
 extern char** environ;
 
@@ -85,22 +85,8 @@ void configure(SpawnSetup& s, int output_fd, const std::string& working_dir) {
 // Whether a process other than a zombie is in group `pgid`. Orphans that died stay zombies until
 // init reaps them, which in a container may be never; they must not hold stop() for its grace.
 bool live_member_in_group(pid_t pgid) {
-  std::error_code ec;
-  for (std::filesystem::directory_iterator it("/proc", ec), end; !ec && it != end;
-       it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(it->path() / "stat");
-    std::string stat;
-    if (!std::getline(in, stat)) continue;
-    // pid (comm) state ppid pgrp ...: comm may hold spaces and parentheses, so use the last ')'.
-    const auto close_paren = stat.rfind(')');
-    if (close_paren == std::string::npos) continue;
-    std::istringstream rest(stat.substr(close_paren + 1));
-    char state = 0;
-    pid_t ppid = 0, pgrp = 0;
-    rest >> state >> ppid >> pgrp;
-    if (pgrp == pgid && state != 'Z' && state != 'X') return true;
+  for (const ProcStat& p : list_processes()) {
+    if (p.pgrp == pgid && !p.gone()) return true;
   }
   return false;
 }

@@ -1,6 +1,7 @@
 #include "hil/soak/soak_runner.hpp"
 
 #include "hil/rt/child_process.hpp"
+#include "hil/rt/proc_stat.hpp"
 
 #include <signal.h>
 #include <sys/utsname.h>
@@ -98,24 +99,9 @@ std::optional<ProcessResources> read_process_resources(pid_t pid) {
 std::optional<pid_t> find_descendant(pid_t ancestor, const std::string& comm) {
   std::map<pid_t, std::vector<pid_t>> children;
   std::map<pid_t, std::string> names;
-  std::error_code ec;
-  for (fs::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(it->path() / "stat");
-    std::string stat;
-    if (!std::getline(in, stat)) continue;
-    // pid (comm) state ppid ...: comm may hold spaces and parentheses, so use the last ')'.
-    const auto open_paren = stat.find('(');
-    const auto close_paren = stat.rfind(')');
-    if (open_paren == std::string::npos || close_paren == std::string::npos) continue;
-    std::istringstream rest(stat.substr(close_paren + 1));
-    std::string state;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    const pid_t pid = static_cast<pid_t>(std::stol(name));
-    names[pid] = stat.substr(open_paren + 1, close_paren - open_paren - 1);
-    children[ppid].push_back(pid);
+  for (const hil::rt::ProcStat& p : hil::rt::list_processes()) {
+    names[p.pid] = p.comm;
+    children[p.ppid].push_back(p.pid);
   }
   std::vector<pid_t> todo{ancestor};
   while (!todo.empty()) {

@@ -6,7 +6,7 @@ hil_warnings(test_rt)
 gtest_discover_tests(test_rt DISCOVERY_TIMEOUT 30)
 # The child-process spawner (issue 12).
 add_executable(test_child_process test_child_process.cpp)
-target_link_libraries(test_child_process PRIVATE hil_rt GTest::gtest_main)
+target_link_libraries(test_child_process PRIVATE hil_rt hil_test_process GTest::gtest_main)
 hil_warnings(test_child_process)
 gtest_discover_tests(test_child_process DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60 LABELS "process")
 # Configuration diagnostics: one wording, strict TOML readers, CLI11 --config errors (issue 12).

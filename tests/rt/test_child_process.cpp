@@ -15,47 +15,22 @@
 #include <string>
 #include <thread>
 
+#include "process.hpp"
+
 namespace {
 
 using hil::rt::ChildProcess;
 using hil::rt::ChildSpec;
 using namespace std::chrono_literals;
 
-std::string temp_dir() {
-  std::string tmpl = "/tmp/hil-child-XXXXXX";
-  if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return tmpl;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-pid_t read_pid(const std::string& path) {
-  for (int i = 0; i < 500; ++i) {
-    std::ifstream in(path);
-    pid_t pid = 0;
-    if (in >> pid && pid > 0) return pid;
-    std::this_thread::sleep_for(10ms);
-  }
-  return -1;
-}
-
-// Gone or a zombie (a reparented zombie waits for init, not for us).
-bool alive(pid_t pid) {
-  if (kill(pid, 0) != 0) return false;
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string pid_field, comm, state;
-  stat >> pid_field >> comm >> state;
-  return state != "Z";
-}
+using hil::test::make_temp_dir;
+using hil::test::process_alive;
+using hil::test::read_file;
+using hil::test::read_pid_file;
 
 bool gone_within(pid_t pid, std::chrono::milliseconds limit) {
   const auto end = std::chrono::steady_clock::now() + limit;
-  while (alive(pid)) {
+  while (process_alive(pid)) {
     if (std::chrono::steady_clock::now() > end) return false;
     std::this_thread::sleep_for(5ms);
   }
@@ -80,11 +55,11 @@ TEST(ChildProcess, RunsInItsOwnProcessGroup) {
 
 // The shell forks for a compound command: the sleep is a grandchild; stop() must end it.
 TEST(ChildProcess, StopReachesAGrandchild) {
-  const std::string dir = temp_dir();
+  const std::string dir = make_temp_dir();
   ChildProcess child(ChildSpec::shell("sleep 60 & echo $! > " + dir + "/pid; wait"));
-  const pid_t grandchild = read_pid(dir + "/pid");
+  const pid_t grandchild = read_pid_file(dir + "/pid");
   ASSERT_GT(grandchild, 0);
-  ASSERT_TRUE(alive(grandchild));
+  ASSERT_TRUE(process_alive(grandchild));
   EXPECT_EQ(child.stop(2s), 128 + SIGTERM);
   EXPECT_TRUE(gone_within(grandchild, 2s)) << "the grandchild survived stop()";
   EXPECT_FALSE(child.running());
@@ -92,22 +67,22 @@ TEST(ChildProcess, StopReachesAGrandchild) {
 
 // Even after the direct child exited, its orphans are still in the group and stop() ends them.
 TEST(ChildProcess, StopReachesOrphansOfAnExitedChild) {
-  const std::string dir = temp_dir();
+  const std::string dir = make_temp_dir();
   ChildProcess child(ChildSpec::shell("sleep 60 & echo $! > " + dir + "/pid"));
-  const pid_t orphan = read_pid(dir + "/pid");
+  const pid_t orphan = read_pid_file(dir + "/pid");
   ASSERT_GT(orphan, 0);
   EXPECT_EQ(child.wait(5s), 0);
-  ASSERT_TRUE(alive(orphan));
+  ASSERT_TRUE(process_alive(orphan));
   child.stop(2s);
   EXPECT_TRUE(gone_within(orphan, 2s));
 }
 
 // SIGTERM ignored: SIGKILL after the grace period, and stop() does not hang.
 TEST(ChildProcess, StopKillsAfterTheGracePeriod) {
-  const std::string dir = temp_dir();
+  const std::string dir = make_temp_dir();
   ChildProcess child(
       ChildSpec::shell("trap '' TERM; sleep 60 & echo $! > " + dir + "/pid; wait; wait"));
-  const pid_t grandchild = read_pid(dir + "/pid");
+  const pid_t grandchild = read_pid_file(dir + "/pid");
   ASSERT_GT(grandchild, 0);
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(child.stop(300ms), 128 + SIGKILL);
@@ -151,13 +126,13 @@ TEST(ChildProcess, ExecFailureNamesTheCommand) {
 }
 
 TEST(ChildProcess, OutputFileGetsStdoutAndStderr) {
-  const std::string dir = temp_dir();
+  const std::string dir = make_temp_dir();
   ChildSpec spec = ChildSpec::shell("echo to-out; echo to-err >&2; pwd");
   spec.working_dir = dir;
   spec.output_path = "log.txt";  // relative to working_dir
   ChildProcess child(spec);
   ASSERT_EQ(child.wait(5s), 0);
-  const std::string log = read_text(dir + "/log.txt");
+  const std::string log = read_file(dir + "/log.txt");
   EXPECT_NE(log.find("to-out"), std::string::npos) << log;
   EXPECT_NE(log.find("to-err"), std::string::npos) << log;
   EXPECT_NE(log.find(std::filesystem::canonical(dir).string()), std::string::npos) << log;

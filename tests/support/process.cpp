@@ -4,6 +4,11 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+
+#include <signal.h>
+
+#include "hil/rt/proc_stat.hpp"
 
 namespace hil::test {
 namespace {
@@ -35,6 +40,22 @@ std::string make_temp_dir() {
   std::string tmpl = "/tmp/hil-test-XXXXXX";
   if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
   return tmpl;
+}
+
+pid_t read_pid_file(const std::string& path) {
+  for (int i = 0; i < 500; ++i) {
+    std::ifstream in(path);
+    pid_t pid = 0;
+    if (in >> pid && pid > 0) return pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
+}
+
+bool process_alive(pid_t pid) {
+  if (kill(pid, 0) != 0) return false;
+  const auto stat = hil::rt::read_proc_stat(pid);
+  return stat && !stat->gone();
 }
 
 }  // namespace hil::test

@@ -31,5 +31,10 @@ class Process {
 
 std::string read_file(const std::string& path);
 std::string make_temp_dir();
+// The pid a test's child wrote to `path` (polled for up to 5 s while the child starts), or -1.
+pid_t read_pid_file(const std::string& path);
+// Whether `pid` runs: false when it is gone or a zombie (a reparented zombie waits for init, which
+// in a container may never reap it).
+bool process_alive(pid_t pid);
 
 }  // namespace hil::test
