@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -30,17 +32,6 @@
 #include "hil/rt/thread_config.hpp"
 
 namespace {
-
-// Calls a callable for every frame a DutLink delivers.
-template <class OnFrame>
-class CallbackHandler final : public hil::link::FrameHandler {
- public:
-  explicit CallbackHandler(OnFrame& f) : f_(f) {}
-  void on_frame(const hil::link::Frame& frame, int64_t) noexcept override { f_(frame); }
-
- private:
-  OnFrame& f_;
-};
 
 hil::link::LinkOptions serial_link() {
   hil::link::LinkOptions o;
@@ -99,140 +90,197 @@ std::vector<std::string> rewrite_deprecated_link(int argc, char** argv) {
   return out;
 }
 
-int run(const Options& opt, hil::rt::StopSignals& stop) {
-  using hil::rt::monotonic_ns;
-  if (opt.priority > 0) {
-    hil::rt::RtGrant grant;
-    hil::rt::ThreadConfig tc;
-    tc.priority = opt.priority;
-    hil::rt::lock_process_memory(grant);
-    hil::rt::apply_to_current_thread(tc, grant);
-    if (!grant.fully_granted()) {
-      for (const auto& n : grant.notes) std::fprintf(stderr, "hil-fw: rt: %s\n", n.c_str());
-    }
+// SCHED_FIFO and locked memory, as an MCU's deterministic loop; prints what was not granted.
+void apply_rt_priority(int priority) {
+  hil::rt::RtGrant grant;
+  hil::rt::ThreadConfig tc;
+  tc.priority = priority;
+  hil::rt::lock_process_memory(grant);
+  hil::rt::apply_to_current_thread(tc, grant);
+  if (!grant.fully_granted()) {
+    for (const auto& n : grant.notes) std::fprintf(stderr, "hil-fw: rt: %s\n", n.c_str());
   }
-  hil::link::OpenLink open = hil::link::make_link(opt.link);
-  hil::link::DutLink& link = *open.link;
+}
 
-  // The plant's reference controller, configured from its preset (encoder resolution, ADC
-  // calibration); the plant object is only read for its parameters.
+// The plant's reference controller, configured from its preset (encoder resolution, ADC
+// calibration); the plant object is only read for its parameters.
+struct PlantController {
+  const hil::plant::PlantEntry& entry;
+  std::unique_ptr<hil::plant::Plant> plant;
+  std::unique_ptr<hil::fw::Controller> controller;
+  uint32_t port_table_hash = 0;
+};
+
+PlantController make_plant_controller(const Options& opt) {
   const auto& entry = hil::plant::find_plant(opt.plant);
   const std::filesystem::path preset = opt.plant_config.empty()
                                            ? hil::plant::find_default_preset(entry)
                                            : std::filesystem::path(opt.plant_config);
-  const auto plant = entry.make(preset);
-  const auto controller_owner =
-      entry.make_controller(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
-  hil::fw::Controller& controller = *controller_owner;
-  const uint32_t port_table_hash = hil::plant::port_table_hash(entry, *plant);
+  auto plant = entry.make(preset);
+  auto controller = entry.make_controller(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
+  const uint32_t hash = hil::plant::port_table_hash(entry, *plant);
+  return {entry, std::move(plant), std::move(controller), hash};
+}
 
-  const int64_t period_ns = static_cast<int64_t>(std::llround(1e9 * controller.control_period_s()));
-  const int64_t start_ns = monotonic_ns();
-  const int64_t heartbeat_period_ns = 100'000'000;
-  int64_t next_tick = start_ns + period_ns;
-  int64_t next_heartbeat = start_ns;
-  int64_t last_rig_frame_ns = 0;
-  uint32_t dut_seq = 0, hb_seq = 0;
-  bool rig_lost_reported = false;
-  int64_t first_output_ns = 0;  // the --exit-after clock starts with the first output
+// The firmware's main loop: the control timer (or the sensor trigger), the heartbeat, the
+// rig-silence watchdog and the link's input. It is the link's frame handler.
+class FirmwareLoop final : public hil::link::FrameHandler {
+ public:
+  FirmwareLoop(const Options& opt, hil::link::OpenLink& open, const PlantController& pc)
+      : opt_(opt),
+        open_(open),
+        link_(*open.link),
+        controller_(*pc.controller),
+        plant_id_(pc.entry.id),
+        port_table_hash_(pc.port_table_hash),
+        sensor_trigger_(opt.trigger == "sensor"),
+        period_ns_(static_cast<int64_t>(std::llround(1e9 * controller_.control_period_s()))),
+        start_ns_(hil::rt::monotonic_ns()),
+        next_tick_ns_(start_ns_ + period_ns_),
+        next_heartbeat_ns_(start_ns_) {}
 
-  const bool sensor_trigger = opt.trigger == "sensor";
-  uint64_t periods = 0;  // control periods so far (for --skip-every)
-  auto send_output = [&] {
-    ++periods;
+  // Until SIGINT/SIGTERM (looked for once per poll period), --exit-after or rig silence.
+  int run(hil::rt::StopSignals& stop) {
+    while (!stop.requested()) {
+      const int64_t now_ns = hil::rt::monotonic_ns();
+      if (exit_after_reached(now_ns)) {
+        if (!opt_.quiet)
+          std::fprintf(stderr, "hil-fw: --exit-after %.3f s reached, exiting\n", opt_.exit_after_s);
+        return 0;
+      }
+      if (now_ns >= next_tick_ns_) on_timer_tick(now_ns);
+      if (now_ns >= next_heartbeat_ns_) send_heartbeat(now_ns);
+      if (rig_silent(now_ns)) {
+        if (!rig_lost_reported_)
+          std::fprintf(stderr, "hil-fw: rig silent for %.1f s, exiting\n", opt_.rig_timeout_s);
+        return hil::rt::kExitPeerMissing;
+      }
+      report_hang_up();
+      wait_for_input();
+      link_.receive(*this);
+    }
+    return 0;
+  }
+
+  void on_frame(const hil::link::Frame& frame, int64_t) noexcept override {
+    hil::link::visit_frame(frame, hil::link::Overloaded{
+                                      [&](const hil::link::SensorFrame& s) { on_sensor(s); },
+                                      [](const hil::link::ActuatorFrame&) {},
+                                      [](const hil::link::Heartbeat&) {},
+                                  });
+    last_rig_frame_ns_ = hil::rt::monotonic_ns();
+  }
+
+ private:
+  bool exit_after_reached(int64_t now_ns) const {
+    return opt_.exit_after_s > 0 && first_output_ns_ != 0 &&
+           now_ns - first_output_ns_ >= static_cast<int64_t>(opt_.exit_after_s * 1e9);
+  }
+
+  bool rig_silent(int64_t now_ns) const {
+    return last_rig_frame_ns_ != 0 &&
+           now_ns - last_rig_frame_ns_ > static_cast<int64_t>(opt_.rig_timeout_s * 1e9);
+  }
+
+  void on_timer_tick(int64_t now_ns) {
+    if (!sensor_trigger_ && controller_.has_sensor()) send_output();
+    // Keep the phase of the control timer, like a hardware timer interrupt would.
+    do next_tick_ns_ += period_ns_;
+    while (next_tick_ns_ <= now_ns);
+  }
+
+  void on_sensor(const hil::link::SensorFrame& s) {
+    controller_.on_sensor(s.seq, std::span<const int32_t>(s.counts.data(), s.channel_count));
+    if (controller_.has_sensor() && sensor_trigger_ &&
+        s.seq % opt_.sensor_frames_per_control == 0) {
+      send_output();
+    }
+  }
+
+  void send_output() {
+    ++periods_;
     // --skip-every N: the Nth, 2Nth, ... period computes nothing and sends nothing, as a
     // controller that misses its timer would (dut_seq does not advance: no frame is lost).
-    if (opt.skip_every > 0 && periods % opt.skip_every == 0) return;
+    if (opt_.skip_every > 0 && periods_ % opt_.skip_every == 0) return;
     hil::link::ActuatorFrame a;
-    a.dut_seq = dut_seq++;
-    a.sensor_seq = controller.sensor_seq_used();
+    a.dut_seq = dut_seq_++;
+    a.sensor_seq = controller_.sensor_seq_used();
     std::array<double, hil::link::kMaxChannels> duty{};
-    const std::size_t n = controller.compute(duty);
+    const std::size_t n = controller_.compute(duty);
     a.channel_count = static_cast<uint8_t>(n);
     for (std::size_t i = 0; i < n; ++i) a.duty_q15[i] = hil::link::duty_to_q15(duty[i]);
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
     // phase; a delay of a whole period or more also makes periods be skipped.
-    if (opt.inject_delay_us > 0) {
-      hil::rt::sleep_until_ns(monotonic_ns() + int64_t{opt.inject_delay_us} * 1000);
+    if (opt_.inject_delay_us > 0) {
+      hil::rt::sleep_until_ns(hil::rt::monotonic_ns() + int64_t{opt_.inject_delay_us} * 1000);
     }
-    link.send(a);
-    if (first_output_ns == 0) first_output_ns = monotonic_ns();
-  };
-  auto on_frame = [&](const hil::link::Frame& frame) {
-    hil::link::visit_frame(
-        frame, hil::link::Overloaded{
-                   [&](const hil::link::SensorFrame& s) {
-                     controller.on_sensor(
-                         s.seq, std::span<const int32_t>(s.counts.data(), s.channel_count));
-                     if (controller.has_sensor() && sensor_trigger &&
-                         s.seq % opt.sensor_frames_per_control == 0) {
-                       send_output();
-                     }
-                   },
-                   [](const hil::link::ActuatorFrame&) {},
-                   [](const hil::link::Heartbeat&) {},
-               });
-    last_rig_frame_ns = monotonic_ns();
-  };
+    link_.send(a);
+    if (first_output_ns_ == 0) first_output_ns_ = hil::rt::monotonic_ns();
+  }
 
-  while (!stop.requested()) {  // SIGINT/SIGTERM: looked for once per poll period
-    const int64_t now = monotonic_ns();
-    if (opt.exit_after_s > 0 && first_output_ns != 0 &&
-        now - first_output_ns >= static_cast<int64_t>(opt.exit_after_s * 1e9)) {
-      if (!opt.quiet)
-        std::fprintf(stderr, "hil-fw: --exit-after %.3f s reached, exiting\n", opt.exit_after_s);
-      return 0;
-    }
-    if (now >= next_tick) {
-      if (!sensor_trigger && controller.has_sensor()) send_output();
-      // Keep the phase of the control timer, like a hardware timer interrupt would.
-      do next_tick += period_ns;
-      while (next_tick <= now);
-    }
-    if (now >= next_heartbeat) {
-      hil::link::Heartbeat hb;
-      hb.role = hil::link::Role::kDut;
-      hb.seq = hb_seq++;
-      hb.uptime_ms = static_cast<uint32_t>((now - start_ns) / 1'000'000);
-      hb.plant_id = entry.id;  // the rig refuses a DUT built for another plant
-      hb.port_table_hash = port_table_hash;
-      link.send(hb);
-      next_heartbeat += heartbeat_period_ns;
-    }
-    if (last_rig_frame_ns != 0 &&
-        now - last_rig_frame_ns > static_cast<int64_t>(opt.rig_timeout_s * 1e9)) {
-      if (!rig_lost_reported)
-        std::fprintf(stderr, "hil-fw: rig silent for %.1f s, exiting\n", opt.rig_timeout_s);
-      return hil::rt::kExitPeerMissing;
-    }
-    if (link.state() == hil::link::LinkState::kDown && !rig_lost_reported) {
+  void send_heartbeat(int64_t now_ns) {
+    hil::link::Heartbeat hb;
+    hb.role = hil::link::Role::kDut;
+    hb.seq = hb_seq_++;
+    hb.uptime_ms = static_cast<uint32_t>((now_ns - start_ns_) / 1'000'000);
+    hb.plant_id = plant_id_;  // the rig refuses a DUT built for another plant
+    hb.port_table_hash = port_table_hash_;
+    link_.send(hb);
+    next_heartbeat_ns_ += kHeartbeatPeriodNs;
+  }
+
+  void report_hang_up() {
+    if (link_.state() == hil::link::LinkState::kDown && !rig_lost_reported_) {
       std::fprintf(stderr, "hil-fw: link %s hung up (rig gone?)\n",
-                   std::string(link.name()).c_str());
-      rig_lost_reported = true;
+                   std::string(link_.name()).c_str());
+      rig_lost_reported_ = true;
     }
-    // Sleep until the next tick or until bytes arrive, whichever is first. A hung-up pty reports
-    // POLLHUP at once, so while the link is down sleep a fixed 10 ms instead of spinning.
-    const int64_t wait_ns = std::min(next_tick, next_heartbeat) - monotonic_ns();
-    if (link.state() == hil::link::LinkState::kDown) {
-      hil::rt::sleep_until_ns(monotonic_ns() + 10'000'000);
+  }
+
+  // Sleep until the next tick or until bytes arrive, whichever is first. A hung-up pty reports
+  // POLLHUP at once, so while the link is down sleep a fixed 10 ms instead of spinning.
+  void wait_for_input() {
+    const int64_t wait_ns = std::min(next_tick_ns_, next_heartbeat_ns_) - hil::rt::monotonic_ns();
+    if (link_.state() == hil::link::LinkState::kDown) {
+      hil::rt::sleep_until_ns(hil::rt::monotonic_ns() + 10'000'000);
     } else if (wait_ns > 0) {
-      pollfd pfd{open.fd(), POLLIN, 0};
+      pollfd pfd{open_.fd(), POLLIN, 0};
       const timespec timeout = hil::rt::to_timespec(wait_ns);
       ::ppoll(&pfd, 1, &timeout, nullptr);
     }
-    CallbackHandler handler(on_frame);
-    link.receive(handler);
   }
-  return 0;
+
+  static constexpr int64_t kHeartbeatPeriodNs = 100'000'000;
+  const Options& opt_;
+  hil::link::OpenLink& open_;
+  hil::link::DutLink& link_;
+  hil::fw::Controller& controller_;
+  const hil::link::PlantId plant_id_;
+  const uint32_t port_table_hash_;
+  const bool sensor_trigger_;
+  const int64_t period_ns_;
+  const int64_t start_ns_;
+  int64_t next_tick_ns_;
+  int64_t next_heartbeat_ns_;
+  int64_t last_rig_frame_ns_ = 0;
+  int64_t first_output_ns_ = 0;  // the --exit-after clock starts with the first output
+  uint32_t dut_seq_ = 0;
+  uint32_t hb_seq_ = 0;
+  uint64_t periods_ = 0;  // control periods so far (for --skip-every)
+  bool rig_lost_reported_ = false;
+};
+
+int run(const Options& opt, hil::rt::StopSignals& stop) {
+  if (opt.priority > 0) apply_rt_priority(opt.priority);
+  hil::link::OpenLink open = hil::link::make_link(opt.link);
+  const PlantController pc = make_plant_controller(opt);
+  FirmwareLoop loop(opt, open, pc);
+  return loop.run(stop);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"hil-fw: reference DUT firmware (the plant's reference controller), host build"};
+void add_options(CLI::App& app, Options& opt) {
   app.footer(hil::rt::exit_code_table());
   app.option_defaults()->always_capture_default();
-  Options opt;
   const std::vector<std::string> plants(hil::plant::plant_names().begin(),
                                         hil::plant::plant_names().end());
   app.add_option("--plant", opt.plant, "plant whose reference controller runs (default rwp)")
@@ -279,6 +327,30 @@ int main(int argc, char** argv) {
   app.add_option("--priority", opt.priority, "SCHED_FIFO priority (0 = stay SCHED_OTHER)")
       ->check(CLI::Range(0, 99));
   app.add_flag("--quiet", opt.quiet, "no informational messages");
+}
+
+// What CLI11 cannot check alone; prints why and returns false.
+bool options_valid(const Options& opt) {
+  if (opt.skip_every == 1) {
+    std::fprintf(stderr,
+                 "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
+    return false;
+  }
+  if (opt.link.kind == hil::link::LinkKind::kSerial && opt.link.device.empty()) {
+    std::fprintf(stderr, "hil-fw: --link serial needs --device PATH\n");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-fw: reference DUT firmware (the plant's reference controller), host build"};
+  // parse() of a vector does not take the program name from argv[0]: --help's "Usage: hil-fw".
+  app.name("hil-fw");
+  Options opt;
+  add_options(app, opt);
   std::vector<std::string> args = rewrite_deprecated_link(argc, argv);
   std::reverse(args.begin(), args.end());  // CLI11 takes them last to first
   try {
@@ -286,15 +358,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;
   }
-  if (opt.skip_every == 1) {
-    std::fprintf(stderr,
-                 "hil-fw: --skip-every 1 would skip every period; allowed 0 (off) or >= 2\n");
-    return hil::rt::kExitUsage;
-  }
-  if (opt.link.kind == hil::link::LinkKind::kSerial && opt.link.device.empty()) {
-    std::fprintf(stderr, "hil-fw: --link serial needs --device PATH\n");
-    return hil::rt::kExitUsage;
-  }
+  if (!options_valid(opt)) return hil::rt::kExitUsage;
   hil::rt::StopSignals stop;
   try {
     return run(opt, stop);

@@ -255,207 +255,287 @@ std::string tf_text(const hil::model::TransferFunction& tf) {
               : "");
 }
 
+// What a subcommand prints: `json` with --json, else `text`.
+struct CommandOutput {
+  json json_out;
+  std::string text;
+};
+
+struct C2dArgs {
+  PlantSource plant;
+  MatrixSource m;
+  double ts_s = 0.0;
+  std::string output;
+};
+
+struct LqrArgs {
+  PlantSource plant;
+  MatrixSource m;
+  double ts_s = 0.0;
+  std::string q_text, r_text = "1";
+  bool already_discrete = false;
+};
+
+struct TfArgs {
+  PlantSource plant;
+  MatrixSource m;
+  double ts_s = 0.0;
+  std::string output;
+  bool no_minimal = false;
+};
+
+struct SimArgs {
+  PlantSource plant;
+  hil::model::SimOptions sim_options;
+  double control_period_s = 0.0;
+  std::string csv_path;
+};
+
+// Every subcommand's options, and which subcommand was given.
+struct CommandLine {
+  bool as_json = false;
+  PlantSource lin_plant;
+  C2dArgs c2d_args;
+  LqrArgs lqr_args;
+  TfArgs tf_args;
+  SimArgs sim_args;
+  CLI::App* lin = nullptr;
+  CLI::App* c2d = nullptr;
+  CLI::App* lqr = nullptr;
+  CLI::App* tf = nullptr;
+  CLI::App* sim = nullptr;
+};
+
+CLI::App* add_linearize_command(CLI::App& app, PlantSource& lin_plant, bool& as_json) {
+  auto* lin = app.add_subcommand("linearize", "A, B at an operating point (numerical Jacobian)");
+  add_plant_options(lin, lin_plant);
+  lin->add_flag("--json", as_json, "print JSON");
+  return lin;
+}
+
+CLI::App* add_c2d_command(CLI::App& app, C2dArgs& a, bool& as_json) {
+  auto* c2d = app.add_subcommand("c2d", "zero-order-hold discretisation");
+  add_plant_options(c2d, a.plant);
+  add_matrix_options(c2d, a.m, true, true);
+  c2d->add_option("--ts", a.ts_s, "sample time, s")->required()->check(CLI::PositiveNumber);
+  c2d->add_option("--output", a.output, "with --plant: the state that is the output (for tf)");
+  c2d->add_flag("--json", as_json, "print JSON");
+  return c2d;
+}
+
+CLI::App* add_lqr_command(CLI::App& app, LqrArgs& a, bool& as_json) {
+  auto* lqr = app.add_subcommand("lqr", "discrete LQR (ZOH of A, B at --ts, then the DARE)");
+  add_plant_options(lqr, a.plant);
+  add_matrix_options(lqr, a.m, false, false);
+  lqr->add_option("--ts", a.ts_s, "sample time, s")->required()->check(CLI::PositiveNumber);
+  lqr->add_option("--q", a.q_text, "diagonal of Q, comma separated (default: ones)");
+  lqr->add_option("--r", a.r_text, "diagonal of R (default 1)");
+  lqr->add_flag("--discrete", a.already_discrete, "--A/--B are already Phi/Gamma");
+  lqr->add_flag("--json", as_json, "print JSON");
+  return lqr;
+}
+
+CLI::App* add_tf_command(CLI::App& app, TfArgs& a, bool& as_json) {
+  auto* tf = app.add_subcommand("tf", "SISO transfer function, minimal after exact cancellations");
+  add_plant_options(tf, a.plant);
+  add_matrix_options(tf, a.m, true, true);
+  tf->add_option("--ts", a.ts_s, "sample time if the matrices are discrete (z domain)");
+  tf->add_option("--output", a.output, "with --plant: the state that is the output");
+  tf->add_flag("--no-minimal", a.no_minimal, "keep cancelled pole-zero pairs");
+  tf->add_flag("--json", as_json, "print JSON");
+  return tf;
+}
+
+CLI::App* add_sim_command(CLI::App& app, SimArgs& a, bool& as_json) {
+  auto* sim = app.add_subcommand("sim", "closed loop with the firmware controller, CSV out");
+  add_plant_options(sim, a.plant);
+  sim->add_option("--duration", a.sim_options.duration_s, "simulated time, s")
+      ->check(CLI::PositiveNumber);
+  sim->add_option("--step", a.sim_options.step_s, "plant step, s (default: the preset's rate)")
+      ->check(CLI::NonNegativeNumber);
+  sim->add_option("--control-period", a.control_period_s, "controller period, s (default: its own)")
+      ->check(CLI::NonNegativeNumber);
+  sim->add_option("--csv", a.csv_path, "write the trajectory here");
+  sim->add_option("--csv-every", a.sim_options.csv_decimation, "one row every N plant steps")
+      ->check(CLI::PositiveNumber);
+  sim->add_flag("--json", as_json, "print JSON");
+  return sim;
+}
+
+void add_commands(CLI::App& app, CommandLine& cl) {
+  app.footer(hil::rt::exit_code_table());
+  app.option_defaults()->always_capture_default();
+  app.require_subcommand(1);
+  app.add_flag("--json", cl.as_json, "print JSON");
+  cl.lin = add_linearize_command(app, cl.lin_plant, cl.as_json);
+  cl.c2d = add_c2d_command(app, cl.c2d_args, cl.as_json);
+  cl.lqr = add_lqr_command(app, cl.lqr_args, cl.as_json);
+  cl.tf = add_tf_command(app, cl.tf_args, cl.as_json);
+  cl.sim = add_sim_command(app, cl.sim_args, cl.as_json);
+}
+
+CommandOutput run_linearize(const PlantSource& lin_plant) {
+  if (lin_plant.plant.empty())
+    throw std::invalid_argument("linearize needs --plant and --plant-config");
+  const auto l = linearise_plant(lin_plant);
+  CommandOutput o;
+  o.json_out = {{"command", "linearize"},          {"plant", lin_plant.plant},
+                {"states", l.state_names},         {"A", to_json(l.sys.A)},
+                {"B", to_json(l.sys.B)},           {"jacobian_error_estimate", l.max_error},
+                {"relative_step", l.relative_step}};
+  std::ostringstream txt;
+  txt << "A =\n" << text(l.sys.A) << "\nB =\n" << text(l.sys.B) << "\nstates:";
+  for (const auto& n : l.state_names) txt << ' ' << n;
+  txt << "\nJacobian error estimate " << l.max_error << "\n";
+  o.text = txt.str();
+  return o;
+}
+
+CommandOutput run_c2d(const C2dArgs& a) {
+  CommandOutput o;
+  const StateSpace sys = system_from(a.m, a.plant, a.output, nullptr, &o.json_out);
+  const auto d = hil::model::c2d_zoh(sys.A, sys.B, a.ts_s);
+  o.json_out["command"] = "c2d";
+  o.json_out["ts"] = a.ts_s;
+  o.json_out["Phi"] = to_json(d.Phi);
+  o.json_out["Gamma"] = to_json(d.Gamma);
+  o.text = "Phi =\n" + text(d.Phi) + "\nGamma =\n" + text(d.Gamma) + "\n";
+  if (sys.C.rows() == 1 && sys.B.cols() == 1) {
+    StateSpace ds{d.Phi, d.Gamma, sys.C, sys.D, a.ts_s};
+    const auto t = hil::model::minimal(hil::model::ss_to_tf(ds));
+    o.json_out["tf"] = tf_json(t);
+    o.text += "G(z) =\n" + tf_text(t) + "\n";
+  }
+  return o;
+}
+
+// A diagonal weight matrix from "w1,w2,..." (option names it in errors); size entries exactly.
+Eigen::MatrixXd diagonal_weights(const std::string& values, const char* option, Eigen::Index size) {
+  const auto w = hil::model::parse_vector(values, option);
+  if (w.size() != size) {
+    throw std::invalid_argument(std::string(option) + " has " + std::to_string(w.size()) +
+                                " entries; allowed exactly " + std::to_string(size));
+  }
+  return w.asDiagonal();
+}
+
+CommandOutput run_lqr(const LqrArgs& a) {
+  json info;
+  const StateSpace sys = system_from(a.m, a.plant, "", nullptr, &info);
+  hil::model::DiscreteModel d{sys.A, sys.B};
+  if (!a.already_discrete) d = hil::model::c2d_zoh(sys.A, sys.B, a.ts_s);
+  const Eigen::Index n = sys.A.rows(), m = sys.B.cols();
+  const Eigen::MatrixXd Q =
+      a.q_text.empty() ? Eigen::MatrixXd::Identity(n, n) : diagonal_weights(a.q_text, "--q", n);
+  const Eigen::MatrixXd R = diagonal_weights(a.r_text, "--r", m);
+  const auto res = hil::model::dlqr(d.Phi, d.Gamma, Q, R);
+  const std::vector<std::complex<double>> poles(
+      res.closed_loop_poles.data(), res.closed_loop_poles.data() + res.closed_loop_poles.size());
+  CommandOutput o;
+  o.json_out = info;
+  o.json_out["command"] = "lqr";
+  o.json_out["ts"] = a.ts_s;
+  o.json_out["Phi"] = to_json(d.Phi);
+  o.json_out["Gamma"] = to_json(d.Gamma);
+  o.json_out["Q"] = to_json(Q);
+  o.json_out["R"] = to_json(R);
+  o.json_out["K"] = to_json(res.K);
+  o.json_out["P"] = to_json(res.P);
+  o.json_out["closed_loop_poles"] = to_json(poles);
+  o.json_out["riccati_residual"] = res.riccati_residual;
+  o.json_out["iterations"] = res.iterations;
+  std::ostringstream txt;
+  txt << "Phi =\n"
+      << text(d.Phi) << "\nGamma =\n"
+      << text(d.Gamma) << "\nK (u = -K x) =\n"
+      << text(res.K) << "\nclosed-loop poles:";
+  for (const auto& p : poles) txt << ' ' << p;
+  txt << "\nRiccati residual " << res.riccati_residual << "\n";
+  o.text = txt.str();
+  return o;
+}
+
+CommandOutput run_tf(const TfArgs& a) {
+  CommandOutput o;
+  StateSpace sys = system_from(a.m, a.plant, a.output, nullptr, &o.json_out);
+  sys.sample_time_s = a.ts_s;
+  if (sys.C.rows() == 0) {
+    throw std::invalid_argument("tf needs an output: --C (or --output with --plant)");
+  }
+  auto t = hil::model::ss_to_tf(sys);
+  if (!a.no_minimal) t = hil::model::minimal(t);
+  o.json_out["command"] = "tf";
+  o.json_out["tf"] = tf_json(t);
+  o.text = std::string("G(") + (a.ts_s > 0 ? "z" : "s") + ") =\n" + tf_text(t) + "\n";
+  return o;
+}
+
+CommandOutput run_sim(const SimArgs& a) {
+  if (a.plant.plant.empty() || a.plant.preset.empty()) {
+    throw std::invalid_argument("sim needs --plant and --plant-config");
+  }
+  auto plant = hil::plant::make_plant(a.plant.plant, a.plant.preset);
+  if (!a.plant.x0.empty()) plant->reset(to_std(hil::model::parse_vector(a.plant.x0, "--x0")));
+  const auto& entry = hil::plant::find_plant(a.plant.plant);
+  auto controller = entry.make_controller(*plant, a.control_period_s);
+  std::ofstream csv;
+  if (!a.csv_path.empty()) {
+    csv.open(a.csv_path);
+    if (!csv) throw std::invalid_argument("--csv " + a.csv_path + ": cannot open for writing");
+  }
+  const auto r = hil::model::run_closed_loop(*plant, *controller, a.sim_options,
+                                             a.csv_path.empty() ? nullptr : &csv);
+  CommandOutput o;
+  o.json_out = {{"command", "sim"},
+                {"plant", a.plant.plant},
+                {"controller", std::string(controller->name())},
+                {"control_period_s", controller->control_period_s()},
+                {"steps", r.steps},
+                {"simulated_s", r.simulated_s},
+                {"wall_s", r.wall_s},
+                {"sim_seconds_per_wall_second", r.sim_seconds_per_wall_second},
+                {"max_abs_balance_angle_rad", r.max_abs_balance_angle_rad},
+                {"final_balance_angle_rad", r.final_balance_angle_rad},
+                {"judged_quantity", std::string(entry.judged.name)},
+                {"judged_unit", std::string(entry.judged.unit)},
+                {"final_state", r.final_state}};
+  std::ostringstream txt;
+  txt << controller->name() << " on " << a.plant.plant << ": " << r.simulated_s
+      << " s simulated in " << r.wall_s << " s wall = " << r.sim_seconds_per_wall_second
+      << " simulated seconds per wall second\nmax |" << entry.judged.name << "| "
+      << r.max_abs_balance_angle_rad << " " << entry.judged.unit << ", final "
+      << r.final_balance_angle_rad << " " << entry.judged.unit << "\n";
+  o.text = txt.str();
+  return o;
+}
+
+// The given subcommand (require_subcommand(1): exactly one is).
+CommandOutput run_command(const CommandLine& cl) {
+  if (*cl.lin) return run_linearize(cl.lin_plant);
+  if (*cl.c2d) return run_c2d(cl.c2d_args);
+  if (*cl.lqr) return run_lqr(cl.lqr_args);
+  if (*cl.tf) return run_tf(cl.tf_args);
+  if (*cl.sim) return run_sim(cl.sim_args);
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-model: linearize, c2d, lqr, tf and closed-loop sim over the HIL plants"};
-  app.footer(hil::rt::exit_code_table());
-  app.option_defaults()->always_capture_default();
-  app.require_subcommand(1);
-  bool as_json = false;
-  app.add_flag("--json", as_json, "print JSON");
-
-  PlantSource lin_plant;
-  auto* lin = app.add_subcommand("linearize", "A, B at an operating point (numerical Jacobian)");
-  add_plant_options(lin, lin_plant);
-  lin->add_flag("--json", as_json, "print JSON");
-
-  PlantSource c2d_plant;
-  MatrixSource c2d_m;
-  double c2d_ts = 0.0;
-  std::string c2d_output;
-  auto* c2d = app.add_subcommand("c2d", "zero-order-hold discretisation");
-  add_plant_options(c2d, c2d_plant);
-  add_matrix_options(c2d, c2d_m, true, true);
-  c2d->add_option("--ts", c2d_ts, "sample time, s")->required()->check(CLI::PositiveNumber);
-  c2d->add_option("--output", c2d_output, "with --plant: the state that is the output (for tf)");
-  c2d->add_flag("--json", as_json, "print JSON");
-
-  PlantSource lqr_plant;
-  MatrixSource lqr_m;
-  double lqr_ts = 0.0;
-  std::string q_text, r_text = "1";
-  bool already_discrete = false;
-  auto* lqr = app.add_subcommand("lqr", "discrete LQR (ZOH of A, B at --ts, then the DARE)");
-  add_plant_options(lqr, lqr_plant);
-  add_matrix_options(lqr, lqr_m, false, false);
-  lqr->add_option("--ts", lqr_ts, "sample time, s")->required()->check(CLI::PositiveNumber);
-  lqr->add_option("--q", q_text, "diagonal of Q, comma separated (default: ones)");
-  lqr->add_option("--r", r_text, "diagonal of R (default 1)");
-  lqr->add_flag("--discrete", already_discrete, "--A/--B are already Phi/Gamma");
-  lqr->add_flag("--json", as_json, "print JSON");
-
-  PlantSource tf_plant;
-  MatrixSource tf_m;
-  double tf_ts = 0.0;
-  std::string tf_output;
-  bool no_minimal = false;
-  auto* tf = app.add_subcommand("tf", "SISO transfer function, minimal after exact cancellations");
-  add_plant_options(tf, tf_plant);
-  add_matrix_options(tf, tf_m, true, true);
-  tf->add_option("--ts", tf_ts, "sample time if the matrices are discrete (z domain)");
-  tf->add_option("--output", tf_output, "with --plant: the state that is the output");
-  tf->add_flag("--no-minimal", no_minimal, "keep cancelled pole-zero pairs");
-  tf->add_flag("--json", as_json, "print JSON");
-
-  PlantSource sim_plant;
-  hil::model::SimOptions sim_options;
-  double control_period_s = 0.0;
-  std::string csv_path;
-  auto* sim = app.add_subcommand("sim", "closed loop with the firmware controller, CSV out");
-  add_plant_options(sim, sim_plant);
-  sim->add_option("--duration", sim_options.duration_s, "simulated time, s")
-      ->check(CLI::PositiveNumber);
-  sim->add_option("--step", sim_options.step_s, "plant step, s (default: the preset's rate)")
-      ->check(CLI::NonNegativeNumber);
-  sim->add_option("--control-period", control_period_s, "controller period, s (default: its own)")
-      ->check(CLI::NonNegativeNumber);
-  sim->add_option("--csv", csv_path, "write the trajectory here");
-  sim->add_option("--csv-every", sim_options.csv_decimation, "one row every N plant steps")
-      ->check(CLI::PositiveNumber);
-  sim->add_flag("--json", as_json, "print JSON");
-
+  CommandLine cl;
+  add_commands(app, cl);
   if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;
-
   try {
-    json out;
-    std::ostringstream txt;
-    if (*lin) {
-      if (lin_plant.plant.empty())
-        throw std::invalid_argument("linearize needs --plant and --plant-config");
-      const auto l = linearise_plant(lin_plant);
-      out = {{"command", "linearize"},          {"plant", lin_plant.plant},
-             {"states", l.state_names},         {"A", to_json(l.sys.A)},
-             {"B", to_json(l.sys.B)},           {"jacobian_error_estimate", l.max_error},
-             {"relative_step", l.relative_step}};
-      txt << "A =\n" << text(l.sys.A) << "\nB =\n" << text(l.sys.B) << "\nstates:";
-      for (const auto& n : l.state_names) txt << ' ' << n;
-      txt << "\nJacobian error estimate " << l.max_error << "\n";
-    } else if (*c2d) {
-      json info;
-      const StateSpace sys = system_from(c2d_m, c2d_plant, c2d_output, nullptr, &info);
-      const auto d = hil::model::c2d_zoh(sys.A, sys.B, c2d_ts);
-      out = info;
-      out["command"] = "c2d";
-      out["ts"] = c2d_ts;
-      out["Phi"] = to_json(d.Phi);
-      out["Gamma"] = to_json(d.Gamma);
-      txt << "Phi =\n" << text(d.Phi) << "\nGamma =\n" << text(d.Gamma) << "\n";
-      if (sys.C.rows() == 1 && sys.B.cols() == 1) {
-        StateSpace ds{d.Phi, d.Gamma, sys.C, sys.D, c2d_ts};
-        const auto t = hil::model::minimal(hil::model::ss_to_tf(ds));
-        out["tf"] = tf_json(t);
-        txt << "G(z) =\n" << tf_text(t) << "\n";
-      }
-    } else if (*lqr) {
-      json info;
-      const StateSpace sys = system_from(lqr_m, lqr_plant, "", nullptr, &info);
-      hil::model::DiscreteModel d{sys.A, sys.B};
-      if (!already_discrete) d = hil::model::c2d_zoh(sys.A, sys.B, lqr_ts);
-      const Eigen::Index n = sys.A.rows(), m = sys.B.cols();
-      Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(n, n);
-      if (!q_text.empty()) {
-        const auto q = hil::model::parse_vector(q_text, "--q");
-        if (q.size() != n) {
-          throw std::invalid_argument("--q has " + std::to_string(q.size()) +
-                                      " entries; allowed exactly " + std::to_string(n));
-        }
-        Q = q.asDiagonal();
-      }
-      const auto r = hil::model::parse_vector(r_text, "--r");
-      if (r.size() != m) {
-        throw std::invalid_argument("--r has " + std::to_string(r.size()) +
-                                    " entries; allowed exactly " + std::to_string(m));
-      }
-      const Eigen::MatrixXd R = r.asDiagonal();
-      const auto res = hil::model::dlqr(d.Phi, d.Gamma, Q, R);
-      std::vector<std::complex<double>> poles(
-          res.closed_loop_poles.data(),
-          res.closed_loop_poles.data() + res.closed_loop_poles.size());
-      out = info;
-      out["command"] = "lqr";
-      out["ts"] = lqr_ts;
-      out["Phi"] = to_json(d.Phi);
-      out["Gamma"] = to_json(d.Gamma);
-      out["Q"] = to_json(Q);
-      out["R"] = to_json(R);
-      out["K"] = to_json(res.K);
-      out["P"] = to_json(res.P);
-      out["closed_loop_poles"] = to_json(poles);
-      out["riccati_residual"] = res.riccati_residual;
-      out["iterations"] = res.iterations;
-      txt << "Phi =\n"
-          << text(d.Phi) << "\nGamma =\n"
-          << text(d.Gamma) << "\nK (u = -K x) =\n"
-          << text(res.K) << "\nclosed-loop poles:";
-      for (const auto& p : poles) txt << ' ' << p;
-      txt << "\nRiccati residual " << res.riccati_residual << "\n";
-    } else if (*tf) {
-      json info;
-      StateSpace sys = system_from(tf_m, tf_plant, tf_output, nullptr, &info);
-      sys.sample_time_s = tf_ts;
-      if (sys.C.rows() == 0) {
-        throw std::invalid_argument("tf needs an output: --C (or --output with --plant)");
-      }
-      auto t = hil::model::ss_to_tf(sys);
-      if (!no_minimal) t = hil::model::minimal(t);
-      out = info;
-      out["command"] = "tf";
-      out["tf"] = tf_json(t);
-      txt << "G(" << (tf_ts > 0 ? "z" : "s") << ") =\n" << tf_text(t) << "\n";
-    } else if (*sim) {
-      if (sim_plant.plant.empty() || sim_plant.preset.empty()) {
-        throw std::invalid_argument("sim needs --plant and --plant-config");
-      }
-      auto plant = hil::plant::make_plant(sim_plant.plant, sim_plant.preset);
-      if (!sim_plant.x0.empty())
-        plant->reset(to_std(hil::model::parse_vector(sim_plant.x0, "--x0")));
-      const auto& entry = hil::plant::find_plant(sim_plant.plant);
-      auto controller = entry.make_controller(*plant, control_period_s);
-      std::ofstream csv;
-      if (!csv_path.empty()) {
-        csv.open(csv_path);
-        if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open for writing");
-      }
-      const auto r = hil::model::run_closed_loop(*plant, *controller, sim_options,
-                                                 csv_path.empty() ? nullptr : &csv);
-      out = {{"command", "sim"},
-             {"plant", sim_plant.plant},
-             {"controller", std::string(controller->name())},
-             {"control_period_s", controller->control_period_s()},
-             {"steps", r.steps},
-             {"simulated_s", r.simulated_s},
-             {"wall_s", r.wall_s},
-             {"sim_seconds_per_wall_second", r.sim_seconds_per_wall_second},
-             {"max_abs_balance_angle_rad", r.max_abs_balance_angle_rad},
-             {"final_balance_angle_rad", r.final_balance_angle_rad},
-             {"judged_quantity", std::string(entry.judged.name)},
-             {"judged_unit", std::string(entry.judged.unit)},
-             {"final_state", r.final_state}};
-      txt << controller->name() << " on " << sim_plant.plant << ": " << r.simulated_s
-          << " s simulated in " << r.wall_s << " s wall = " << r.sim_seconds_per_wall_second
-          << " simulated seconds per wall second\nmax |" << entry.judged.name << "| "
-          << r.max_abs_balance_angle_rad << " " << entry.judged.unit << ", final "
-          << r.final_balance_angle_rad << " " << entry.judged.unit << "\n";
-    }
-    if (as_json) {
-      std::cout << out.dump(2) << "\n";
+    const CommandOutput o = run_command(cl);
+    if (cl.as_json) {
+      std::cout << o.json_out.dump(2) << "\n";
     } else {
-      std::cout << txt.str();
+      std::cout << o.text;
     }
   } catch (const std::exception& e) {
     std::cerr << "hil-model: " << e.what() << "\n";
-    return 2;
+    return hil::rt::kExitUsage;
   }
-  return 0;
+  return hil::rt::kExitOk;
 }

@@ -3,10 +3,10 @@
 // table, --live), evaluates the deadline checks of --checks FILE, records telemetry as CSV
 // (--record) and writes a final report (text on stdout, JSON with --report-json). docs/monitor.md.
 //
-// Exit codes: 0 normal; 1 the report or the recording could not be written; 2 DDS setup error
-// (or bad --dds-config / --checks file), or --exit-on-end-of-run given and no sample received;
-// 3 --check and a check failed; 4 --check and nothing was checked (no statistics received);
-// CLI11's codes for bad options.
+// Exit codes (hil/rt/exit_codes.hpp): 0 normal; 1 --check and a check failed; 2 bad option,
+// --dds-config or --checks file, or DDS setup error; 3 --check and nothing was checked (no
+// statistics received); 5 --exit-on-end-of-run given and no sample received; 6 the report or the
+// recording could not be written, or a DDS error during the run.
 
 #include <algorithm>
 #include <array>
@@ -94,11 +94,7 @@ std::string event_source() {
   return fmt::format("monitor:{}:{}", std::string(host.data()).substr(0, 12), ::getpid());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options opt;
-  CLI::App app{"hil-monitor: receive HIL rig telemetry over DDS (topic hil_telemetry)"};
+void add_options(CLI::App& app, Options& opt) {
   app.footer(hil::rt::exit_code_table());
   app.option_defaults()->always_capture_default();
   app.add_option("--dds-config", opt.dds_config,
@@ -138,20 +134,18 @@ int main(int argc, char** argv) {
   app.add_option("--record-max-bytes", opt.record_max_bytes,
                  "start a new --record file when one would exceed this size")
       ->check(CLI::Range(uint64_t{4096}, uint64_t{1} << 50));
-  if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;
-  if (opt.check && opt.checks_file.empty()) {
-    fmt::print(stderr, "hil-monitor: --check needs --checks FILE\n");
-    return hil::rt::kExitUsage;
-  }
-  // Before DDS starts its threads (they keep the malloc arena they start on).
+}
+
+// The heap reserve (--heap-reserve-mib), touched now; `when` prefixes the printed figures.
+void reserve_heap(const Options& opt, const char* when) {
   if (opt.heap_reserve_mib > 0) {
-    fmt::print(stderr, "hil-monitor: {}\n",
+    fmt::print(stderr, "hil-monitor: {}{}\n", when,
                hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
   }
+}
 
-  // Before anything that takes time or starts a thread (DDS), so that SIGINT/SIGTERM always end
-  // with a report.
-  hil::rt::StopSignals stop_signals;
+// -1 to go on, or the exit code (the error is printed).
+int apply_dds_config(const Options& opt) {
   if (!opt.dds_config.empty()) {
     try {
       hil::monitor::use_dds_config(opt.dds_config);
@@ -160,147 +154,213 @@ int main(int argc, char** argv) {
       return hil::rt::kExitUsage;
     }
   }
-  // Opened now so that a bad path fails before a long run, not after it.
+  return -1;
+}
+
+// The report file, the deadline checks and the recording: each only when asked for.
+struct Outputs {
   std::ofstream report_file;
+  std::unique_ptr<hil::monitor::DeadlineChecker> checker;
+  std::unique_ptr<hil::monitor::CsvRecorder> recorder;
+};
+
+// -1 to go on, or the exit code (the error is printed).
+int open_outputs(const Options& opt, Outputs& out) {
+  // Opened now so that a bad path fails before a long run, not after it.
   if (!opt.report_json.empty()) {
-    report_file.open(opt.report_json, std::ios::out | std::ios::trunc);
-    if (!report_file) {
+    out.report_file.open(opt.report_json, std::ios::out | std::ios::trunc);
+    if (!out.report_file) {
       fmt::print(stderr, "hil-monitor: --report-json: cannot open '{}' for writing\n",
                  opt.report_json);
       return hil::rt::kExitRuntimeError;
     }
   }
-
-  std::unique_ptr<hil::monitor::DeadlineChecker> checker;
   if (!opt.checks_file.empty()) {
     try {
-      checker = std::make_unique<hil::monitor::DeadlineChecker>(
+      out.checker = std::make_unique<hil::monitor::DeadlineChecker>(
           hil::monitor::load_checks_config(opt.checks_file));
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: --checks: {}\n", e.what());
       return hil::rt::kExitUsage;
     }
   }
-  std::unique_ptr<hil::monitor::CsvRecorder> recorder;
   if (!opt.record.empty()) {
     try {
-      recorder = std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes);
+      out.recorder = std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes);
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: {}\n", e.what());
       return hil::rt::kExitRuntimeError;
     }
   }
+  return -1;
+}
 
-  std::unique_ptr<hil::monitor::TelemetrySubscriber> dds;
+struct DdsEndpoints {
+  std::unique_ptr<hil::monitor::TelemetrySubscriber> subscriber;
   std::unique_ptr<hil::monitor::RigTopicsReader> topics;
-  std::unique_ptr<hil::monitor::RigTopicsWriter> event_writer;
+  std::unique_ptr<hil::monitor::RigTopicsWriter> event_writer;  // with --checks: violations
+};
+
+// -1 to go on, or the exit code (the error is printed).
+int open_dds(const Options& opt, bool with_event_writer, DdsEndpoints& dds) {
   try {
-    dds = std::make_unique<hil::monitor::TelemetrySubscriber>(opt.domain_id, opt.rig);
-    topics = std::make_unique<hil::monitor::RigTopicsReader>(dds->participant());
-    if (checker) {
-      event_writer =
-          std::make_unique<hil::monitor::RigTopicsWriter>(dds->participant(), "", event_source());
+    dds.subscriber = std::make_unique<hil::monitor::TelemetrySubscriber>(opt.domain_id, opt.rig);
+    dds.topics = std::make_unique<hil::monitor::RigTopicsReader>(dds.subscriber->participant());
+    if (with_event_writer) {
+      dds.event_writer = std::make_unique<hil::monitor::RigTopicsWriter>(
+          dds.subscriber->participant(), "", event_source());
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "hil-monitor: DDS setup failed: {}\n", e.what());
     return hil::rt::kExitUsage;
   }
-  hil::monitor::TelemetrySubscriber& subscriber = *dds;
-  const double cpu_start_s = cpu_seconds();
-  try {
-    hil::monitor::TelemetryMonitor monitor(opt.rig);
-    hil::monitor::RigDirectory directory(opt.rig);
-    std::vector<hil::monitor::TimingStatisticsSample> timing;
-    std::vector<hil::monitor::LinkStatisticsSample> links;
-    std::vector<hil::monitor::EventSample> events;
-    std::vector<hil::monitor::RigStatusSample> statuses;
-    int64_t next_topics_ns = 0;
-    const bool lines = !opt.quiet && !opt.live;
-    const auto report_violations = [&](const std::vector<hil::monitor::Violation>& vs) {
-      for (const auto& v : vs) {
-        fmt::print("hil-monitor: CHECK FAILED {}\n", v.text);
-        hil::monitor::RigInfo& info = directory.rig(v.rig);
-        ++info.check_violations;
-        info.last_violation = v.check;
-        if (event_writer) {
-          hil::monitor::EventSample e;
-          hil::monitor::set_fixed(e.rig_name, v.rig);
-          e.time_ns = hil::rt::monotonic_ns();
-          hil::monitor::set_fixed(e.kind, v.event_kind);
-          hil::monitor::set_fixed(e.check, v.check);
-          e.value = v.value;
-          e.limit = v.limit;
-          hil::monitor::set_fixed(e.text, v.text);
-          event_writer->publish(e);
-        }
-      }
-      if (!vs.empty()) std::fflush(stdout);
-    };
-    // The 1 Hz topics: taken at most every 50 ms (the telemetry wait wakes far more often).
-    const auto poll_topics = [&] {
-      statuses.clear();
-      topics->take(statuses);
-      for (const auto& st : statuses) directory.accept(st);
-      timing.clear();
-      topics->take(timing);
-      for (const auto& t : timing) {
-        if (directory.accept(t) && checker) report_violations(checker->on_timing(t));
-      }
-      links.clear();
-      topics->take(links);
-      for (const auto& l : links) {
-        if (directory.accept(l) && checker) report_violations(checker->on_link(l));
-      }
-      events.clear();
-      topics->take(events);
-      for (const auto& e : events) {
-        if (directory.accept(e) && lines && hil::monitor::view(e.source) == "rig") {
-          fmt::print("hil-monitor: event [{}] {}: {}\n", hil::monitor::view(e.rig_name),
-                     hil::monitor::view(e.kind), hil::monitor::view(e.text));
-        }
-      }
-    };
-    std::vector<hil::monitor::ReceivedTelemetry> batch(
-        hil::monitor::TelemetrySubscriber::kTakeBatch);
+  return -1;
+}
 
-    // Again after start-up: the reserve must be free on top of what start-up took from it.
-    if (opt.heap_reserve_mib > 0) {
-      fmt::print(stderr, "hil-monitor: after start-up: {}\n",
-                 hil::rt::reserve_heap(static_cast<std::size_t>(opt.heap_reserve_mib) << 20));
+// What the final report states about the run as a whole.
+struct RunFigures {
+  const char* ended_by = "signal";
+  double elapsed_s = 0;
+  double cpu_s = 0;
+  uint64_t dds_lost = 0;
+};
+
+// One monitoring run: the receive loop (telemetry, the 1 Hz rig topics, checks, recording,
+// per-second output) and the final report and exit code.
+struct MonitorRun {
+  static constexpr int64_t kSecondNs = 1'000'000'000;
+
+  MonitorRun(const Options& options, Outputs& outs, DdsEndpoints& endpoints)
+      : opt(options), outputs(outs), dds(endpoints) {}
+
+  const Options& opt;
+  Outputs& outputs;
+  DdsEndpoints& dds;
+  hil::monitor::TelemetryMonitor monitor{opt.rig};
+  hil::monitor::RigDirectory directory{opt.rig};
+  std::vector<hil::monitor::TimingStatisticsSample> timing;
+  std::vector<hil::monitor::LinkStatisticsSample> links;
+  std::vector<hil::monitor::EventSample> events;
+  std::vector<hil::monitor::RigStatusSample> statuses;
+  std::vector<hil::monitor::ReceivedTelemetry> batch =
+      std::vector<hil::monitor::ReceivedTelemetry>(hil::monitor::TelemetrySubscriber::kTakeBatch);
+  int64_t next_topics_ns = 0;
+  int64_t start_ns = 0;
+  const bool lines = !opt.quiet && !opt.live;
+
+  void report_violations(const std::vector<hil::monitor::Violation>& vs) {
+    for (const auto& v : vs) {
+      fmt::print("hil-monitor: CHECK FAILED {}\n", v.text);
+      hil::monitor::RigInfo& info = directory.rig(v.rig);
+      ++info.check_violations;
+      info.last_violation = v.check;
+      if (dds.event_writer) {
+        hil::monitor::EventSample e;
+        hil::monitor::set_fixed(e.rig_name, v.rig);
+        e.time_ns = hil::rt::monotonic_ns();
+        hil::monitor::set_fixed(e.kind, v.event_kind);
+        hil::monitor::set_fixed(e.check, v.check);
+        e.value = v.value;
+        e.limit = v.limit;
+        hil::monitor::set_fixed(e.text, v.text);
+        dds.event_writer->publish(e);
+      }
     }
+    if (!vs.empty()) std::fflush(stdout);
+  }
 
-    constexpr int64_t kSecondNs = 1'000'000'000;
-    const int64_t start_ns = hil::rt::monotonic_ns();
+  // The 1 Hz topics: taken at most every 50 ms (the telemetry wait wakes far more often).
+  void poll_topics() {
+    hil::monitor::RigTopicsReader& topics = *dds.topics;
+    const auto& checker = outputs.checker;
+    statuses.clear();
+    topics.take(statuses);
+    for (const auto& st : statuses) directory.accept(st);
+    timing.clear();
+    topics.take(timing);
+    for (const auto& t : timing) {
+      if (directory.accept(t) && checker) report_violations(checker->on_timing(t));
+    }
+    links.clear();
+    topics.take(links);
+    for (const auto& l : links) {
+      if (directory.accept(l) && checker) report_violations(checker->on_link(l));
+    }
+    events.clear();
+    topics.take(events);
+    for (const auto& e : events) {
+      if (directory.accept(e) && lines && hil::monitor::view(e.source) == "rig") {
+        fmt::print("hil-monitor: event [{}] {}: {}\n", hil::monitor::view(e.rig_name),
+                   hil::monitor::view(e.kind), hil::monitor::view(e.text));
+      }
+    }
+  }
+
+  // Every waiting telemetry sample into the statistics (and the recording); true if any was
+  // from a watched rig.
+  bool take_telemetry() {
+    bool got_any = false;
+    for (;;) {
+      const std::size_t n = dds.subscriber->take(batch);
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool watched = monitor.accept(batch[i]);
+        if (watched && outputs.recorder) outputs.recorder->record(batch[i]);
+        got_any = watched || got_any;
+      }
+      if (n < batch.size()) return got_any;
+    }
+  }
+
+  // The rig writes its stop event and "stopped" status right after its end_of_run sample: wait
+  // (up to 3 s) for them, so the report has the rig's complete story.
+  void wait_for_rigs_stopped() {
+    const int64_t give_up_ns = hil::rt::monotonic_ns() + 3'000'000'000;
+    for (;;) {
+      poll_topics();
+      bool all_stopped = true;
+      for (const auto& [name, stats] : monitor.rigs()) {
+        const auto it = directory.rigs().find(name);
+        all_stopped = all_stopped && it != directory.rigs().end() && it->second.status &&
+                      hil::monitor::view(it->second.status->state) == "stopped";
+      }
+      if (all_stopped || hil::rt::monotonic_ns() > give_up_ns) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  // The second's summary lines (or the live table).
+  void print_second(int64_t now_ns) {
+    const auto windows = monitor.close_windows(now_ns);
+    if (opt.live && !opt.quiet) {
+      fmt::print("{}", hil::monitor::render_live_view(windows, directory,
+                                                      static_cast<double>(now_ns - start_ns) / 1e9,
+                                                      isatty(STDOUT_FILENO) != 0));
+      std::fflush(stdout);
+    } else if (lines) {
+      for (const auto& [name, w] : windows) {
+        fmt::print("{}\n", hil::monitor::format_summary_line(name, w));
+      }
+      std::fflush(stdout);
+    }
+  }
+
+  // Until a signal, --duration, or (--exit-on-end-of-run) end_of_run or the idle timeout;
+  // returns which of them ended the run.
+  const char* receive_until_end(hil::rt::StopSignals& stop_signals) {
+    start_ns = hil::rt::monotonic_ns();
     const int64_t duration_ns = seconds_to_ns(opt.duration_s);
     const int64_t idle_timeout_ns = seconds_to_ns(opt.idle_timeout_s);
     int64_t next_tick_ns = start_ns + kSecondNs;
     int64_t last_sample_ns = start_ns;
-    const char* ended_by = "signal";
-
     for (;;) {
-      if (stop_signals.requested()) {
-        ended_by = "signal";
-        break;
-      }
+      if (stop_signals.requested()) return "signal";
       int64_t now_ns = hil::rt::monotonic_ns();
-      if (duration_ns > 0 && now_ns - start_ns >= duration_ns) {
-        ended_by = "duration";
-        break;
-      }
+      if (duration_ns > 0 && now_ns - start_ns >= duration_ns) return "duration";
       // Short waits keep signals, the second tick and timeouts responsive.
       const int64_t until_tick_ns = std::max<int64_t>(0, next_tick_ns - now_ns);
-      subscriber.wait_for_data(
+      dds.subscriber->wait_for_data(
           std::chrono::milliseconds(std::min<int64_t>(100, until_tick_ns / 1'000'000 + 1)));
-      bool got_any = false;
-      for (;;) {
-        const std::size_t n = subscriber.take(batch);
-        for (std::size_t i = 0; i < n; ++i) {
-          const bool watched = monitor.accept(batch[i]);
-          if (watched && recorder) recorder->record(batch[i]);
-          got_any = watched || got_any;
-        }
-        if (n < batch.size()) break;
-      }
+      const bool got_any = take_telemetry();
       now_ns = hil::rt::monotonic_ns();
       if (now_ns >= next_topics_ns) {
         poll_topics();
@@ -309,64 +369,43 @@ int main(int argc, char** argv) {
       if (got_any) last_sample_ns = now_ns;
       if (opt.exit_on_end_of_run) {
         if (monitor.all_ended()) {
-          // The rig writes its stop event and "stopped" status right after its end_of_run
-          // sample: wait (up to 3 s) for them, so the report has the rig's complete story.
-          const int64_t give_up_ns = hil::rt::monotonic_ns() + 3'000'000'000;
-          for (;;) {
-            poll_topics();
-            bool all_stopped = true;
-            for (const auto& [name, stats] : monitor.rigs()) {
-              const auto it = directory.rigs().find(name);
-              all_stopped = all_stopped && it != directory.rigs().end() && it->second.status &&
-                            hil::monitor::view(it->second.status->state) == "stopped";
-            }
-            if (all_stopped || hil::rt::monotonic_ns() > give_up_ns) break;
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-          }
-          ended_by = "end_of_run";
-          break;
+          wait_for_rigs_stopped();
+          return "end_of_run";
         }
         if (monitor.any_received() && now_ns - last_sample_ns >= idle_timeout_ns) {
-          ended_by = "idle_timeout";
-          break;
+          return "idle_timeout";
         }
       }
       if (now_ns >= next_tick_ns) {
-        const auto windows = monitor.close_windows(now_ns);
-        if (opt.live && !opt.quiet) {
-          fmt::print("{}", hil::monitor::render_live_view(
-                               windows, directory, static_cast<double>(now_ns - start_ns) / 1e9,
-                               isatty(STDOUT_FILENO) != 0));
-          std::fflush(stdout);
-        } else if (lines) {
-          for (const auto& [name, w] : windows) {
-            fmt::print("{}\n", hil::monitor::format_summary_line(name, w));
-          }
-          std::fflush(stdout);
-        }
+        print_second(now_ns);
         while (next_tick_ns <= now_ns) next_tick_ns += kSecondNs;
       }
     }
+  }
 
-    const double elapsed_s = static_cast<double>(hil::rt::monotonic_ns() - start_ns) / 1e9;
-    const double cpu_s = cpu_seconds() - cpu_start_s;
-    const uint64_t dds_lost = subscriber.dds_samples_lost();
-    int exit_code = hil::rt::kExitOk;
-    nlohmann::json recording = nullptr;
-    if (recorder) {
-      try {
-        recorder->close();
-      } catch (const std::exception& e) {
-        fmt::print(stderr, "hil-monitor: {}\n", e.what());
-        exit_code = hil::rt::kExitRuntimeError;
-      }
-      recording = {{"rows", recorder->rows()},
-                   {"files", recorder->files()},
-                   {"gap_events", recorder->gap_events()},
-                   {"missing", recorder->missing()},
-                   {"out_of_order", recorder->out_of_order()}};
+  // Closes the recording; false (printed) if it could not be completed.
+  bool close_recording() {
+    try {
+      outputs.recorder->close();
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "hil-monitor: {}\n", e.what());
+      return false;
     }
-    std::string text = monitor.report_text(ended_by, elapsed_s, dds_lost);
+    return true;
+  }
+
+  nlohmann::json recording_json() const {
+    if (!outputs.recorder) return nullptr;
+    const hil::monitor::CsvRecorder& recorder = *outputs.recorder;
+    return {{"rows", recorder.rows()},
+            {"files", recorder.files()},
+            {"gap_events", recorder.gap_events()},
+            {"missing", recorder.missing()},
+            {"out_of_order", recorder.out_of_order()}};
+  }
+
+  std::string report_text(const RunFigures& f) const {
+    std::string text = monitor.report_text(f.ended_by, f.elapsed_s, f.dds_lost);
     for (const auto& [name, r] : directory.rigs()) {
       text += fmt::format(
           "  rig '{}': status {}, {} timing / {} link statistics ({} missing), {} "
@@ -374,50 +413,109 @@ int main(int argc, char** argv) {
           name, r.status ? hil::monitor::view(r.status->state) : "unknown", r.timing_seq.received(),
           r.link_seq.received(), r.timing_seq.missing() + r.link_seq.missing(), r.events_total);
     }
-    if (checker) text += checker->report_text();
-    if (recorder) {
+    if (outputs.checker) text += outputs.checker->report_text();
+    if (const auto& recorder = outputs.recorder) {
       text += fmt::format("  recording: {} rows in {} file(s), sequence gaps {} ({} missing)\n",
                           recorder->rows(), recorder->files().size(), recorder->gap_events(),
                           recorder->missing());
     }
-    text += fmt::format("  cpu: {:.2f} s over {:.1f} s ({:.1f} % of one CPU)\n", cpu_s, elapsed_s,
-                        elapsed_s > 0 ? 100.0 * cpu_s / elapsed_s : 0.0);
-    fmt::print("{}", text);
-    std::fflush(stdout);
-    if (report_file.is_open()) {
-      nlohmann::json j = monitor.report_json(ended_by, elapsed_s, dds_lost);
-      j["rig_topics"] = directory.report_json();
-      j["checks"] = checker ? checker->report_json() : nlohmann::json(nullptr);
-      j["recording"] = recording;
-      j["cpu"] = {{"seconds", cpu_s},
-                  {"percent_of_one_cpu", elapsed_s > 0 ? 100.0 * cpu_s / elapsed_s : 0.0}};
-      const hil::rt::HeapFigures heap = hil::rt::heap_figures();
-      j["heap"] = {{"reserve_bytes", static_cast<uint64_t>(opt.heap_reserve_mib) << 20},
-                   {"heap_bytes", heap.heap_bytes},
-                   {"in_use_bytes", heap.in_use_bytes},
-                   {"mmap_bytes", heap.mmap_bytes}};
-      report_file << j.dump(2) << '\n';
-      report_file.close();
-      if (!report_file) {
-        fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);
-        exit_code = hil::rt::kExitRuntimeError;
-      }
+    text += fmt::format("  cpu: {:.2f} s over {:.1f} s ({:.1f} % of one CPU)\n", f.cpu_s,
+                        f.elapsed_s, f.elapsed_s > 0 ? 100.0 * f.cpu_s / f.elapsed_s : 0.0);
+    return text;
+  }
+
+  nlohmann::json report_json(const RunFigures& f) const {
+    nlohmann::json j = monitor.report_json(f.ended_by, f.elapsed_s, f.dds_lost);
+    j["rig_topics"] = directory.report_json();
+    j["checks"] = outputs.checker ? outputs.checker->report_json() : nlohmann::json(nullptr);
+    j["recording"] = recording_json();
+    j["cpu"] = {{"seconds", f.cpu_s},
+                {"percent_of_one_cpu", f.elapsed_s > 0 ? 100.0 * f.cpu_s / f.elapsed_s : 0.0}};
+    const hil::rt::HeapFigures heap = hil::rt::heap_figures();
+    j["heap"] = {{"reserve_bytes", static_cast<uint64_t>(opt.heap_reserve_mib) << 20},
+                 {"heap_bytes", heap.heap_bytes},
+                 {"in_use_bytes", heap.in_use_bytes},
+                 {"mmap_bytes", heap.mmap_bytes}};
+    return j;
+  }
+
+  // --report-json; false (printed) if the file could not be written.
+  bool write_report_json(const RunFigures& f) {
+    std::ofstream& report_file = outputs.report_file;
+    report_file << report_json(f).dump(2) << '\n';
+    report_file.close();
+    if (!report_file) {
+      fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);
+      return false;
     }
+    return true;
+  }
+
+  // --exit-on-end-of-run without telemetry, then --check's verdict, over exit_code so far.
+  int verdict(int exit_code) const {
     if (opt.exit_on_end_of_run && !monitor.any_received()) {
       fmt::print(stderr, "hil-monitor: no telemetry received{}\n",
                  opt.rig.empty() ? std::string() : fmt::format(" from rig '{}'", opt.rig));
       exit_code = hil::rt::kExitPeerMissing;
     }
     if (opt.check && exit_code == 0) {
-      if (checker->intervals_checked() == 0) {
+      if (outputs.checker->intervals_checked() == 0) {
         fmt::print(stderr, "hil-monitor: --check: nothing was checked (no rig statistics)\n");
         exit_code = hil::rt::kExitNotJudged;
-      } else if (checker->any_failed()) {
+      } else if (outputs.checker->any_failed()) {
         fmt::print(stderr, "hil-monitor: --check: checks FAILED\n");
         exit_code = hil::rt::kExitFailed;
       }
     }
     return exit_code;
+  }
+
+  // The final report (stdout, --report-json) and the exit code.
+  int finish(const char* ended_by, double cpu_start_s) {
+    RunFigures f;
+    f.ended_by = ended_by;
+    f.elapsed_s = static_cast<double>(hil::rt::monotonic_ns() - start_ns) / 1e9;
+    f.cpu_s = cpu_seconds() - cpu_start_s;
+    f.dds_lost = dds.subscriber->dds_samples_lost();
+    int exit_code = hil::rt::kExitOk;
+    if (outputs.recorder && !close_recording()) exit_code = hil::rt::kExitRuntimeError;
+    fmt::print("{}", report_text(f));
+    std::fflush(stdout);
+    if (outputs.report_file.is_open() && !write_report_json(f)) {
+      exit_code = hil::rt::kExitRuntimeError;
+    }
+    return verdict(exit_code);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"hil-monitor: receive HIL rig telemetry over DDS (topic hil_telemetry)"};
+  add_options(app, opt);
+  if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;
+  if (opt.check && opt.checks_file.empty()) {
+    fmt::print(stderr, "hil-monitor: --check needs --checks FILE\n");
+    return hil::rt::kExitUsage;
+  }
+  // Before DDS starts its threads (they keep the malloc arena they start on).
+  reserve_heap(opt, "");
+  // Before anything that takes time or starts a thread (DDS), so that SIGINT/SIGTERM always end
+  // with a report.
+  hil::rt::StopSignals stop_signals;
+  if (const int rc = apply_dds_config(opt); rc >= 0) return rc;
+  Outputs outputs;
+  if (const int rc = open_outputs(opt, outputs); rc >= 0) return rc;
+  DdsEndpoints dds;
+  if (const int rc = open_dds(opt, outputs.checker != nullptr, dds); rc >= 0) return rc;
+  const double cpu_start_s = cpu_seconds();
+  try {
+    MonitorRun run(opt, outputs, dds);
+    // Again after start-up: the reserve must be free on top of what start-up took from it.
+    reserve_heap(opt, "after start-up: ");
+    const char* ended_by = run.receive_until_end(stop_signals);
+    return run.finish(ended_by, cpu_start_s);
   } catch (const std::exception& e) {
     fmt::print(stderr, "hil-monitor: DDS error: {}\n", e.what());
     return hil::rt::kExitRuntimeError;
