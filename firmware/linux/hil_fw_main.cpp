@@ -204,9 +204,11 @@ class FirmwareLoop final : public hil::link::FrameHandler {
     if (opt_.skip_every > 0 && periods_ % opt_.skip_every == 0) return;
     hil::link::ActuatorFrame a;
     a.dut_seq = dut_seq_++;
-    a.sensor_seq = controller_.sensor_seq_used();
     std::array<double, hil::link::kMaxChannels> duty{};
     const std::size_t n = controller_.compute(duty);
+    // After compute(): the seq of the frame this duty acted on (read before, it named the
+    // previous period's frame and the rig measured a period too much).
+    a.sensor_seq = controller_.sensor_seq_used();
     a.channel_count = static_cast<uint8_t>(n);
     for (std::size_t i = 0; i < n; ++i) a.duty_q15[i] = hil::link::duty_to_q15(duty[i]);
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its

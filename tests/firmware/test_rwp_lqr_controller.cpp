@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 
 #include "hil/fw/rwp_lqr_controller.hpp"
@@ -23,7 +25,9 @@ TEST(RwpLqrController, AngleFromCountsAndTheGainSign) {
   RwpLqrController c(cfg);
   const int32_t counts = 8192 / 360;  // ~1 degree
   c.on_sensor(7, counts, 0);
-  const double u = c.update();
+  std::array<double, 1> duty{};
+  ASSERT_EQ(c.compute(duty), 1u);
+  const double u = duty[0];
   const double theta = counts * 2 * kPi / 8192;
   EXPECT_NEAR(c.estimate().theta_rad, theta, 1e-12);
   // First update: no speed estimate yet, so u = -K0 * theta (positive for theta > 0).

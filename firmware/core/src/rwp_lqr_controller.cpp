@@ -26,12 +26,6 @@ void RwpLqrController::on_sensor(uint32_t sensor_seq, int32_t pendulum_counts,
   has_sensor_ = true;
 }
 
-std::size_t RwpLqrController::compute(std::span<double> duty) noexcept {
-  if (duty.empty()) return 0;
-  duty[0] = update();
-  return 1;
-}
-
 double RwpLqrController::update() noexcept {
   if (!has_sensor_) return 0.0;
   const double pend_quantum_rad = kTwoPi / cfg_.pendulum_counts_per_rev;

@@ -122,7 +122,12 @@ const std::array<PlantEntry, 3> kEntries = {{
      {"body pitch from upright", "rad", &robot_pitch_rad, kHalfDegree_rad, "deg", kRadToDeg},
      TwoWheeledRobot::kPsi},
 }};
-constexpr std::array<std::string_view, 3> kNames = {"rwp", "cart_pendulum", "two_wheeled_robot"};
+// The names, in the entries' order (built once from them: no second list to keep in step).
+const std::array<std::string_view, kEntries.size()> kNames = [] {
+  std::array<std::string_view, kEntries.size()> names{};
+  for (std::size_t i = 0; i < kEntries.size(); ++i) names[i] = kEntries[i].name;
+  return names;
+}();
 
 std::string allowed_names() {
   std::string allowed;

@@ -31,39 +31,29 @@ struct CartPendulumEstimate {
 };
 
 // Sensor ports 0 and 1 (x and theta ADC codes); one output (the servo reference or duty).
-class CartPendulumController final : public Controller {
+class CartPendulumController final : public SingleDutyController {
  public:
   explicit CartPendulumController(const CartPendulumControllerConfig& config) noexcept;
   void on_sensor(int32_t position_code, int32_t angle_code) noexcept;
-  bool has_sensor() const noexcept override { return has_sensor_; }
 
   // Controller
   std::string_view name() const noexcept override { return "CartPendulumController"; }
   double control_period_s() const noexcept override { return cfg_.control_period_s; }
-  std::size_t actuator_count() const noexcept override { return 1; }
   void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override {
     if (codes.size() < 2) return;
     seq_ = seq;
     on_sensor(codes[0], codes[1]);
   }
-  uint32_t sensor_seq_used() const noexcept override { return used_seq_; }
-  std::size_t compute(std::span<double> duty) noexcept override {
-    if (duty.empty()) return 0;
-    used_seq_ = seq_;
-    duty[0] = update();
-    return 1;
-  }
 
   // One control period: the saturated servo reference.
-  double update() noexcept;
+  double update() noexcept override;
   const CartPendulumEstimate& estimate() const noexcept { return est_; }
   void reset() noexcept;
 
  private:
   CartPendulumControllerConfig cfg_;
   double alpha_;
-  bool has_sensor_ = false, has_previous_ = false;
-  uint32_t seq_ = 0, used_seq_ = 0;
+  bool has_previous_ = false;
   int32_t position_code_ = 0, angle_code_ = 0;
   double prev_x_ = 0, prev_theta_ = 0;
   CartPendulumEstimate est_;

@@ -24,27 +24,18 @@ struct RobotBalanceControllerConfig {
 };
 
 // One duty (both motors).
-class RobotBalanceController final : public Controller {
+class RobotBalanceController final : public SingleDutyController {
  public:
   explicit RobotBalanceController(const RobotBalanceControllerConfig& config) noexcept;
   void on_sensor(int16_t accel_x, int16_t accel_z, int16_t gyro_y, int32_t battery_code) noexcept;
-  bool has_sensor() const noexcept override { return has_sensor_; }
 
   // Controller
   std::string_view name() const noexcept override { return "RobotBalanceController"; }
   double control_period_s() const noexcept override { return cfg_.pid.sample_time_s; }
-  std::size_t actuator_count() const noexcept override { return 1; }
   // Ignores a frame without the battery port (a link that truncates the channels).
   void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override;
-  uint32_t sensor_seq_used() const noexcept override { return used_seq_; }
-  std::size_t compute(std::span<double> duty) noexcept override {
-    if (duty.empty()) return 0;
-    used_seq_ = seq_;
-    duty[0] = update();
-    return 1;
-  }
   // One control period (= filter dt = PID T): returns the duty in [-1, 1].
-  double update() noexcept;
+  double update() noexcept override;
   double angle_rad() const noexcept { return filter_.angle_rad(); }
   double voltage_command_V() const noexcept { return voltage_V_; }
   void reset() noexcept;
@@ -53,10 +44,8 @@ class RobotBalanceController final : public Controller {
   RobotBalanceControllerConfig cfg_;
   ComplementaryFilter filter_;
   TustinPid pid_;
-  bool has_sensor_ = false;
   int16_t ax_ = 0, az_ = 0, gy_ = 0;
   int32_t battery_code_ = 0;
-  uint32_t seq_ = 0, used_seq_ = 0;
   double voltage_V_ = 0;
 };
 

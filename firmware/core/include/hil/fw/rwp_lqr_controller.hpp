@@ -35,36 +35,30 @@ struct RwpEstimate {
 };
 
 // Sensor ports 0 and 1 (pendulum and motor-shaft encoder counts); one duty.
-class RwpLqrController final : public Controller {
+class RwpLqrController final : public SingleDutyController {
  public:
   explicit RwpLqrController(const RwpControllerConfig& config) noexcept;
 
   // Controller
   std::string_view name() const noexcept override { return "RwpLqrController"; }
   double control_period_s() const noexcept override { return cfg_.control_period_s; }
-  std::size_t actuator_count() const noexcept override { return 1; }
   void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override {
     if (codes.size() >= 2) on_sensor(seq, codes[0], codes[1]);
   }
-  std::size_t compute(std::span<double> duty) noexcept override;
 
   // Latest encoder counts from a sensor frame (any rate; the newest wins).
   void on_sensor(uint32_t sensor_seq, int32_t pendulum_counts, int32_t motor_counts) noexcept;
-  bool has_sensor() const noexcept override { return has_sensor_; }
 
   // One control period: estimate the state from the newest counts and return the saturated duty.
-  double update() noexcept;
+  double update() noexcept override;
 
-  uint32_t sensor_seq_used() const noexcept override { return seq_; }
   const RwpEstimate& estimate() const noexcept { return est_; }
   void reset() noexcept;
 
  private:
   RwpControllerConfig cfg_;
   double alpha_;  // filter coefficient per control period
-  bool has_sensor_ = false;
   bool has_previous_ = false;
-  uint32_t seq_ = 0;
   int32_t pend_ = 0, motor_ = 0, prev_pend_ = 0, prev_motor_ = 0;
   RwpEstimate est_;
   double wheel_rel_rad_s_ = 0;
