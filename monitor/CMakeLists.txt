@@ -12,6 +12,7 @@ add_library(hil_monitor STATIC
   src/deadline_checks.cpp
   src/deadline_checks_config.cpp
   src/live_view.cpp
+  src/port_table.cpp
   src/rig_directory.cpp
   src/rig_topics_codec.cpp
   src/rig_topics_reader.cpp
@@ -28,6 +29,7 @@ target_include_directories(hil_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hil_monitor
   PUBLIC nlohmann_json::nlohmann_json hil_rt  # hil_rt: the latency histogram
+         hil_codec  # hil/link/ports.hpp: the port tables (port_table.hpp)
   PRIVATE hil_telemetry_idl CycloneDDS::ddsc fmt::fmt tomlplusplus::tomlplusplus)
 target_link_libraries(hil_monitor PRIVATE hil_rt_config)  # checks config errors (issue 12)
 hil_warnings(hil_monitor)

@@ -184,7 +184,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<hil::monitor::CsvRecorder> recorder;
   if (!opt.record.empty()) {
     try {
-      recorder = std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes);
+      recorder =
+          std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes, opt.rig);
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: {}\n", e.what());
       return hil::rt::kExitRuntimeError;
@@ -236,8 +237,20 @@ int main(int argc, char** argv) {
       }
       if (!vs.empty()) std::fflush(stdout);
     };
+    std::vector<hil::monitor::PortTableSample> port_tables;
+    const auto poll_ports = [&] {  // hil_ports: validated by the directory, then named columns
+      port_tables.clear();
+      topics->take(port_tables);
+      for (const auto& t : port_tables) {
+        const uint64_t rejected = directory.rejected_port_tables();
+        if (directory.accept(t) && recorder) recorder->set_ports(t);
+        if (directory.rejected_port_tables() != rejected)
+          fmt::print(stderr, "hil-monitor: rejected {}\n", directory.last_rejection());
+      }
+    };
     // The 1 Hz topics: taken at most every 50 ms (the telemetry wait wakes far more often).
     const auto poll_topics = [&] {
+      poll_ports();
       statuses.clear();
       topics->take(statuses);
       for (const auto& st : statuses) directory.accept(st);
@@ -294,6 +307,7 @@ int main(int argc, char** argv) {
       bool got_any = false;
       for (;;) {
         const std::size_t n = subscriber.take(batch);
+        if (n > 0 && recorder && recorder->rows() == 0) poll_ports();  // columns: named if known
         for (std::size_t i = 0; i < n; ++i) {
           const bool watched = monitor.accept(batch[i]);
           if (watched && recorder) recorder->record(batch[i]);

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <stdexcept>
 #include <utility>
 
@@ -12,20 +13,57 @@ namespace hil::monitor {
 
 namespace {
 
-constexpr const char* kHeader =
-    "rig,seq,gap_before,rig_time_ns,receive_time_ns,sim_time_s,"
-    "x0,x1,x2,x3,x4,x5,x6,x7,sensor0,sensor1,sensor2,sensor3,duty0,duty1,duty2,duty3,"
-    "wakeup_latency_max_ns,wakeup_latency_last_ns,exec_time_max_ns,overruns_total,cycles_total,"
+constexpr const char* kHeaderStart = "rig,seq,gap_before,rig_time_ns,receive_time_ns,sim_time_s";
+constexpr const char* kHeaderEnd =
+    ",wakeup_latency_max_ns,wakeup_latency_last_ns,exec_time_max_ns,overruns_total,cycles_total,"
     "frames_sent,frames_received,frames_bad,dut_latency_last_ns,dut_alive,end_of_run";
+
+std::string positional_header() {
+  std::string h = kHeaderStart;
+  for (std::size_t i = 0; i < kMaxStates; ++i) h += fmt::format(",x{}", i);
+  for (std::size_t i = 0; i < kMaxSensors; ++i) h += fmt::format(",sensor{}", i);
+  for (std::size_t i = 0; i < kMaxActuators; ++i) h += fmt::format(",duty{}", i);
+  return h + kHeaderEnd;
+}
 
 [[noreturn]] void fail(const std::string& what, const std::string& file) {
   throw std::runtime_error(fmt::format("--record: {} '{}': {}", what, file, std::strerror(errno)));
 }
 
+// n cells: the first `count` values, empty cells after them.
+template <class T, std::size_t N>
+void cells(fmt::memory_buffer& out, const std::array<T, N>& values, std::size_t count,
+           std::size_t n) {
+  auto it = std::back_inserter(out);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < count && i < N) {
+      fmt::format_to(it, ",{}", values[i]);
+    } else {
+      out.push_back(',');
+    }
+  }
+}
+
+// One row; columns: the named columns' table, or none (positional).
+void format_row(const ReceivedTelemetry& r, uint64_t gap_before,
+                const std::optional<PortTableSample>& columns, fmt::memory_buffer& b) {
+  const TelemetrySample& s = r.sample;
+  fmt::format_to(std::back_inserter(b), "{},{},{},{},{},{}", r.rig(), s.seq, gap_before,
+                 s.rig_time_ns, r.receive_time_ns, s.sim_time_s);
+  // Named columns: as many as the table has; the sample's counts say which are filled.
+  cells(b, s.state, s.state_count, columns ? columns->state_count : kMaxStates);
+  cells(b, s.sensor_counts, s.sensor_count, columns ? columns->sensor_count : kMaxSensors);
+  cells(b, s.duty, s.actuator_count, columns ? columns->actuator_count : kMaxActuators);
+  fmt::format_to(std::back_inserter(b), ",{},{},{},{},{},{},{},{},{},{},{}\n",
+                 s.wakeup_latency_max_ns, s.wakeup_latency_last_ns, s.exec_time_max_ns,
+                 s.overruns_total, s.cycles_total, s.frames_sent, s.frames_received, s.frames_bad,
+                 s.dut_latency_last_ns, s.dut_alive ? 1 : 0, s.end_of_run ? 1 : 0);
+}
+
 }  // namespace
 
-CsvRecorder::CsvRecorder(std::string path, uint64_t max_bytes)
-    : path_(std::move(path)), max_bytes_(max_bytes) {
+CsvRecorder::CsvRecorder(std::string path, uint64_t max_bytes, std::string rig)
+    : path_(std::move(path)), max_bytes_(max_bytes), rig_(std::move(rig)) {
   if (max_bytes_ < 4096) {
     throw std::runtime_error(
         fmt::format("--record-max-bytes {}: too small; allowed >= 4096", max_bytes_));
@@ -38,7 +76,24 @@ CsvRecorder::~CsvRecorder() {
 }
 
 const char* CsvRecorder::header() {
-  return kHeader;
+  static const std::string h = positional_header();
+  return h.c_str();
+}
+
+std::string CsvRecorder::header(const PortTableSample& t) {
+  std::string h = kHeaderStart;
+  for (std::size_t i = 0; i < t.state_count; ++i) h += fmt::format(",{}", view(t.state_names[i]));
+  for (std::size_t i = 0; i < t.sensor_count; ++i) {
+    h += fmt::format(",{}[{}]", view(t.sensors[i].name), code_unit(t.sensors[i].kind));
+  }
+  for (std::size_t i = 0; i < t.actuator_count; ++i) {
+    h += fmt::format(",{}[{}]", view(t.actuators[i].name), code_unit(t.actuators[i].kind));
+  }
+  return h + kHeaderEnd;
+}
+
+std::string CsvRecorder::comment(const PortTableSample& t) {
+  return "# ports " + describe(t);
 }
 
 std::string CsvRecorder::part_name(const std::string& path, std::size_t n) {
@@ -62,9 +117,45 @@ void CsvRecorder::open_next() {
   if (file_ == nullptr) fail("cannot open", name);
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
   files_.push_back(name);
-  const int n = std::fprintf(file_, "%s\n", kHeader);
-  if (n < 0) fail("cannot write", name);
-  file_bytes_ = static_cast<uint64_t>(n);
+  file_bytes_ = 0;
+  rows_in_file_ = 0;
+  file_started_ = false;
+}
+
+void CsvRecorder::write_line(const std::string& line) {
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
+      std::fputc('\n', file_) == EOF) {
+    fail("cannot write", files_.back());
+  }
+  file_bytes_ += line.size() + 1;
+}
+
+void CsvRecorder::start_file() {
+  if (header_.empty()) {
+    // The columns are fixed now, for every part: named only for the one rig recorded.
+    const auto it = rig_.empty() ? tables_.end() : tables_.find(rig_);
+    if (it != tables_.end()) columns_ = it->second;
+    header_ = columns_ ? header(*columns_) : std::string(header());
+  }
+  write_line(header_);
+  for (const auto& [rig, t] : tables_) write_line(comment(t));
+  file_started_ = true;
+}
+
+void CsvRecorder::set_ports(const PortTableSample& t) {
+  const std::string_view rig = view(t.rig_name);
+  auto it = tables_.find(rig);
+  if (it != tables_.end() && same_ports(it->second, t)) return;
+  if (it == tables_.end()) it = tables_.emplace(std::string(rig), t).first;
+  it->second = t;
+  if (file_ == nullptr || !file_started_) return;  // the next file start writes it
+  const std::string line = comment(t);
+  if (file_bytes_ + line.size() + 1 > max_bytes_ && rows_in_file_ > 0) {
+    open_next();
+    start_file();
+  } else {
+    write_line(line);
+  }
 }
 
 void CsvRecorder::record(const ReceivedTelemetry& r) {
@@ -86,38 +177,12 @@ void CsvRecorder::record(const ReceivedTelemetry& r) {
     ++out_of_order_;  // late or duplicate: recorded, not counted as a gap
   }
 
-  fmt::memory_buffer b;
-  auto out = std::back_inserter(b);
-  fmt::format_to(out, "{},{},{},{},{},{}", rig, s.seq, gap_before, s.rig_time_ns, r.receive_time_ns,
-                 s.sim_time_s);
-  for (std::size_t i = 0; i < kMaxStates; ++i) {
-    if (i < s.state_count) {
-      fmt::format_to(out, ",{}", s.state[i]);
-    } else {
-      b.push_back(',');
-    }
-  }
-  for (std::size_t i = 0; i < kMaxSensors; ++i) {
-    if (i < s.sensor_count) {
-      fmt::format_to(out, ",{}", s.sensor_counts[i]);
-    } else {
-      b.push_back(',');
-    }
-  }
-  for (std::size_t i = 0; i < kMaxActuators; ++i) {
-    if (i < s.actuator_count) {
-      fmt::format_to(out, ",{}", s.duty[i]);
-    } else {
-      b.push_back(',');
-    }
-  }
-  fmt::format_to(out, ",{},{},{},{},{},{},{},{},{},{},{}\n", s.wakeup_latency_max_ns,
-                 s.wakeup_latency_last_ns, s.exec_time_max_ns, s.overruns_total, s.cycles_total,
-                 s.frames_sent, s.frames_received, s.frames_bad, s.dut_latency_last_ns,
-                 s.dut_alive ? 1 : 0, s.end_of_run ? 1 : 0);
+  if (!file_started_) start_file();
+  fmt::memory_buffer b;  // inline storage: no heap per row
+  format_row(r, gap_before, columns_, b);
   if (file_bytes_ + b.size() > max_bytes_ && rows_in_file_ > 0) {
     open_next();
-    rows_in_file_ = 0;
+    start_file();
   }
   if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) fail("cannot write", files_.back());
   file_bytes_ += b.size();
@@ -127,6 +192,7 @@ void CsvRecorder::record(const ReceivedTelemetry& r) {
 
 void CsvRecorder::close() {
   if (file_ == nullptr) return;
+  if (!file_started_) start_file();  // an empty recording still has its header
   std::FILE* f = std::exchange(file_, nullptr);
   if (std::fclose(f) != 0) fail("cannot write", files_.back());
 }

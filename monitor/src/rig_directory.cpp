@@ -6,6 +6,30 @@ namespace hil::monitor {
 
 namespace {
 
+nlohmann::json ports_json(const PortSample* ports, std::size_t n) {
+  nlohmann::json a = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    a.push_back({{"name", std::string(view(ports[i].name))},
+                 {"kind", ports[i].kind},
+                 {"unit", std::string(view(ports[i].unit))},
+                 {"scale", ports[i].scale},
+                 {"zero_code", ports[i].zero_code},
+                 {"sign", ports[i].sign}});
+  }
+  return a;
+}
+
+nlohmann::json port_table_json(const PortTableSample& t) {
+  nlohmann::json states = nlohmann::json::array();
+  for (std::size_t i = 0; i < t.state_count; ++i)
+    states.push_back(std::string(view(t.state_names[i])));
+  return {{"plant", std::string(view(t.plant))},
+          {"port_table_hash", t.port_table_hash},
+          {"states", states},
+          {"sensors", ports_json(t.sensors.data(), t.sensor_count)},
+          {"actuators", ports_json(t.actuators.data(), t.actuator_count)}};
+}
+
 nlohmann::json sequence_json(const SequenceTracker& q) {
   return {{"received", q.received()},
           {"gap_events", q.gap_events()},
@@ -59,6 +83,18 @@ bool RigDirectory::accept(const EventSample& e) {
   return true;
 }
 
+bool RigDirectory::accept(const PortTableSample& t) {
+  std::string error = validate(t);
+  if (!error.empty()) {
+    ++rejected_port_tables_;
+    last_rejection_ = std::move(error);
+    return false;
+  }
+  if (!watches(view(t.rig_name))) return ++ignored_, false;
+  rig(view(t.rig_name)).ports = t;
+  return true;
+}
+
 nlohmann::json RigDirectory::report_json() const {
   nlohmann::json rigs = nlohmann::json::object();
   for (const auto& [name, r] : rigs_) {
@@ -75,6 +111,7 @@ nlohmann::json RigDirectory::report_json() const {
                      {"telemetry_rate_hz", r.status->telemetry_rate_hz},
                      {"duration_s", r.status->duration_s}};
     }
+    j["ports"] = r.ports ? port_table_json(*r.ports) : nlohmann::json(nullptr);
     j["timing_samples"] = sequence_json(r.timing_seq);
     j["link_samples"] = sequence_json(r.link_seq);
     if (r.timing) {
@@ -115,7 +152,10 @@ nlohmann::json RigDirectory::report_json() const {
     j["check_violations"] = r.check_violations;
     rigs[name] = j;
   }
-  return {{"rigs", rigs}, {"ignored", ignored_}};
+  return {{"rigs", rigs},
+          {"ignored", ignored_},
+          {"rejected_port_tables", rejected_port_tables_},
+          {"last_rejection", last_rejection_}};
 }
 
 }  // namespace hil::monitor

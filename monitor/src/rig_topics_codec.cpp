@@ -1,6 +1,7 @@
 #include "rig_topics_codec.hpp"
 
 #include <cstring>
+#include <iterator>
 
 namespace hil::monitor {
 
@@ -83,6 +84,41 @@ void to_dds(const RigStatusSample& in, hil_RigStatus& out) noexcept {
 void from_dds(const hil_RigStatus& in, RigStatusSample& out) noexcept {
   HIL_STATUS_STRINGS(HIL_COPY_STRING)
   HIL_STATUS_FIELDS(HIL_COPY)
+}
+
+// The port table: counts are copied as received (validate() checks them), the arrays whole.
+#define HIL_PORT_FIELDS(X) X(kind) X(width_bits) X(sign) X(zero_code) X(scale)
+#define HIL_PORT_STRINGS(X) X(name) X(unit)
+#define HIL_PORT_TABLE_FIELDS(X) \
+  X(seq) X(port_table_hash) X(state_count) X(sensor_count) X(actuator_count)
+#define HIL_PORT_TABLE_STRINGS(X) X(rig_name) X(plant)
+
+static_assert(std::size(hil_PortTable{}.state_names) == kMaxStates &&
+                  std::size(hil_PortTable{}.sensors) == kMaxSensors &&
+                  std::size(hil_PortTable{}.actuators) == kMaxActuators,
+              "monitor/idl/telemetry.idl PortTable and port_table.hpp disagree on array sizes");
+
+namespace {
+template <class In, class Out>
+void copy_port(const In& in, Out& out) noexcept {
+  HIL_PORT_STRINGS(HIL_COPY_STRING)
+  HIL_PORT_FIELDS(HIL_COPY)
+}
+template <class In, class Out>
+void copy_port_table(const In& in, Out& out) noexcept {
+  HIL_PORT_TABLE_STRINGS(HIL_COPY_STRING)
+  HIL_PORT_TABLE_FIELDS(HIL_COPY)
+  for (std::size_t i = 0; i < kMaxStates; ++i) copy_string(in.state_names[i], out.state_names[i]);
+  for (std::size_t i = 0; i < kMaxSensors; ++i) copy_port(in.sensors[i], out.sensors[i]);
+  for (std::size_t i = 0; i < kMaxActuators; ++i) copy_port(in.actuators[i], out.actuators[i]);
+}
+}  // namespace
+
+void to_dds(const PortTableSample& in, hil_PortTable& out) noexcept {
+  copy_port_table(in, out);
+}
+void from_dds(const hil_PortTable& in, PortTableSample& out) noexcept {
+  copy_port_table(in, out);
 }
 
 #undef HIL_COPY

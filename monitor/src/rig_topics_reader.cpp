@@ -53,10 +53,12 @@ RigTopicsReader::RigTopicsReader(int32_t participant) {
                         DDS_DURABILITY_TRANSIENT_LOCAL, kEventHistoryDepth);
   status_ = make_reader(participant, &hil_RigStatus_desc, kStatusTopicName,
                         DDS_DURABILITY_TRANSIENT_LOCAL, kStatusHistoryDepth);
+  ports_ = make_reader(participant, &hil_PortTable_desc, kPortsTopicName,
+                       DDS_DURABILITY_TRANSIENT_LOCAL, kPortsHistoryDepth);
 }
 
 RigTopicsReader::~RigTopicsReader() {
-  for (const dds_entity_t r : {timing_, link_, events_, status_}) dds_delete(r);
+  for (const dds_entity_t r : {timing_, link_, events_, status_, ports_}) dds_delete(r);
 }
 
 std::size_t RigTopicsReader::take(std::vector<TimingStatisticsSample>& out) {
@@ -70,6 +72,10 @@ std::size_t RigTopicsReader::take(std::vector<EventSample>& out) {
 }
 std::size_t RigTopicsReader::take(std::vector<RigStatusSample>& out) {
   return take_all<hil_RigStatus>(status_, out);
+}
+
+std::size_t RigTopicsReader::take(std::vector<PortTableSample>& out) {
+  return take_all<hil_PortTable>(ports_, out);
 }
 
 }  // namespace hil::monitor

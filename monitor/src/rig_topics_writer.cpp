@@ -36,10 +36,12 @@ RigTopicsWriter::RigTopicsWriter(int32_t participant, std::string rig_name, std:
                         DDS_DURABILITY_TRANSIENT_LOCAL, kEventHistoryDepth);
   status_ = make_writer(participant, &hil_RigStatus_desc, kStatusTopicName,
                         DDS_DURABILITY_TRANSIENT_LOCAL, kStatusHistoryDepth);
+  ports_ = make_writer(participant, &hil_PortTable_desc, kPortsTopicName,
+                       DDS_DURABILITY_TRANSIENT_LOCAL, kPortsHistoryDepth);
 }
 
 RigTopicsWriter::~RigTopicsWriter() {
-  for (const dds_entity_t w : {status_, events_, link_, timing_}) {
+  for (const dds_entity_t w : {ports_, status_, events_, link_, timing_}) {
     dds_wait_for_acks(w, DDS_SECS(1) / 4);
     dds_delete(w);
   }
@@ -84,6 +86,14 @@ bool RigTopicsWriter::publish(RigStatusSample s) {
   hil_RigStatus m{};
   to_dds(s, m);
   return write(status_, &m);
+}
+
+bool RigTopicsWriter::publish(PortTableSample t) {
+  default_rig(t, rig_name_);
+  t.seq = ports_seq_.fetch_add(1, std::memory_order_relaxed);
+  hil_PortTable m{};
+  to_dds(t, m);
+  return write(ports_, &m);
 }
 
 }  // namespace hil::monitor

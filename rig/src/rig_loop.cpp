@@ -5,6 +5,7 @@
 #include <variant>
 
 #include "hil/link/frame_visit.hpp"
+#include "hil/link/frames.hpp"
 #include "hil/rt/clock.hpp"
 
 namespace hil::rig {
@@ -269,6 +270,10 @@ void RigLoop::stats_task(const rt::CycleInfo& info) noexcept {
   interval_dut_period_.reset();
   last_stats_ns_ = info.woke_ns;
 }
+
+// Every channel of a frame fits a telemetry sample: the min() below only guards the arrays.
+static_assert(monitor::kMaxSensors >= link::kMaxChannels &&
+              monitor::kMaxActuators >= link::kMaxChannels);
 
 monitor::TelemetrySample RigLoop::make_sample(int64_t now_ns, bool end_of_run) noexcept {
   monitor::TelemetrySample s;

@@ -108,6 +108,10 @@ void TelemetryPump::drain() {
 }
 
 void TelemetryPump::run() {
+  // The port table first: a monitor names the columns of the run's first samples with it.
+  if (rig_topics_ != nullptr && ports_) {
+    if (!rig_topics_->publish(*ports_)) spdlog::warn("telemetry: cannot publish the port table");
+  }
   // Polling at 1 ms keeps at most ~10 samples in the queue at 10 kHz, far below its capacity,
   // and keeps the loop thread free of any wake-up signalling (a futex would be a lock).
   while (!stop_.load()) {

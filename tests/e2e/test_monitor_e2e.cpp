@@ -207,8 +207,8 @@ TEST(MonitorE2E, Telemetry1kHzFor30sNoGapsRecordedAndCleanFirmwarePassesCheck) {
   std::getline(in, header);
   EXPECT_EQ(header.rfind("rig,seq,gap_before,rig_time_ns,", 0), 0u) << header;
   uint64_t lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  EXPECT_EQ(lines, rec["rows"].get<uint64_t>());
+  for (std::string line; std::getline(in, line);) lines += line.rfind('#', 0) == 0 ? 0 : 1;
+  EXPECT_EQ(lines, rec["rows"].get<uint64_t>());  // "# ports" comment lines are not rows
   // Status and events of the rig arrived over their topics.
   const json& rt = r.monitor["rig_topics"]["rigs"][rig];
   EXPECT_EQ(rt["status"], "stopped");

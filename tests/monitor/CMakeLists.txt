@@ -4,6 +4,7 @@
 add_executable(test_monitor
   test_csv_recorder.cpp
   test_deadline_checks.cpp
+  test_port_table.cpp
   test_rig_directory.cpp
   test_sequence_tracker.cpp
   test_telemetry_monitor.cpp

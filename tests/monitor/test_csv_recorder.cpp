@@ -1,19 +1,25 @@
 // CsvRecorder: header, one row per sample, gaps per rig, rotation at the size limit.
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "hil/link/ports.hpp"
 #include "hil/monitor/csv_recorder.hpp"
+#include "hil/monitor/port_table.hpp"
 
 namespace {
 
 using hil::monitor::CsvRecorder;
+using hil::monitor::PortTableSample;
 using hil::monitor::ReceivedTelemetry;
 
 std::vector<std::string> lines_of(const std::string& path) {
@@ -46,6 +52,29 @@ ReceivedTelemetry sample(const char* rig, uint64_t seq) {
   r.sample.duty[0] = 0.125;
   r.sample.dut_alive = true;
   return r;
+}
+
+// Two states, one encoder, one duty: the shape of sample().
+PortTableSample table(const char* rig, const char* sensor = "pendulum_angle") {
+  using hil::link::PortKind;
+  const std::array<hil::link::PortDescriptor, 1> sensors = {
+      {{sensor, PortKind::kQuadratureCounts, 32, "rad", 0.0015, 0, 1, ""}}};
+  const std::array<hil::link::PortDescriptor, 1> actuators = {
+      {{"motor_duty", PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, ""}}};
+  const std::array<std::string_view, 2> states = {"theta_rad", "theta_dot_rad_s"};
+  PortTableSample t = hil::monitor::make_port_table("rwp", 0xabc, states, sensors, actuators);
+  hil::monitor::set_fixed(t.rig_name, rig);
+  return t;
+}
+
+// The cell of `row` under column `name` of `header`.
+std::string cell(const std::string& header, const std::string& row, const std::string& name) {
+  const auto head = split(header);
+  const auto cells = split(row);
+  for (std::size_t i = 0; i < head.size() && i < cells.size(); ++i) {
+    if (head[i] == name) return cells[i];
+  }
+  return "<no column>";
 }
 
 class CsvRecorderTest : public ::testing::Test {
@@ -94,6 +123,106 @@ TEST_F(CsvRecorderTest, HeaderAndRowsWithColumnsInHeaderOrder) {
   EXPECT_EQ(col("duty0"), "0.125");
   EXPECT_EQ(col("dut_alive"), "1");
   EXPECT_EQ(col("end_of_run"), "0");
+}
+
+TEST_F(CsvRecorderTest, PositionalHeaderHasEveryChannel) {
+  const auto head = split(CsvRecorder::header());
+  EXPECT_EQ(std::count(head.begin(), head.end(), "sensor11"), 1);
+  EXPECT_EQ(std::count(head.begin(), head.end(), "duty11"), 1);
+  EXPECT_EQ(std::count(head.begin(), head.end(), "x7"), 1);
+  EXPECT_EQ(head.size(), 6u + 8u + 12u + 12u + 11u);
+}
+
+// One rig (--rig) whose table is known before its first sample: the columns carry the ports'
+// names and the unit of the recorded value, in every rotated part; the table follows as a comment.
+TEST_F(CsvRecorderTest, OneRigWithItsPortTableGetsNamedColumns) {
+  const std::string path = (dir_ / "n.csv").string();
+  CsvRecorder rec(path, 4096, "main");
+  rec.set_ports(table("other", "foreign_angle"));  // another rig's table names nothing here
+  rec.set_ports(table("main"));
+  for (uint64_t i = 0; i < 60; ++i) rec.record(sample("main", i));
+  rec.close();
+  EXPECT_TRUE(rec.named_columns());
+  ASSERT_GE(rec.files().size(), 2u);
+  const std::string expect_header =
+      "rig,seq,gap_before,rig_time_ns,receive_time_ns,sim_time_s,theta_rad,theta_dot_rad_s,"
+      "pendulum_angle[count],motor_duty[1],wakeup_latency_max_ns,wakeup_latency_last_ns,"
+      "exec_time_max_ns,overruns_total,cycles_total,frames_sent,frames_received,frames_bad,"
+      "dut_latency_last_ns,dut_alive,end_of_run";
+  EXPECT_EQ(CsvRecorder::header(table("main")), expect_header);
+  uint64_t rows = 0;
+  for (const auto& f : rec.files()) {
+    const auto lines = lines_of(f);
+    ASSERT_GE(lines.size(), 4u) << f;
+    EXPECT_EQ(lines[0], expect_header) << f;
+    EXPECT_EQ(lines[1], CsvRecorder::comment(table("main"))) << f;
+    EXPECT_EQ(lines[2], CsvRecorder::comment(table("other", "foreign_angle"))) << f;
+    for (std::size_t i = 3; i < lines.size(); ++i) {
+      ASSERT_EQ(split(lines[i]).size(), split(expect_header).size()) << lines[i];
+      EXPECT_EQ(cell(lines[0], lines[i], "theta_dot_rad_s"), "-0.25");
+      EXPECT_EQ(cell(lines[0], lines[i], "pendulum_angle[count]"), "-7");
+      EXPECT_EQ(cell(lines[0], lines[i], "motor_duty[1]"), "0.125");
+      EXPECT_EQ(cell(lines[0], lines[i], "dut_alive"), "1");
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, 60u);
+  EXPECT_EQ(lines_of(path)[1].rfind("# ports rig=main plant=rwp hash=0x00000abc ", 0), 0u);
+}
+
+// The table arrives after the first sample: the columns stay positional for the whole recording
+// and the table is written as a comment where it arrived (and after the header of later parts).
+TEST_F(CsvRecorderTest, TableAfterTheFirstSampleFallsBackToPositionalWithAComment) {
+  const std::string path = (dir_ / "late.csv").string();
+  CsvRecorder rec(path, 1 << 20, "main");
+  rec.record(sample("main", 0));
+  rec.set_ports(table("main"));
+  rec.set_ports(table("main"));  // the same table again: no second comment
+  rec.record(sample("main", 1));
+  rec.close();
+  EXPECT_FALSE(rec.named_columns());
+  const auto lines = lines_of(path);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], CsvRecorder::header());
+  EXPECT_EQ(cell(lines[0], lines[1], "sensor0"), "-7");
+  EXPECT_EQ(lines[2], CsvRecorder::comment(table("main")));
+  EXPECT_EQ(split(lines[2]).size(), 1u);  // one cell for a CSV reader that ignores no comment
+  EXPECT_EQ(cell(lines[0], lines[3], "seq"), "1");
+  EXPECT_EQ(cell(lines[0], lines[3], "duty0"), "0.125");
+}
+
+// Several rigs (no --rig): positional columns, one comment per rig's table, a changed table again.
+TEST_F(CsvRecorderTest, SeveralRigsArePositionalWithOneCommentPerTable) {
+  const std::string path = (dir_ / "multi.csv").string();
+  CsvRecorder rec(path, 1 << 20);
+  rec.set_ports(table("a"));
+  rec.set_ports(table("b", "cart_position"));
+  rec.record(sample("a", 0));
+  rec.record(sample("b", 0));
+  rec.set_ports(table("b", "wheel_angle"));  // b restarted with another table
+  rec.record(sample("b", 1));
+  rec.close();
+  EXPECT_FALSE(rec.named_columns());
+  const auto lines = lines_of(path);
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines[0], CsvRecorder::header());
+  EXPECT_EQ(lines[1], CsvRecorder::comment(table("a")));
+  EXPECT_EQ(lines[2], CsvRecorder::comment(table("b", "cart_position")));
+  EXPECT_NE(lines[2].find("sensors=cart_position:1:rad:"), std::string::npos) << lines[2];
+  EXPECT_EQ(cell(lines[0], lines[3], "rig"), "a");
+  EXPECT_EQ(cell(lines[0], lines[4], "rig"), "b");
+  EXPECT_EQ(lines[5], CsvRecorder::comment(table("b", "wheel_angle")));
+  EXPECT_EQ(cell(lines[0], lines[6], "sensor0"), "-7");
+}
+
+TEST_F(CsvRecorderTest, EmptyRecordingStillHasItsHeader) {
+  const std::string path = (dir_ / "e.csv").string();
+  CsvRecorder rec(path, 1 << 20, "main");
+  rec.set_ports(table("main"));
+  rec.close();
+  const auto lines = lines_of(path);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], CsvRecorder::header(table("main")));
 }
 
 TEST_F(CsvRecorderTest, GapsAreCountedPerRigAndWrittenInTheRow) {

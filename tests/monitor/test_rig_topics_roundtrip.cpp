@@ -12,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include "hil/link/ports.hpp"
 #include "hil/monitor/dds_config.hpp"
+#include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_topics_reader.hpp"
 #include "hil/monitor/rig_topics_writer.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
@@ -184,6 +186,62 @@ TEST(RigTopicsRoundTrip, EveryFieldOfEveryTopicAndLateJoinersGetStatusAndEvents)
   EXPECT_EQ(g.dut_period_max_ns, 11);
   EXPECT_TRUE(g.dut_alive);
   EXPECT_TRUE(g.link_up);
+}
+
+// hil_ports: transient-local, so a reader created after the write (a monitor started late) gets
+// the table; every member of every port survives the IDL mapping and the table still validates.
+TEST(RigTopicsRoundTrip, PortTableReachesALateReaderIntact) {
+  use_dds_config(HIL_DDS_LOOPBACK_CONFIG);
+  const std::string rig = "ports-" + std::to_string(::getpid());
+  TelemetryPublisher pub(rig);
+  RigTopicsWriter writer(pub.participant(), rig, "rig");
+  using link::PortKind;
+  std::vector<link::PortDescriptor> sensors;
+  for (int i = 0; i < 12; ++i) {
+    const auto kind = i % 3 == 0 ? PortKind::kQuadratureCounts
+                                 : (i % 3 == 1 ? PortKind::kAdcCode : PortKind::kImuRegister);
+    sensors.push_back({"s", kind, static_cast<uint8_t>(10 + i), "m/s^2", 0.5 + i, -i,
+                       static_cast<int8_t>(i % 2 == 0 ? 1 : -1), "words"});
+  }
+  std::vector<std::string> names;
+  for (int i = 0; i < 12; ++i) names.push_back("port_" + std::to_string(i));
+  for (int i = 0; i < 12; ++i)
+    sensors[static_cast<std::size_t>(i)].name = names[static_cast<std::size_t>(i)];
+  const std::vector<link::PortDescriptor> actuators(
+      12, {"wheel_duty", PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, ""});
+  const std::vector<std::string_view> states = {"theta_rad", "theta_dot_rad_s", "phi_rad"};
+  const PortTableSample sent =
+      make_port_table("two_wheeled_robot", 0xdeadbeef, states, sensors, actuators);
+  ASSERT_TRUE(writer.publish(sent));
+
+  TelemetrySubscriber sub(0, rig);
+  RigTopicsReader reader(sub.participant());
+  const auto got =
+      take_until<PortTableSample>(reader, rig, [](const auto& v) { return !v.empty(); });
+  ASSERT_EQ(got.size(), 1u);
+  const PortTableSample& t = got[0];
+  EXPECT_EQ(validate(t), "");
+  EXPECT_EQ(view(t.rig_name), rig);
+  EXPECT_EQ(view(t.plant), "two_wheeled_robot");
+  EXPECT_EQ(t.port_table_hash, 0xdeadbeefu);
+  ASSERT_EQ(t.state_count, 3u);
+  EXPECT_EQ(view(t.state_names[1]), "theta_dot_rad_s");
+  ASSERT_EQ(t.sensor_count, 12u);
+  ASSERT_EQ(t.actuator_count, 12u);
+  for (std::size_t i = 0; i < 12; ++i) {
+    const PortSample& p = t.sensors[i];
+    EXPECT_EQ(view(p.name), names[i]);
+    EXPECT_EQ(view(p.unit), "m/s^2");
+    EXPECT_EQ(p.kind, static_cast<uint8_t>(sensors[i].kind));
+    EXPECT_EQ(p.width_bits, 10 + i);
+    EXPECT_EQ(p.scale, 0.5 + static_cast<double>(i));
+    EXPECT_EQ(p.zero_code, -static_cast<int32_t>(i));
+    EXPECT_EQ(p.sign, i % 2 == 0 ? 1 : -1);
+    EXPECT_EQ(view(t.actuators[i].name), "wheel_duty");
+  }
+  PortTableSample expect = sent;
+  set_fixed(expect.rig_name, rig);
+  EXPECT_EQ(describe(t), describe(expect));
 }
 
 }  // namespace

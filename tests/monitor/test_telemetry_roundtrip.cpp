@@ -107,6 +107,29 @@ TEST_F(TelemetryRoundTrip, EveryFieldArrives) {
   EXPECT_GT(got[0].receive_time_ns, 0);
 }
 
+// Every channel of a frame (link::kMaxChannels = 12 sensors, 12 actuators) and 8 states arrive:
+// the two-wheeled robot's 8 sensors used to be cut to 4.
+TEST_F(TelemetryRoundTrip, AllTwelveSensorsAndActuatorsArrive) {
+  static_assert(kMaxSensors == 12 && kMaxActuators == 12 && kMaxStates == 8);
+  TelemetrySubscriber sub;
+  TelemetryPublisher pub(rig_);
+  ASSERT_TRUE(pub.wait_for_reader(seconds(10)));
+  ASSERT_TRUE(sub.wait_for_writer(seconds(10)));
+  TelemetrySample sent = distinct_sample(7);
+  sent.state_count = kMaxStates;
+  sent.sensor_count = kMaxSensors;
+  sent.actuator_count = kMaxActuators;
+  ASSERT_TRUE(pub.publish(sent));
+  const std::vector<ReceivedTelemetry> got = receive(sub, 1);
+  ASSERT_EQ(got.size(), 1u);
+  const TelemetrySample& r = got[0].sample;
+  EXPECT_EQ(r.sensor_count, 12u);
+  EXPECT_EQ(r.actuator_count, 12u);
+  EXPECT_EQ(r.sensor_counts[11], -111);
+  EXPECT_EQ(r.duty[11], -3.0);
+  expect_same(r, sent);
+}
+
 TEST_F(TelemetryRoundTrip, ManySamplesInOrderAndStateOnlySamplesSkipped) {
   TelemetrySubscriber sub;
   constexpr uint64_t kCount = 600;  // more than one take batch

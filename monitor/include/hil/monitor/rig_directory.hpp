@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_topics.hpp"
 #include "hil/monitor/sequence_tracker.hpp"
 
@@ -21,7 +22,8 @@ struct RigInfo {
   std::optional<RigStatusSample> status;
   std::optional<TimingStatisticsSample> timing;
   std::optional<LinkStatisticsSample> link;
-  std::vector<EventSample> events;  // the newest kMaxEvents, oldest first
+  std::optional<PortTableSample> ports;  // the newest valid port table (hil_ports)
+  std::vector<EventSample> events;       // the newest kMaxEvents, oldest first
   uint64_t events_total = 0;
   SequenceTracker timing_seq, link_seq, status_seq;
   std::map<std::string, SequenceTracker, std::less<>> event_seq;  // per event source
@@ -41,11 +43,16 @@ class RigDirectory {
   bool accept(const TimingStatisticsSample& s);
   bool accept(const LinkStatisticsSample& s);
   bool accept(const EventSample& e);
+  // Also false if the table is malformed (validate(): counted in rejected_port_tables(), the
+  // reason in last_rejection(); the rig's previous table stays).
+  bool accept(const PortTableSample& t);
 
   bool watches(std::string_view rig) const { return filter_.empty() || rig == filter_; }
   RigInfo& rig(std::string_view name);
   const std::map<std::string, RigInfo, std::less<>>& rigs() const { return rigs_; }
   uint64_t ignored() const { return ignored_; }
+  uint64_t rejected_port_tables() const { return rejected_port_tables_; }
+  const std::string& last_rejection() const { return last_rejection_; }
 
   nlohmann::json report_json() const;
 
@@ -53,6 +60,8 @@ class RigDirectory {
   std::string filter_;
   std::map<std::string, RigInfo, std::less<>> rigs_;
   uint64_t ignored_ = 0;
+  uint64_t rejected_port_tables_ = 0;
+  std::string last_rejection_;
 };
 
 }  // namespace hil::monitor

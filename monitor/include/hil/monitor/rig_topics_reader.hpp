@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_topics.hpp"
 
 namespace hil::monitor {
@@ -23,9 +24,11 @@ class RigTopicsReader {
   std::size_t take(std::vector<LinkStatisticsSample>& out);
   std::size_t take(std::vector<EventSample>& out);
   std::size_t take(std::vector<RigStatusSample>& out);
+  // hil_ports: as received; RigDirectory::accept validates.
+  std::size_t take(std::vector<PortTableSample>& out);
 
  private:
-  int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0;  // dds_entity_t readers
+  int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0, ports_ = 0;  // dds_entity_t readers
 };
 
 }  // namespace hil::monitor

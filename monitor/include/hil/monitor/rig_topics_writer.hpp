@@ -1,12 +1,13 @@
 #pragma once
-// Writes the rig topics of rig_topics.hpp (timing, link, events, status) on an existing DDS
-// participant. Not RT-safe (dds_write): the rig calls it from its publisher thread and from main
-// before/after the loop runs; hil-monitor writes its check events with it. Thread-safe.
+// Writes the rig topics of rig_topics.hpp (timing, link, events, status) and hil_ports on an
+// existing DDS participant. Not RT-safe (dds_write): the rig calls it from its publisher thread and
+// from main before/after the loop runs; hil-monitor writes its check events with it. Thread-safe.
 
 #include <atomic>
 #include <cstdint>
 #include <string>
 
+#include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_topics.hpp"
 
 namespace hil::monitor {
@@ -30,6 +31,7 @@ class RigTopicsWriter {
   bool publish(LinkStatisticsSample s);
   bool publish(EventSample e);
   bool publish(RigStatusSample s);
+  bool publish(PortTableSample t);  // topic hil_ports (port_table.hpp)
 
   uint64_t errors() const { return errors_.load(std::memory_order_relaxed); }
   uint64_t events_published() const { return event_seq_.load(std::memory_order_relaxed); }
@@ -38,8 +40,8 @@ class RigTopicsWriter {
   bool write(int32_t writer, const void* sample);
 
   std::string rig_name_, source_;
-  int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0;  // dds_entity_t writers
-  std::atomic<uint64_t> timing_seq_{0}, link_seq_{0}, event_seq_{0}, status_seq_{0};
+  int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0, ports_ = 0;  // dds_entity_t writers
+  std::atomic<uint64_t> timing_seq_{0}, link_seq_{0}, event_seq_{0}, status_seq_{0}, ports_seq_{0};
   std::atomic<uint64_t> errors_{0};
 };
 

@@ -9,7 +9,8 @@
 
 namespace hil::monitor {
 
-inline constexpr std::size_t kMaxStates = 8, kMaxSensors = 4, kMaxActuators = 4;
+// kMaxSensors, kMaxActuators = link::kMaxChannels: telemetry carries every channel of a frame.
+inline constexpr std::size_t kMaxStates = 8, kMaxSensors = 12, kMaxActuators = 12;
 
 struct TelemetrySample {
   uint64_t seq = 0;         // +1 per sample; the monitor detects gaps with it

@@ -3,10 +3,12 @@
 // It is the only consumer of both queues; the loop thread is the only producer.
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_topics_writer.hpp"
 #include "hil/monitor/telemetry_publisher.hpp"
 #include "hil/rig/event_log.hpp"
@@ -28,6 +30,9 @@ class TelemetryPump {
   // rig topics (rig_topics.hpp); the link statistics come from `queue`.
   void attach_rig_topics(monitor::RigTopicsWriter* writer) { rig_topics_ = writer; }
   void attach_link_queue(LinkQueue* queue) { link_ = queue; }
+  // Optional, before start(): the plant's port table, published once (topic hil_ports) on the
+  // rig topics when the thread starts, before the first telemetry sample.
+  void attach_port_table(const monitor::PortTableSample& table) { ports_ = table; }
   uint64_t timing_snapshots() const { return timing_snapshots_.load(); }
   // The newest timing snapshot (valid after stop()).
   const rt::TimingSnapshot& last_timing() const { return last_timing_; }
@@ -54,6 +59,7 @@ class TelemetryPump {
   TimingQueue* timing_ = nullptr;
   monitor::RigTopicsWriter* rig_topics_ = nullptr;
   LinkQueue* link_ = nullptr;
+  std::optional<monitor::PortTableSample> ports_;
   int64_t prev_timing_ns_ = 0;
   uint64_t prev_overruns_ = 0;
   bool have_timing_ = false;
