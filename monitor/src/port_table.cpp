@@ -19,6 +19,11 @@ namespace {
 bool name_char(char c) noexcept {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
 }
+// Rig names are free text on the rig's side (--rig-name); here only what keeps a CSV comment line
+// one unambiguous cell: printable, no space, no comma.
+bool rig_char(char c) noexcept {
+  return c > ' ' && c <= '~' && c != ',';
+}
 bool unit_char(char c) noexcept {
   return name_char(c) || std::strchr("/^*.%-", c) != nullptr;
 }
@@ -116,7 +121,8 @@ PortTableSample make_port_table(std::string_view plant, uint32_t port_table_hash
 }
 
 std::string validate(const PortTableSample& t) {
-  std::string e = check_name("rig_name", bounded_view(t.rig_name), kMaxRigNameLength);
+  std::string e = check_text<rig_char>("rig_name", bounded_view(t.rig_name), kMaxRigNameLength,
+                                       "printable ASCII without space and comma");
   if (!e.empty()) return "hil_ports: " + e;
   const auto rig = view(t.rig_name);
   const auto fail = [&](const std::string& what) {

@@ -96,6 +96,7 @@ TEST(PortTable, ValidateRejectsMalformedTables) {
       {"scale", [](PortTableSample& t) { t.sensors[0].scale = 0; }, "scale 0"},
       {"plant", [](PortTableSample& t) { set_fixed(t.plant, "rwp;rm"); }, "plant 'rwp;rm'"},
       {"rig", [](PortTableSample& t) { t.rig_name = {}; }, "rig_name is empty"},
+      {"rig comma", [](PortTableSample& t) { set_fixed(t.rig_name, "a,b"); }, "rig_name 'a,b'"},
   };
   for (const Case& c : cases) {
     PortTableSample t = good();
@@ -107,6 +108,8 @@ TEST(PortTable, ValidateRejectsMalformedTables) {
   // Entries beyond the counts are not looked at.
   PortTableSample t = good();
   set_fixed(t.sensors[5].name, "not checked!");
+  EXPECT_EQ(validate(t), "");
+  set_fixed(t.rig_name, "bench-2.lab");  // rig names are free text, within reason
   EXPECT_EQ(validate(t), "");
 }
 

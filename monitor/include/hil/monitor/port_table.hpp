@@ -52,7 +52,8 @@ PortTableSample make_port_table(std::string_view plant, uint32_t port_table_hash
                                 std::span<const link::PortDescriptor> actuators);
 
 // "" if the table is well formed, else what is wrong (the rig, the member, the allowed values):
-// counts within the bounds, names non-empty [A-Za-z0-9_], units [A-Za-z0-9_/^*.%-], kinds known,
+// rig name printable without space or comma, counts within the bounds, names non-empty
+// [A-Za-z0-9_], units [A-Za-z0-9_/^*.%-], kinds known,
 // sign +-1, scale finite and non-zero.
 std::string validate(const PortTableSample& t);
 
