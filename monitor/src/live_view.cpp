@@ -13,6 +13,14 @@ std::string ms_or_dash(bool valid, int64_t ns) {
   return valid ? fmt::format("{:.2f}", static_cast<double>(ns) / 1e6) : std::string("-");
 }
 
+// The port table's plant (validated), else the status's, else "?".
+std::string plant_of(const RigInfo* r) {
+  if (r != nullptr && r->ports) return std::string(view(r->ports->plant));
+  if (r != nullptr && r->status && !view(r->status->plant).empty())
+    return std::string(view(r->status->plant));
+  return "?";
+}
+
 }  // namespace
 
 std::string render_live_view(const std::vector<std::pair<std::string, WindowSummary>>& windows,
@@ -26,10 +34,10 @@ std::string render_live_view(const std::vector<std::pair<std::string, WindowSumm
   std::string out = ansi ? "\x1b[H\x1b[2J" : "";
   out += fmt::format("hil-monitor  {:.0f} s  {} rig(s)\n", elapsed_s, names.size());
   out += fmt::format(
-      "{:<20} {:<8} {:>8} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} "
+      "{:<20} {:<8} {:<17} {:>8} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} "
       "{:>5} {}\n",
-      "RIG", "STATE", "TLM Hz", "SEQ", "GAPS", "|x0|deg", "WAKEmax", "OVR/s", "FRAMES s/r/bad",
-      "DUTp99", "PERp50", "PERp99", "CHK", "LAST EVENT");
+      "RIG", "STATE", "PLANT", "TLM Hz", "SEQ", "GAPS", "|x0|deg", "WAKEmax", "OVR/s",
+      "FRAMES s/r/bad", "DUTp99", "PERp50", "PERp99", "CHK", "LAST EVENT");
   static const WindowSummary kNone{};
   for (const auto& name : names) {
     const auto wit = by_rig.find(name);
@@ -47,8 +55,10 @@ std::string render_live_view(const std::vector<std::pair<std::string, WindowSumm
       last_event = std::string(view(r->events.back().kind));
     }
     out += fmt::format(
-        "{:<20} {:<8} {:>8.1f} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} {:>5} {}\n",
-        name.substr(0, 20), state, w.rate_hz, w.last_seq, w.missing_total,
+        "{:<20} {:<8} {:<17} {:>8.1f} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} {:>5} "
+        "{}\n",
+        name.substr(0, 20), state, plant_of(r).substr(0, 17), w.rate_hz, w.last_seq,
+        w.missing_total,
         w.has_state0 ? fmt::format("{:.2f}", w.max_abs_state0_deg) : std::string("-"),
         fmt::format("{:.0f}us", static_cast<double>(w.wakeup_latency_max_ns) / 1e3),
         t != nullptr ? fmt::format("{}", t->overruns_interval) : std::string("-"),

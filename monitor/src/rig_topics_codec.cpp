@@ -98,6 +98,13 @@ static_assert(std::size(hil_PortTable{}.state_names) == kMaxStates &&
                   std::size(hil_PortTable{}.actuators) == kMaxActuators,
               "monitor/idl/telemetry.idl PortTable and port_table.hpp disagree on array sizes");
 
+// Cyclone holds every sample in a buffer of 4 KiB or more (kTelemetrySampleHeldBytes): stay well
+// inside one. Serialized, a member takes at most its C size plus 4 bytes per string (length).
+constexpr std::size_t kPortTableStrings = 2 + kMaxStates + 2 * (kMaxSensors + kMaxActuators);
+static_assert(sizeof(hil_PortTable) + 4 * kPortTableStrings < 3 * 1024,
+              "hil_ports sample would approach Cyclone's 4 KiB sample buffer");
+static_assert(sizeof(hil_Telemetry) + 4 < 1024, "hil_telemetry sample grew beyond 1 KiB");
+
 namespace {
 template <class In, class Out>
 void copy_port(const In& in, Out& out) noexcept {

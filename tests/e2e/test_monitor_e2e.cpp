@@ -212,6 +212,10 @@ TEST(MonitorE2E, Telemetry1kHzFor30sNoGapsRecordedAndCleanFirmwarePassesCheck) {
   // Status and events of the rig arrived over their topics.
   const json& rt = r.monitor["rig_topics"]["rigs"][rig];
   EXPECT_EQ(rt["status"], "stopped");
+  // The port table (hil_ports) arrived and was valid: the rig's plant and its ports.
+  EXPECT_EQ(rt["ports"]["plant"], "rwp") << rt.dump(2);
+  EXPECT_FALSE(rt["ports"]["sensors"].empty());
+  EXPECT_EQ(r.monitor["rig_topics"]["rejected_port_tables"], 0);
   EXPECT_EQ(rt["config"]["telemetry_rate_hz"].get<double>(), 1000.0);
   EXPECT_EQ(events_of(r.monitor, rig, "rig_start").size(), 1u);
   EXPECT_EQ(events_of(r.monitor, rig, "rig_stop").size(), 1u);

@@ -96,6 +96,10 @@ TEST(LiveView, OneRowPerRigWithStateStatisticsAndLastEvent) {
   d.accept(link("bench-b", 0));
   d.rig("bench-b").check_violations = 7;
   d.rig("bench-b").last_violation = "dut_response";
+  hil::monitor::PortTableSample ports;  // bench-b's plant is known from its port table only
+  set_fixed(ports.rig_name, "bench-b");
+  set_fixed(ports.plant, "two_wheeled_robot");
+  ASSERT_TRUE(d.accept(ports));
   hil::monitor::WindowSummary w;
   w.rate_hz = 1000;
   w.last_seq = 11999;
@@ -115,6 +119,8 @@ TEST(LiveView, OneRowPerRigWithStateStatisticsAndLastEvent) {
   EXPECT_NE(a.find("1000/200/0"), std::string::npos) << a;
   EXPECT_NE(a.find("1.25"), std::string::npos) << a;  // DUT response p99, ms
   EXPECT_NE(b.find("dut_response"), std::string::npos) << b;
+  EXPECT_NE(b.find(" two_wheeled_robot "), std::string::npos) << b;
+  EXPECT_NE(a.find(" ? "), std::string::npos) << a;  // plant not known
   EXPECT_NE(b.find(" 7 "), std::string::npos) << b;
   EXPECT_EQ(hil::monitor::render_live_view({}, d, 1.0, true).rfind("\x1b[H\x1b[2J", 0), 0u);
 }
