@@ -10,7 +10,8 @@ add_executable(test_monitor
   test_telemetry_monitor.cpp
 )
 target_compile_definitions(test_monitor PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(test_monitor PRIVATE hil_monitor hil_test_alloc_counter GTest::gtest_main)
+target_link_libraries(test_monitor PRIVATE hil_monitor hil_test_alloc_counter GTest::gtest_main
+  hil_plant_registry)  # test_port_table: the registry plants' tables
 hil_warnings(test_monitor)
 gtest_discover_tests(test_monitor DISCOVERY_TIMEOUT 30 PROPERTIES LABELS monitor)
 

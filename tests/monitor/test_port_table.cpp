@@ -1,14 +1,17 @@
 // The port table (hil_ports): built from a plant's declared ports, validated on the monitor's side
 // (it arrives over DDS: untrusted), kept per rig by RigDirectory.
 #include <array>
+#include <filesystem>
 #include <string>
 #include <string_view>
 
 #include <gtest/gtest.h>
 
 #include "hil/link/ports.hpp"
+#include "hil/monitor/csv_recorder.hpp"
 #include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_directory.hpp"
+#include "hil/plant/registry.hpp"
 
 namespace hil::monitor {
 namespace {
@@ -131,6 +134,39 @@ TEST(PortTable, DirectoryKeepsTheValidTableAndCountsRejections) {
   EXPECT_EQ(j["rigs"]["main"]["ports"]["plant"], "rwp");
   EXPECT_EQ(j["rigs"]["main"]["ports"]["sensors"][0]["name"], "pendulum_angle");
   EXPECT_EQ(j["rigs"]["main"]["ports"]["sensors"][1]["unit"], "m/s^2");
+}
+
+// Every plant of the registry, from its default preset: the rig's table is valid (RigApp would
+// refuse to start otherwise) and names every channel in the CSV header.
+TEST(PortTable, EveryRegistryPlantsTableIsValidAndNamesItsColumns) {
+  for (const plant::PlantEntry& entry : plant::plant_registry()) {
+    const auto preset =
+        std::filesystem::path(HIL_SOURCE_DIR) / "config" / "plants" / entry.default_preset;
+    const auto plant = entry.make(preset);
+    PortTableSample t =
+        make_port_table(entry.name, plant::port_table_hash(entry, *plant), plant->state_names(),
+                        plant->sensor_ports(), plant->actuator_ports());
+    set_fixed(t.rig_name, "main");
+    EXPECT_EQ(validate(t), "") << entry.name;
+    EXPECT_EQ(t.sensor_count, plant->sensor_count()) << entry.name;
+    EXPECT_EQ(t.actuator_count, plant->actuator_count()) << entry.name;
+    const std::string header = CsvRecorder::header(t);
+    for (const auto& p : plant->sensor_ports()) {
+      EXPECT_NE(header.find("," + std::string(p.name) + "["), std::string::npos)
+          << entry.name << ": " << header;
+    }
+    EXPECT_NE(header.find("," + std::string(plant->state_names()[0]) + ","), std::string::npos)
+        << header;
+    if (entry.name == "rwp") {
+      EXPECT_NE(header.find(",pendulum_angle[count],motor_shaft_angle[count],motor_duty[1],"),
+                std::string::npos)
+          << header;
+    }
+    if (entry.name == "two_wheeled_robot") {
+      EXPECT_GE(t.sensor_count, 8u);  // more than the 4 telemetry used to carry
+      EXPECT_NE(header.find(",gyro_z[lsb],"), std::string::npos) << header;
+    }
+  }
 }
 
 }  // namespace
