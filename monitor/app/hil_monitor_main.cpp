@@ -186,7 +186,8 @@ int open_outputs(const Options& opt, Outputs& out) {
   }
   if (!opt.record.empty()) {
     try {
-      out.recorder = std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes);
+      out.recorder =
+          std::make_unique<hil::monitor::CsvRecorder>(opt.record, opt.record_max_bytes, opt.rig);
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: {}\n", e.what());
       return hil::rt::kExitRuntimeError;
@@ -242,6 +243,7 @@ struct MonitorRun {
   std::vector<hil::monitor::LinkStatisticsSample> links;
   std::vector<hil::monitor::EventSample> events;
   std::vector<hil::monitor::RigStatusSample> statuses;
+  std::vector<hil::monitor::PortTableSample> port_tables;
   std::vector<hil::monitor::ReceivedTelemetry> batch =
       std::vector<hil::monitor::ReceivedTelemetry>(hil::monitor::TelemetrySubscriber::kTakeBatch);
   int64_t next_topics_ns = 0;
@@ -269,10 +271,23 @@ struct MonitorRun {
     if (!vs.empty()) std::fflush(stdout);
   }
 
+  // hil_ports: validated by the directory, then the recording's named columns.
+  void poll_ports() {
+    port_tables.clear();
+    dds.topics->take(port_tables);
+    for (const auto& t : port_tables) {
+      const uint64_t rejected = directory.rejected_port_tables();
+      if (directory.accept(t) && outputs.recorder) outputs.recorder->set_ports(t);
+      if (directory.rejected_port_tables() != rejected)
+        fmt::print(stderr, "hil-monitor: rejected {}\n", directory.last_rejection());
+    }
+  }
+
   // The 1 Hz topics: taken at most every 50 ms (the telemetry wait wakes far more often).
   void poll_topics() {
     hil::monitor::RigTopicsReader& topics = *dds.topics;
     const auto& checker = outputs.checker;
+    poll_ports();
     statuses.clear();
     topics.take(statuses);
     for (const auto& st : statuses) directory.accept(st);
@@ -302,6 +317,8 @@ struct MonitorRun {
     bool got_any = false;
     for (;;) {
       const std::size_t n = dds.subscriber->take(batch);
+      // Columns: named if the port table is known by the first row.
+      if (n > 0 && outputs.recorder && outputs.recorder->rows() == 0) poll_ports();
       for (std::size_t i = 0; i < n; ++i) {
         const bool watched = monitor.accept(batch[i]);
         if (watched && outputs.recorder) outputs.recorder->record(batch[i]);
