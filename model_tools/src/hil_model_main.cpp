@@ -22,6 +22,7 @@
 #include "hil/model/transfer_function.hpp"
 #include "hil/plant/registry.hpp"
 #include "hil/rt/cli_parse.hpp"
+#include "hil/rt/config_error.hpp"
 
 namespace {
 
@@ -533,9 +534,15 @@ int main(int argc, char** argv) {
     } else {
       std::cout << o.text;
     }
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {  // a bad option or value
     std::cerr << "hil-model: " << e.what() << "\n";
     return hil::rt::kExitUsage;
+  } catch (const hil::rt::ConfigError& e) {  // a bad preset file
+    std::cerr << "hil-model: " << e.what() << "\n";
+    return hil::rt::kExitUsage;
+  } catch (const std::exception& e) {  // the work itself failed (a solver, an output file)
+    std::cerr << "hil-model: " << e.what() << "\n";
+    return hil::rt::kExitRuntimeError;
   }
   return hil::rt::kExitOk;
 }

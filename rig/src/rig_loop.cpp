@@ -12,7 +12,7 @@ namespace hil::rig {
 
 RigLoop::RigLoop(const RigLoopConfig& config, plant::Plant& plant, link::DutLink& link,
                  TelemetryQueue& telemetry, EventQueue& events, rt::Clock clock)
-    : rt::CyclicExecutor(static_cast<int64_t>(std::llround(config.plant_step_s * 1e9))),
+    : rt::CyclicExecutor(static_cast<int64_t>(std::llround(config.plant_step_s * 1e9)), clock),
       cfg_(config),
       plant_(plant),
       link_(link),

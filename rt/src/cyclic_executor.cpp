@@ -26,9 +26,9 @@ void CyclicExecutor::on_cycle(const CycleInfo& info) noexcept {
   for (std::size_t i = 0; i < count_; ++i) {
     Slot& s = tasks_[i];
     if (info.period_index % s.info.divider != s.info.phase) continue;
-    const int64_t start = monotonic_ns();
+    const int64_t start = clock_.now_ns();
     s.fn(info);
-    const int64_t end = monotonic_ns();
+    const int64_t end = clock_.now_ns();
     TaskStats& st = s.stats;
     st.exec_time.record(end - start);
     ++st.runs;

@@ -1,5 +1,6 @@
 // The hil-model executable itself, run as a process, its --json parsed.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -10,7 +11,7 @@
 namespace {
 
 struct Run {
-  int status;
+  int status;  // the exit code (128 + signal when killed)
   std::string out;
 };
 
@@ -21,7 +22,10 @@ Run run(const std::string& args) {
   std::array<char, 4096> buf{};
   while (pipe && fgets(buf.data(), static_cast<int>(buf.size()), pipe.get()) != nullptr)
     out += buf.data();
-  const int status = pclose(pipe.release());
+  const int wait_status = pclose(pipe.release());
+  const int status = WIFEXITED(wait_status)     ? WEXITSTATUS(wait_status)
+                     : WIFSIGNALED(wait_status) ? 128 + WTERMSIG(wait_status)
+                                                : -1;
   return {status, out};
 }
 
@@ -80,10 +84,10 @@ TEST(HilModelProcess, SimPrintsSimulatedSecondsPerWallSecond) {
 
 TEST(HilModelProcess, BadInputNamesTheOption) {
   const auto r = run("lqr --A \"0,1;x,0\" --B \"0;1\" --ts 0.01");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2);  // usage (README, exit codes)
   EXPECT_NE(r.out.find("--A"), std::string::npos) << r.out;
   const auto q = run("lqr --A \"0,1;1,0\" --B \"0;1\" --ts 0.01 --q 1,2,3");
-  EXPECT_NE(q.status, 0);
+  EXPECT_EQ(q.status, 2);
   EXPECT_NE(q.out.find("--q has 3 entries; allowed exactly 2"), std::string::npos) << q.out;
 }
 
@@ -98,7 +102,7 @@ TEST(HilModelProcess, DeprecatedPresetOptionStillWorksWithANote) {
 
 TEST(HilModelProcess, UnknownPlantIsRefusedListingTheRegistryNames) {
   const auto r = run("sim --plant cart_pole --plant-config x.toml");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2);  // usage (README, exit codes)
   EXPECT_NE(r.out.find("rwp"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("two_wheeled_robot"), std::string::npos) << r.out;
 }

@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include "fake_clock.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/cyclic_executor.hpp"
 #include "hil/rt/cyclictest_format.hpp"
@@ -88,6 +89,45 @@ TEST(TimingSummary, OnePassPercentilesMatchTheHistogram) {
   // The 50000.5th of 100001 samples is 50.01 us: its bucket's upper bound, <= 1/128 above.
   EXPECT_GE(s.p50_ns, 50'010);
   EXPECT_LE(s.p50_ns, 50'010 + 50'010 / 128);
+}
+
+}  // namespace
+
+namespace {
+
+// On a fake clock the execution times, periods and overruns are exact: a task that takes 30 us of
+// fake time per run, every second base period of 100 us, overruns only when it takes longer than
+// its own period (200 us).
+struct FakeBusyTask {
+  hil::test::FakeClock* clock;
+  int64_t busy_ns;
+  void run(const CycleInfo&) noexcept { clock->advance_ns(busy_ns); }
+};
+
+TEST(CyclicExecutor, ExecutionTimesComeFromTheInjectedClock) {
+  hil::test::FakeClock clock(1'000'000);
+  CyclicExecutor ex(100'000, clock.clock());
+  FakeBusyTask task{&clock, 30'000};
+  ex.add({"busy", 2, 0}, TaskFn::bind<&FakeBusyTask::run>(&task));
+  for (uint64_t k = 0; k < 10; ++k) {
+    clock.set_ns(1'000'000 + static_cast<int64_t>(k) * 100'000);
+    CycleInfo c;
+    c.cycle = k;
+    c.period_index = k;
+    c.woke_ns = clock.now_ns();
+    c.deadline_ns = c.woke_ns;
+    if (k == 6) task.busy_ns = 250'000;  // longer than its 200 us period: one overrun
+    ex.on_cycle(c);
+    task.busy_ns = 30'000;
+  }
+  const auto& st = ex.task_stats(0);
+  EXPECT_EQ(st.runs, 5u);
+  EXPECT_EQ(st.overruns, 1u);
+  EXPECT_EQ(st.exec_time.max_ns(), 250'000);
+  EXPECT_EQ(st.exec_time.min_ns(), 30'000);
+  EXPECT_EQ(st.period_min_ns, 200'000);
+  EXPECT_EQ(st.period_max_ns, 200'000);
+  EXPECT_GT(clock.reads(), 0u);
 }
 
 }  // namespace

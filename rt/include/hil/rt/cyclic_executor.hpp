@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hil/rt/clock.hpp"
 #include "hil/rt/latency_histogram.hpp"
 #include "hil/rt/periodic_loop.hpp"
 
@@ -44,7 +45,9 @@ class CyclicExecutor : public CyclicTask {
  public:
   static constexpr std::size_t kMaxTasks = 8;
 
-  explicit CyclicExecutor(int64_t base_period_ns) : base_period_ns_(base_period_ns) {}
+  // clock: what the per-task execution times and periods are taken from (a fake one in tests).
+  explicit CyclicExecutor(int64_t base_period_ns, Clock clock = {})
+      : base_period_ns_(base_period_ns), clock_(clock) {}
 
   // Setup time only; throws std::invalid_argument (too many tasks, divider 0, phase >= divider).
   std::size_t add(const TaskInfo& info, TaskFn fn);
@@ -63,6 +66,7 @@ class CyclicExecutor : public CyclicTask {
     TaskStats stats;
   };
   int64_t base_period_ns_;
+  Clock clock_;
   std::array<Slot, kMaxTasks> tasks_{};
   std::size_t count_ = 0;
 };
