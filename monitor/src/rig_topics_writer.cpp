@@ -55,45 +55,34 @@ bool RigTopicsWriter::write(int32_t writer, const void* sample) {
   return true;
 }
 
-bool RigTopicsWriter::publish(TimingStatisticsSample s) {
+template <class Dds, class Sample>
+bool RigTopicsWriter::publish_numbered(Sample s, std::atomic<uint64_t>& seq, int32_t writer) {
   default_rig(s, rig_name_);
-  s.seq = timing_seq_.fetch_add(1, std::memory_order_relaxed);
-  hil_TimingStatistics m{};
+  s.seq = seq.fetch_add(1, std::memory_order_relaxed);
+  Dds m{};
   to_dds(s, m);
-  return write(timing_, &m);
+  return write(writer, &m);
+}
+
+bool RigTopicsWriter::publish(TimingStatisticsSample s) {
+  return publish_numbered<hil_TimingStatistics>(s, timing_seq_, timing_);
 }
 
 bool RigTopicsWriter::publish(LinkStatisticsSample s) {
-  default_rig(s, rig_name_);
-  s.seq = link_seq_.fetch_add(1, std::memory_order_relaxed);
-  hil_LinkStatistics m{};
-  to_dds(s, m);
-  return write(link_, &m);
+  return publish_numbered<hil_LinkStatistics>(s, link_seq_, link_);
 }
 
 bool RigTopicsWriter::publish(EventSample e) {
-  default_rig(e, rig_name_);
   set_fixed(e.source, source_);
-  e.seq = event_seq_.fetch_add(1, std::memory_order_relaxed);
-  hil_Event m{};
-  to_dds(e, m);
-  return write(events_, &m);
+  return publish_numbered<hil_Event>(e, event_seq_, events_);
 }
 
 bool RigTopicsWriter::publish(RigStatusSample s) {
-  default_rig(s, rig_name_);
-  s.seq = status_seq_.fetch_add(1, std::memory_order_relaxed);
-  hil_RigStatus m{};
-  to_dds(s, m);
-  return write(status_, &m);
+  return publish_numbered<hil_RigStatus>(s, status_seq_, status_);
 }
 
 bool RigTopicsWriter::publish(PortTableSample t) {
-  default_rig(t, rig_name_);
-  t.seq = ports_seq_.fetch_add(1, std::memory_order_relaxed);
-  hil_PortTable m{};
-  to_dds(t, m);
-  return write(ports_, &m);
+  return publish_numbered<hil_PortTable>(t, ports_seq_, ports_);
 }
 
 }  // namespace hil::monitor

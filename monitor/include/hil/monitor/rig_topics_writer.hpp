@@ -38,6 +38,9 @@ class RigTopicsWriter {
 
  private:
   bool write(int32_t writer, const void* sample);
+  // The rig's name if the sample has none, the next seq of its topic, the DDS type, the write.
+  template <class Dds, class Sample>
+  bool publish_numbered(Sample s, std::atomic<uint64_t>& seq, int32_t writer);
 
   std::string rig_name_, source_;
   int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0, ports_ = 0;  // dds_entity_t writers
