@@ -274,8 +274,9 @@ class FirmwareLoop final : public hil::link::FrameHandler {
 
 int run(const Options& opt, hil::rt::StopSignals& stop) {
   if (opt.priority > 0) apply_rt_priority(opt.priority);
-  hil::link::OpenLink open = hil::link::make_link(opt.link);
+  // The preset first: a bad one is reported before the link is opened.
   const PlantController pc = make_plant_controller(opt);
+  hil::link::OpenLink open = hil::link::make_link(opt.link);
   FirmwareLoop loop(opt, open, pc);
   return loop.run(stop);
 }

@@ -144,18 +144,23 @@ void CsvRecorder::start_file() {
 
 void CsvRecorder::set_ports(const PortTableSample& t) {
   const std::string_view rig = view(t.rig_name);
-  auto it = tables_.find(rig);
-  if (it != tables_.end() && same_ports(it->second, t)) return;
-  if (it == tables_.end()) it = tables_.emplace(std::string(rig), t).first;
-  it->second = t;
+  if (const auto it = tables_.find(rig); it != tables_.end()) {
+    if (same_ports(it->second, t)) return;
+    it->second = t;
+  } else {
+    tables_.emplace(std::string(rig), t);
+  }
   if (file_ == nullptr || !file_started_) return;  // the next file start writes it
   const std::string line = comment(t);
-  if (file_bytes_ + line.size() + 1 > max_bytes_ && rows_in_file_ > 0) {
-    open_next();
-    start_file();
-  } else {
-    write_line(line);
-  }
+  // A new part starts with every table's comment, this one's included.
+  if (!rotate_before(line.size() + 1)) write_line(line);
+}
+
+bool CsvRecorder::rotate_before(std::size_t bytes) {
+  if (file_bytes_ + bytes <= max_bytes_ || rows_in_file_ == 0) return false;
+  open_next();
+  start_file();
+  return true;
 }
 
 void CsvRecorder::record(const ReceivedTelemetry& r) {
@@ -180,10 +185,7 @@ void CsvRecorder::record(const ReceivedTelemetry& r) {
   if (!file_started_) start_file();
   fmt::memory_buffer b;  // inline storage: no heap per row
   format_row(r, gap_before, columns_, b);
-  if (file_bytes_ + b.size() > max_bytes_ && rows_in_file_ > 0) {
-    open_next();
-    start_file();
-  }
+  rotate_before(b.size());
   if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) fail("cannot write", files_.back());
   file_bytes_ += b.size();
   ++rows_;

@@ -43,11 +43,6 @@ std::string check_name(std::string_view what, std::string_view s, std::size_t bo
   return check_text<name_char>(what, s, bound, "[A-Za-z0-9_]");
 }
 
-template <std::size_t M>
-std::string_view bounded_view(const std::array<char, M>& s) noexcept {
-  return view(s);  // stops at the first NUL; M - 1 characters at most
-}
-
 PortSample to_sample(const link::PortDescriptor& p) {
   PortSample s;
   set_fixed(s.name, p.name);
@@ -61,10 +56,10 @@ PortSample to_sample(const link::PortDescriptor& p) {
 }
 
 std::string check_port(std::string_view what, const PortSample& p, bool actuator) {
-  std::string e = check_name(fmt::format("{} name", what), bounded_view(p.name), 31);
+  std::string e = check_name(fmt::format("{} name", what), view(p.name), 31);
   if (e.empty())
-    e = check_text<unit_char>(fmt::format("{} '{}' unit", what, view(p.name)), bounded_view(p.unit),
-                              15, "[A-Za-z0-9_/^*.%-]");
+    e = check_text<unit_char>(fmt::format("{} '{}' unit", what, view(p.name)), view(p.unit), 15,
+                              "[A-Za-z0-9_/^*.%-]");
   if (!e.empty()) return e;
   const auto kind = static_cast<link::PortKind>(p.kind);
   const bool known =
@@ -121,14 +116,14 @@ PortTableSample make_port_table(std::string_view plant, uint32_t port_table_hash
 }
 
 std::string validate(const PortTableSample& t) {
-  std::string e = check_text<rig_char>("rig_name", bounded_view(t.rig_name), kMaxRigNameLength,
+  std::string e = check_text<rig_char>("rig_name", view(t.rig_name), kMaxRigNameLength,
                                        "printable ASCII without space and comma");
   if (!e.empty()) return "hil_ports: " + e;
   const auto rig = view(t.rig_name);
   const auto fail = [&](const std::string& what) {
     return fmt::format("hil_ports of rig {}: {}", rig, what);
   };
-  e = check_name("plant", bounded_view(t.plant), 31);
+  e = check_name("plant", view(t.plant), 31);
   if (!e.empty()) return fail(e);
   if (t.state_count > kMaxStates || t.sensor_count > kMaxSensors ||
       t.actuator_count > kMaxActuators) {
@@ -137,7 +132,7 @@ std::string validate(const PortTableSample& t) {
         t.state_count, t.sensor_count, t.actuator_count, kMaxStates, kMaxSensors, kMaxActuators));
   }
   for (std::size_t i = 0; i < t.state_count; ++i) {
-    e = check_name(fmt::format("state {} name", i), bounded_view(t.state_names[i]), 31);
+    e = check_name(fmt::format("state {} name", i), view(t.state_names[i]), 31);
     if (!e.empty()) return fail(e);
   }
   for (std::size_t i = 0; i < t.sensor_count; ++i) {

@@ -82,7 +82,8 @@ dds_duration_t to_dds_duration(std::chrono::nanoseconds d) {
 }
 
 bool wait_for_match(dds_entity_t participant, dds_entity_t entity, MatchSide side,
-                    std::chrono::milliseconds timeout, const std::function<bool()>& accept) {
+                    std::chrono::milliseconds timeout, const std::function<bool()>& accept,
+                    const std::function<bool()>& cancelled) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   const uint32_t mask =
       side == MatchSide::kWriter ? DDS_PUBLICATION_MATCHED_STATUS : DDS_SUBSCRIPTION_MATCHED_STATUS;
@@ -111,8 +112,10 @@ bool wait_for_match(dds_entity_t participant, dds_entity_t entity, MatchSide sid
     }
     if (rc < 0) throw_dds_error("cannot read DDS matched status", rc);
     if (current > 0 && accept()) return true;
-    const auto remaining = deadline - std::chrono::steady_clock::now();
+    if (cancelled && cancelled()) return false;
+    auto remaining = deadline - std::chrono::steady_clock::now();
     if (remaining <= std::chrono::nanoseconds::zero()) return false;
+    if (cancelled) remaining = std::min<std::chrono::nanoseconds>(remaining, kCancelPollPeriod);
     rc = dds_waitset_wait(waitset, nullptr, 0, to_dds_duration(remaining));
     if (rc < 0) throw_dds_error("DDS waitset wait failed", rc);
   }

@@ -33,9 +33,12 @@ QosPtr make_reliable_qos(dds_durability_kind_t durability, int depth);
 enum class MatchSide { kWriter, kReader };
 // Blocks until the writer's publication-matched (or the reader's subscription-matched) status
 // shows at least one current match and accept() returns true, or timeout passes. accept() is
-// evaluated again whenever the set of matches changes.
+// evaluated again whenever the set of matches changes. cancelled (if set) is looked at every
+// kCancelPollPeriod; true ends the wait (returns false).
+inline constexpr std::chrono::milliseconds kCancelPollPeriod{100};
 bool wait_for_match(dds_entity_t participant, dds_entity_t entity, MatchSide side,
-                    std::chrono::milliseconds timeout, const std::function<bool()>& accept);
+                    std::chrono::milliseconds timeout, const std::function<bool()>& accept,
+                    const std::function<bool()>& cancelled = {});
 
 // The USER_DATA QoS of the reader matched by writer with handle reader, "" if it has none.
 std::string matched_reader_user_data(dds_entity_t writer, dds_instance_handle_t reader);

@@ -63,8 +63,8 @@ const char* TelemetryPublisher::last_error() const {
   return rc == DDS_RETCODE_OK ? "" : dds_strretcode(rc);
 }
 
-bool TelemetryPublisher::wait_for_reader(std::chrono::milliseconds timeout,
-                                         ReaderInterest interest) {
+bool TelemetryPublisher::wait_for_reader(std::chrono::milliseconds timeout, ReaderInterest interest,
+                                         const std::function<bool()>& cancelled) {
   const auto watches_this_rig = [this, interest] {
     std::array<dds_instance_handle_t, 64> readers{};
     const dds_return_t n = dds_get_matched_subscriptions(writer_, readers.data(), readers.size());
@@ -85,7 +85,7 @@ bool TelemetryPublisher::wait_for_reader(std::chrono::milliseconds timeout,
   };
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   if (!detail::wait_for_match(participant_, writer_, detail::MatchSide::kWriter, timeout,
-                              watches_this_rig)) {
+                              watches_this_rig, cancelled)) {
     return false;
   }
   // Handshake: the writer can match a reader before that reader has discovered the writer, and
@@ -97,9 +97,19 @@ bool TelemetryPublisher::wait_for_reader(std::chrono::milliseconds timeout,
   to_dds(rig_name_, TelemetrySample{}, key);
   const dds_return_t rc = dds_dispose(writer_, &key);
   if (rc < 0) detail::throw_dds_error("cannot write the DDS reader handshake (dispose)", rc);
-  const auto remaining = std::max(std::chrono::steady_clock::duration::zero(),
-                                  deadline - std::chrono::steady_clock::now());
-  return dds_wait_for_acks(writer_, detail::to_dds_duration(remaining)) == DDS_RETCODE_OK;
+  // A matched reader that never acknowledges (a stopped monitor) must not hold a cancel either.
+  for (;;) {
+    const auto remaining = std::max(std::chrono::steady_clock::duration::zero(),
+                                    deadline - std::chrono::steady_clock::now());
+    const auto slice = cancelled ? std::min<std::chrono::steady_clock::duration>(
+                                       remaining, detail::kCancelPollPeriod)
+                                 : remaining;
+    const dds_return_t acked = dds_wait_for_acks(writer_, detail::to_dds_duration(slice));
+    if (acked == DDS_RETCODE_OK) return true;
+    if (acked != DDS_RETCODE_TIMEOUT || slice == remaining || (cancelled && cancelled())) {
+      return false;
+    }
+  }
 }
 
 bool TelemetryPublisher::wait_for_acks(std::chrono::milliseconds timeout) {

@@ -130,16 +130,10 @@ void RigApp::open_telemetry() {
   if (!opt_.dds_config.empty()) monitor::TelemetryPublisher::use_dds_config(opt_.dds_config);
   publisher_ = std::make_unique<monitor::TelemetryPublisher>(opt_.rig_name);
   if (opt_.wait_for_monitor_s > 0) {
-    // In slices, so that SIGINT/SIGTERM end the wait (it may be an hour).
-    const int64_t deadline_ns =
-        rt::monotonic_ns() + static_cast<int64_t>(opt_.wait_for_monitor_s * 1e9);
-    bool seen = false;
-    while (!seen && rt::monotonic_ns() < deadline_ns) {
-      if (stop_signals_.requested()) throw InterruptedDuringSetUp();
-      const int64_t slice_ns = std::min<int64_t>(200'000'000, deadline_ns - rt::monotonic_ns());
-      seen = publisher_->wait_for_reader(
-          std::chrono::milliseconds(std::max<int64_t>(1, slice_ns / 1'000'000)));
-    }
+    // SIGINT/SIGTERM end the wait (it may be an hour).
+    const bool seen = publisher_->wait_for_reader(
+        std::chrono::milliseconds(static_cast<int64_t>(opt_.wait_for_monitor_s * 1000)),
+        monitor::ReaderInterest::kThisRigOrAllRigs, [this] { return stop_signals_.requested(); });
     if (stop_signals_.requested()) throw InterruptedDuringSetUp();
     if (seen) {
       spdlog::info("telemetry reader matched");

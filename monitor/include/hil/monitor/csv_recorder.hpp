@@ -59,6 +59,9 @@ class CsvRecorder {
   void open_next();
   void start_file();  // the header (fixed on first use) and the known tables' comments
   void write_line(const std::string& line);
+  // Continues in a new part (header and comments written) if `bytes` more would not fit in this
+  // one and it has rows; returns whether it did.
+  bool rotate_before(std::size_t bytes);
 
   std::string path_;
   uint64_t max_bytes_;

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "hil/monitor/telemetry_sample.hpp"
@@ -53,9 +54,11 @@ class TelemetryPublisher {
   // an instance-state change, no sample), false on timeout. From then on published samples reach
   // those readers; a reader that matches later misses the samples before. Call it before the first
   // publish(). An unresponsive unrelated reader can make it time out (DDS drops such readers when
-  // their lease expires).
+  // their lease expires). cancelled (if set; e.g. a stop request) is looked at every 100 ms and
+  // ends the wait with false.
   bool wait_for_reader(std::chrono::milliseconds timeout,
-                       ReaderInterest interest = ReaderInterest::kThisRigOrAllRigs);
+                       ReaderInterest interest = ReaderInterest::kThisRigOrAllRigs,
+                       const std::function<bool()>& cancelled = {});
   // True once all matched reliable readers acknowledged every sample written so far.
   bool wait_for_acks(std::chrono::milliseconds timeout);
 
