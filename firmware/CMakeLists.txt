@@ -7,5 +7,5 @@ hil_warnings(hil_fw_core)
 # hil-fw: the host build, the core behind a Linux serial-link HAL; the plant registry picks the
 # controller and configures it from the plant's preset.
 add_executable(hil-fw linux/hil_fw_main.cpp)
-target_link_libraries(hil-fw PRIVATE hil_fw_core hil_plant_registry hil_link hil_rt CLI11::CLI11)
+target_link_libraries(hil-fw PRIVATE hil_fw_core hil_plant_registry hil_link hil_rt CLI11::CLI11 fmt::fmt)
 hil_warnings(hil-fw)

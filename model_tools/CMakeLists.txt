@@ -13,5 +13,5 @@ target_link_libraries(hil_model PUBLIC hil_plant hil_plant_registry hil_fw_core 
 hil_warnings(hil_model)
 
 add_executable(hil-model src/hil_model_main.cpp)
-target_link_libraries(hil-model PRIVATE hil_model CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hil-model PRIVATE hil_model CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 hil_warnings(hil-model)

@@ -13,6 +13,7 @@ add_library(hil_rig_core
   src/rig_app.cpp
   src/rig_loop_wiring.cpp
   src/rig_options.cpp
+  src/pty_link.cpp
   src/cycle_counter_task.cpp
   src/systemd_notifier.cpp)
 target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,7 +12,7 @@ target_link_libraries(hil_soak_core PUBLIC nlohmann_json::nlohmann_json fmt::fmt
 hil_warnings(hil_soak_core)
 
 add_executable(hil-soak app/hil_soak_main.cpp)
-target_link_libraries(hil-soak PRIVATE hil_soak_core CLI11::CLI11)
+target_link_libraries(hil-soak PRIVATE hil_soak_core CLI11::CLI11 fmt::fmt)
 hil_warnings(hil-soak)
 # The child-process spawner (issue 12).
 target_link_libraries(hil_soak_core PRIVATE hil_rt)

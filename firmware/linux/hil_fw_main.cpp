@@ -26,6 +26,7 @@
 #include "hil/link/make_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/plant/registry.hpp"
+#include "hil/rt/cli_parse.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/exit_codes.hpp"
 #include "hil/rt/stop_signals.hpp"
@@ -294,11 +295,11 @@ void add_options(CLI::App& app, Options& opt) {
   hil::link::add_link_options(app, opt.link,
                               {hil::link::LinkKind::kSerial, hil::link::LinkKind::kCan});
   app.add_option("--rate-hz", opt.rate_hz, "control rate in Hz (default: the controller's own)")
-      ->check(CLI::Range(1.0, 10000.0));
+      ->check(hil::rt::finite_range(1.0, 10000.0));
   app.add_option(
          "--exit-after", opt.exit_after_s,
          "fault injection: exit this many seconds after the first control output (0 = never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hil::rt::finite_range(0, 1e7, "seconds"));
   app.add_option("--inject-delay-us", opt.inject_delay_us,
                  "fault injection: send every actuator frame this many microseconds after "
                  "computing it (a DUT that answers late; 0 = off)")
@@ -309,7 +310,7 @@ void add_options(CLI::App& app, Options& opt) {
       ->check(CLI::Range(0u, 1000000u));
   app.add_option("--rig-timeout", opt.rig_timeout_s,
                  "exit when no frame from the rig for this long, s")
-      ->check(CLI::Range(0.01, 3600.0));
+      ->check(hil::rt::finite_range(0.01, 3600.0, "seconds"));
   app.add_option("--trigger", opt.trigger,
                  "what starts a control period: timer (own clock at the control rate) or sensor "
                  "(every Nth sensor frame)")

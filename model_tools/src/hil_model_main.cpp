@@ -104,7 +104,7 @@ void add_plant_options(CLI::App* app, PlantSource& p) {
                   "keep only these states (indices or names, comma separated), e.g. 0,1,3");
   app->add_option("--input-scale", p.input_scale,
                   "divide B by this (e.g. the supply voltage: B per volt instead of per duty)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hil::rt::finite_positive());
 }
 
 void add_matrix_options(CLI::App* app, MatrixSource& m, bool with_cd, bool with_tf) {
@@ -318,7 +318,9 @@ CLI::App* add_c2d_command(CLI::App& app, C2dArgs& a, bool& as_json) {
   auto* c2d = app.add_subcommand("c2d", "zero-order-hold discretisation");
   add_plant_options(c2d, a.plant);
   add_matrix_options(c2d, a.m, true, true);
-  c2d->add_option("--ts", a.ts_s, "sample time, s")->required()->check(CLI::PositiveNumber);
+  c2d->add_option("--ts", a.ts_s, "sample time, s")
+      ->required()
+      ->check(hil::rt::finite_positive(1e6, "seconds"));
   c2d->add_option("--output", a.output, "with --plant: the state that is the output (for tf)");
   c2d->add_flag("--json", as_json, "print JSON");
   return c2d;
@@ -328,7 +330,9 @@ CLI::App* add_lqr_command(CLI::App& app, LqrArgs& a, bool& as_json) {
   auto* lqr = app.add_subcommand("lqr", "discrete LQR (ZOH of A, B at --ts, then the DARE)");
   add_plant_options(lqr, a.plant);
   add_matrix_options(lqr, a.m, false, false);
-  lqr->add_option("--ts", a.ts_s, "sample time, s")->required()->check(CLI::PositiveNumber);
+  lqr->add_option("--ts", a.ts_s, "sample time, s")
+      ->required()
+      ->check(hil::rt::finite_positive(1e6, "seconds"));
   lqr->add_option("--q", a.q_text, "diagonal of Q, comma separated (default: ones)");
   lqr->add_option("--r", a.r_text, "diagonal of R (default 1)");
   lqr->add_flag("--discrete", a.already_discrete, "--A/--B are already Phi/Gamma");
@@ -340,7 +344,8 @@ CLI::App* add_tf_command(CLI::App& app, TfArgs& a, bool& as_json) {
   auto* tf = app.add_subcommand("tf", "SISO transfer function, minimal after exact cancellations");
   add_plant_options(tf, a.plant);
   add_matrix_options(tf, a.m, true, true);
-  tf->add_option("--ts", a.ts_s, "sample time if the matrices are discrete (z domain)");
+  tf->add_option("--ts", a.ts_s, "sample time if the matrices are discrete (z domain)")
+      ->check(hil::rt::finite_range(0, 1e6, "seconds"));
   tf->add_option("--output", a.output, "with --plant: the state that is the output");
   tf->add_flag("--no-minimal", a.no_minimal, "keep cancelled pole-zero pairs");
   tf->add_flag("--json", as_json, "print JSON");
@@ -351,11 +356,11 @@ CLI::App* add_sim_command(CLI::App& app, SimArgs& a, bool& as_json) {
   auto* sim = app.add_subcommand("sim", "closed loop with the firmware controller, CSV out");
   add_plant_options(sim, a.plant);
   sim->add_option("--duration", a.sim_options.duration_s, "simulated time, s")
-      ->check(CLI::PositiveNumber);
+      ->check(hil::rt::finite_positive(1e7, "seconds"));
   sim->add_option("--step", a.sim_options.step_s, "plant step, s (default: the preset's rate)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hil::rt::finite_range(0, 1, "seconds"));
   sim->add_option("--control-period", a.control_period_s, "controller period, s (default: its own)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(hil::rt::finite_range(0, 10, "seconds"));
   sim->add_option("--csv", a.csv_path, "write the trajectory here");
   sim->add_option("--csv-every", a.sim_options.csv_decimation, "one row every N plant steps")
       ->check(CLI::PositiveNumber);

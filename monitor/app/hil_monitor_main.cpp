@@ -53,15 +53,7 @@ int64_t seconds_to_ns(double s) {
 
 // "--opt: 2.5e9 s is outside 0..86400 s" instead of CLI11's generic number ranges.
 CLI::Validator seconds_in(double lo_s, double hi_s) {
-  return CLI::Validator(
-      [lo_s, hi_s](std::string& text) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !(v >= lo_s && v <= hi_s)) {
-          return fmt::format("'{}' is not a number of seconds in {}..{}", text, lo_s, hi_s);
-        }
-        return {};
-      },
-      fmt::format("SECONDS in {}..{}", lo_s, hi_s));
+  return hil::rt::finite_range(lo_s, hi_s, "seconds");
 }
 
 struct Options {
@@ -71,6 +63,7 @@ struct Options {
   double duration_s = 0;
   bool exit_on_end_of_run = false;
   double idle_timeout_s = 5;
+  double start_timeout_s = 60;
   std::string report_json;
   bool quiet = false;
   int heap_reserve_mib = 16;
@@ -111,11 +104,15 @@ void add_options(CLI::App& app, Options& opt) {
   app.add_option("--duration", opt.duration_s, "stop after S seconds; 0: until SIGINT/SIGTERM")
       ->check(seconds_in(0, 1e7));
   app.add_flag("--exit-on-end-of-run", opt.exit_on_end_of_run,
-               "exit once every watched rig sent end_of_run, or after --idle-timeout without "
-               "samples once some arrived");
+               "exit once every watched rig sent end_of_run, after --idle-timeout without "
+               "samples once some arrived, or after --start-timeout if none ever did");
   app.add_option("--idle-timeout", opt.idle_timeout_s,
                  "seconds without samples before exiting (with --exit-on-end-of-run)")
       ->check(seconds_in(0.001, 86400));
+  app.add_option("--start-timeout", opt.start_timeout_s,
+                 "with --exit-on-end-of-run: seconds to wait for the first sample before exiting "
+                 "5 (peer missing); 0: forever")
+      ->check(seconds_in(0, 86400));
   app.add_option("--report-json", opt.report_json, "write the final report as JSON to FILE");
   app.add_flag("--quiet", opt.quiet, "no per-second lines (final report only)");
   app.add_option("--heap-reserve-mib", opt.heap_reserve_mib,
@@ -367,6 +364,7 @@ struct MonitorRun {
     start_ns = hil::rt::monotonic_ns();
     const int64_t duration_ns = seconds_to_ns(opt.duration_s);
     const int64_t idle_timeout_ns = seconds_to_ns(opt.idle_timeout_s);
+    const int64_t start_timeout_ns = seconds_to_ns(opt.start_timeout_s);
     int64_t next_tick_ns = start_ns + kSecondNs;
     int64_t last_sample_ns = start_ns;
     for (;;) {
@@ -391,6 +389,12 @@ struct MonitorRun {
         }
         if (monitor.any_received() && now_ns - last_sample_ns >= idle_timeout_ns) {
           return "idle_timeout";
+        }
+        // A rig that failed at start-up never sends: without this the monitor (and a script
+        // waiting for it) would wait forever (issue 15).
+        if (!monitor.any_received() && start_timeout_ns > 0 &&
+            now_ns - start_ns >= start_timeout_ns) {
+          return "start_timeout";
         }
       }
       if (now_ns >= next_tick_ns) {

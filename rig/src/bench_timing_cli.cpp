@@ -9,6 +9,7 @@
 #include "hil/rig/bench_timing.hpp"
 #include "hil/rig/rig_app.hpp"
 #include "hil/rig/rig_options.hpp"
+#include "hil/rt/cli_parse.hpp"
 #include "hil/rt/exit_codes.hpp"
 
 namespace hil::rig {
@@ -18,11 +19,12 @@ CLI::App* add_bench_timing_command(CLI::App& app, BenchTimingOptions& bench) {
       "bench-timing",
       "run the rig's loop and cyclictest alternately with the same settings; print both");
   cmd->option_defaults()->always_capture_default();
-  cmd->add_option("--rate-hz", bench.rate_hz, "loop rate, Hz")->check(CLI::Range(100.0, 100000.0));
+  cmd->add_option("--rate-hz", bench.rate_hz, "loop rate, Hz")
+      ->check(rt::finite_range(100.0, 100000.0));
   cmd->add_option("--cpu", bench.cpu, "CPU for both (-1 = no pinning)")
       ->check(CLI::Range(-1, 1023));
   cmd->add_option("--seconds", bench.seconds, "total measuring time, s")
-      ->check(CLI::Range(1.0, 86400.0));
+      ->check(rt::finite_range(1.0, 86400.0, "seconds"));
   cmd->add_option("--rounds", bench.rounds, "alternations rig/cyclictest")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--priority", bench.priority, "SCHED_FIFO priority for both")

@@ -85,11 +85,7 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
 
   link_ = link::make_link(opt_.link);
   link_path_ = std::string(link_.link->name());
-  if (!opt_.pty_link.empty()) {
-    fs::remove(opt_.pty_link);
-    fs::create_symlink(link_path_, opt_.pty_link);
-    pty_link_created_ = true;
-  }
+  if (!opt_.pty_link.empty()) pty_link_ = PtyLink(opt_.pty_link, link_path_);
   log_link_load(opt_, plant_->sensor_count(), plant_->actuator_count());
 
   loop_config_.plant_step_s = 1.0 / loop_rate_hz_;
@@ -257,7 +253,7 @@ nlohmann::json RigApp::stop(RunEnd end) {
   publish_event("rig_stop", interrupted ? "stopped by a signal" : "run finished");
   publish_status("stopped");
   if (!opt_.dut_cmd.empty()) spdlog::info("DUT {}", dut_.stop());
-  if (pty_link_created_) fs::remove(opt_.pty_link);
+  pty_link_.remove();
   return make_run_report(end);
 }
 

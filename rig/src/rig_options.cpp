@@ -9,22 +9,13 @@
 
 #include "hil/link/link_cli.hpp"
 #include "hil/plant/registry.hpp"
+#include "hil/rig/pty_link.hpp"
+#include "hil/rt/cli_parse.hpp"
 
 namespace hil::rig {
 namespace {
 
-// A number in [lo, hi]; unlike CLI::Range it refuses NaN (every comparison with NaN is false).
-CLI::Validator finite_range(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](const std::string& text) -> std::string {
-        double v = 0;
-        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < lo || v > hi) {
-          return fmt::format("'{}' is not a number in [{}, {}]", text, lo, hi);
-        }
-        return "";
-      },
-      fmt::format("in [{} - {}]", lo, hi));
-}
+using rt::finite_range;
 
 void add_link_and_can_options(CLI::App& app, RigOptions& o) {
   link::add_link_options(app, o.link,
@@ -146,6 +137,10 @@ void add_rig_options(CLI::App& app, RigOptions& o) {
 std::string check_rig_options(const RigOptions& o) {
   if (o.link.kind == link::LinkKind::kSerial && o.link.device.empty()) {
     return "--link serial needs --device PATH";
+  }
+  // Before any work: the path belongs to the user (issue 15: a plant TOML there vanished).
+  if (!o.pty_link.empty()) {
+    if (std::string problem = pty_link_problem(o.pty_link); !problem.empty()) return problem;
   }
   // Under SCHED_DEADLINE the loop outranks every FIFO thread; with OTHER there is no order.
   if (o.publisher_priority > 0 && (o.policy == "fifo" || o.policy == "rr") &&

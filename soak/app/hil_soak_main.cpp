@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run directory (record and report)");
   run->add_option("--out-root", out_root, "create the run directory as ROOT/<UTC start time>");
   run->add_option("--duration", duration_s, "override run.duration_s, s")
-      ->check(CLI::Range(10.0, 1e7));
+      ->check(hil::rt::finite_range(10.0, 1e7, "seconds"));
   run->add_option("--bin-dir", bin_dir,
                   "where hil-rig, hil-fw and hil-monitor are (default: beside hil-soak)")
       ->check(CLI::ExistingDirectory);
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   report
       ->add_option("--until", until_s,
                    "use only the first S seconds of the record (drops monitor.json)")
-      ->check(CLI::PositiveNumber);
+      ->check(hil::rt::finite_positive(1e9, "seconds"));
   for (CLI::App* sub : {run, report}) {
     sub->add_option("--title", title, "report title (overrides analysis.title)");
     sub->add_option("--note", note,

@@ -57,9 +57,24 @@ TEST(MonitorProcess, BadOptionValueNamesOptionAndRange) {
   Process monitor({kMonitor, "--idle-timeout", "-1"}, dir + "/monitor.log");
   EXPECT_NE(monitor.wait(seconds(10)), 0);
   const std::string log = read_file(dir + "/monitor.log");
-  EXPECT_NE(log.find("--idle-timeout: '-1' is not a number of seconds in 0.001..86400"),
+  EXPECT_NE(log.find("--idle-timeout: '-1' is not a number of seconds in [0.001, 86400]"),
             std::string::npos)
       << log;
+  std::filesystem::remove_all(dir);
+}
+
+// A rig that fails at start-up never sends: --exit-on-end-of-run used to wait forever (and a
+// script waiting for the monitor with it). --start-timeout ends it with 5 (issue 15).
+TEST(MonitorProcess, ExitOnEndOfRunGivesUpOnARigThatNeverStarts) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string report = dir + "/report.json";
+  Process monitor({kMonitor, "--dds-config", kConfig, "--rig", unique_rig("never"),
+                   "--exit-on-end-of-run", "--start-timeout", "1.5", "--report-json", report},
+                  dir + "/monitor.log");
+  EXPECT_EQ(monitor.wait(seconds(15)), 5) << read_file(dir + "/monitor.log");
+  const nlohmann::json j = nlohmann::json::parse(read_file(report));
+  EXPECT_EQ(j.at("ended_by"), "start_timeout");
+  EXPECT_GE(j.at("elapsed_s").get<double>(), 1.5);
   std::filesystem::remove_all(dir);
 }
 

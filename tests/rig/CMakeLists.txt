@@ -25,3 +25,11 @@ add_executable(test_rig_judging test_rig_judging.cpp)
 target_link_libraries(test_rig_judging PRIVATE hil_rig_core GTest::gtest_main)
 hil_warnings(test_rig_judging)
 gtest_discover_tests(test_rig_judging DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# --pty-link never deletes what the user put at the path (issue 15).
+add_executable(test_pty_link test_pty_link.cpp)
+target_compile_definitions(test_pty_link PRIVATE HIL_RIG_EXE="$<TARGET_FILE:hil-rig>")
+add_dependencies(test_pty_link hil-rig)
+target_link_libraries(test_pty_link PRIVATE hil_rig_core hil_test_process GTest::gtest_main)
+hil_warnings(test_pty_link)
+gtest_discover_tests(test_pty_link DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

@@ -13,6 +13,7 @@
 #include "hil/plant/registry.hpp"
 #include "hil/rig/cycle_counter_task.hpp"
 #include "hil/rig/dut_process.hpp"
+#include "hil/rig/pty_link.hpp"
 #include "hil/rig/rig_loop_wiring.hpp"
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/systemd_notifier.hpp"
@@ -72,7 +73,7 @@ class RigApp {
   const plant::JudgedQuantity* judged_ = nullptr;
   link::OpenLink link_;
   std::string link_path_;
-  bool pty_link_created_ = false;
+  PtyLink pty_link_;  // removed on stop, and on a set-up that throws after it was made
   RigLoopConfig loop_config_;
   std::unique_ptr<monitor::TelemetryPublisher> publisher_;
   // Destroyed before the publisher that owns the participant.
