@@ -61,7 +61,16 @@ TEST(FloatOptions, EveryBinaryRefusesNanAndInfinityNamingTheOption) {
   };
   std::size_t checked = 0;
   for (const Program& prog : programs) {
-    for (const std::string& option : float_options(prog)) {
+    const std::set<std::string> options = float_options(prog);
+    if (prog.argv.size() == 1 && prog.argv[0] == std::string(HIL_RIG)) {
+      // The options issue 15 found accepting NaN: a --help format change that hides FLOAT (and so
+      // every option from this test) must not pass.
+      for (const char* named :
+           {"--duration", "--dut-timeout-ms", "--sensor-rate-hz", "--initial-angle-deg"}) {
+        EXPECT_EQ(options.count(named), 1u) << named << " not found as FLOAT in hil-rig --help";
+      }
+    }
+    for (const std::string& option : options) {
       for (const char* bad : {"nan", "inf", "-inf"}) {
         std::vector<std::string> argv = prog.argv;
         argv.push_back(option);
@@ -76,8 +85,6 @@ TEST(FloatOptions, EveryBinaryRefusesNanAndInfinityNamingTheOption) {
       }
     }
   }
-  // hil-rig alone has more than ten: a --help format change that hides FLOAT must not pass.
-  EXPECT_GT(checked, 3u * 30u);
   RecordProperty("options_times_values", static_cast<int>(checked));
 }
 
