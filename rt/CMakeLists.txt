@@ -12,6 +12,8 @@ target_link_libraries(hil_rt PUBLIC Threads::Threads PRIVATE spdlog::spdlog fmt:
 hil_warnings(hil_rt)
 # One child-process spawner for every binary and test (issue 12).
 target_sources(hil_rt PRIVATE src/child_process.cpp src/proc_stat.cpp)
+# Outputs named by options, opened at start-up (issue 15).
+target_sources(hil_rt PRIVATE src/output_file.cpp)
 # hil_rt_config: one wording for configuration errors and strict TOML readers (issue 12).
 add_library(hil_rt_config src/config_error.cpp src/toml_config.cpp)
 target_include_directories(hil_rt_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -11,13 +11,19 @@ scripts/install-deps.sh
 scripts/build.sh
 mkdir -p out
 dds=config/dds-loopback.xml
+# --start-timeout: a rig that never publishes cannot leave the monitor (and this script) waiting.
 build/bin/hil-monitor --dds-config "$dds" --rig main --exit-on-end-of-run --quiet \
-  --report-json out/monitor.json > out/monitor.txt 2>&1 &
+  --start-timeout 30 --report-json out/monitor.json > out/monitor.txt 2>&1 &
 monitor_pid=$!
+# Ctrl-C or a kill of this script stops the monitor too. SIGTERM, since a background job of a
+# script starts with SIGINT ignored, and one sent before the monitor set up its handling is lost.
+trap 'kill -TERM "$monitor_pid" 2>/dev/null || true' INT TERM
 rig_status=0
 build/bin/hil-rig --rig-name main --plant rwp --link pty \
   --dut-cmd "build/bin/hil-fw --device {tty}" --duration "$duration" --initial-angle-deg 5 \
   --dds-config "$dds" --wait-for-monitor 10 --report-json out/rig.json || rig_status=$?
+# A rig that failed at start-up (a bad option or preset) sends no end of run: stop the monitor.
+if [ "$rig_status" -ne 0 ]; then kill -TERM "$monitor_pid" 2>/dev/null || true; fi
 monitor_status=0
 wait "$monitor_pid" || monitor_status=$?
 echo

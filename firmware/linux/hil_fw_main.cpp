@@ -48,9 +48,10 @@ struct Options {
   std::string plant_config;   // default: config/plants/<the plant's preset>, found as hil-rig does
   double rate_hz = 0.0;       // control rate; 0 = the controller's own (rwp: 200 Hz)
   double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
-  uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
-  uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
-  double rig_timeout_s = 2.0;    // exit when the rig has been silent this long after it spoke
+  uint32_t inject_delay_us = 0;   // fault: send each output this long after computing it
+  uint32_t skip_every = 0;        // fault: every Nth control period sends nothing (0 = never)
+  double rig_timeout_s = 2.0;     // exit when the rig has been silent this long after it spoke
+  double start_timeout_s = 30.0;  // exit 5 when the rig never spoke this long after start; 0: wait
   // timer: control runs on the DUT's own clock (the control rate), on the newest sensor frame (as
   // an MCU timer interrupt would); sensor: control runs when every Nth sensor frame arrives (N =
   // divider).
@@ -151,6 +152,12 @@ class FirmwareLoop final : public hil::link::FrameHandler {
       }
       if (now_ns >= next_tick_ns_) on_timer_tick(now_ns);
       if (now_ns >= next_heartbeat_ns_) send_heartbeat(now_ns);
+      if (rig_never_spoke(now_ns)) {
+        std::fprintf(stderr,
+                     "hil-fw: no frame from the rig on %s within --start-timeout %.1f s, exiting\n",
+                     std::string(link_.name()).c_str(), opt_.start_timeout_s);
+        return hil::rt::kExitPeerMissing;
+      }
       if (rig_silent(now_ns)) {
         if (!rig_lost_reported_)
           std::fprintf(stderr, "hil-fw: rig silent for %.1f s, exiting\n", opt_.rig_timeout_s);
@@ -176,6 +183,13 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   bool exit_after_reached(int64_t now_ns) const {
     return opt_.exit_after_s > 0 && first_output_ns_ != 0 &&
            now_ns - first_output_ns_ >= static_cast<int64_t>(opt_.exit_after_s * 1e9);
+  }
+
+  // Before the rig's first frame, --rig-timeout does not run: a DUT started before its rig (or on a
+  // wrong device) would wait forever without a word.
+  bool rig_never_spoke(int64_t now_ns) const {
+    return last_rig_frame_ns_ == 0 && opt_.start_timeout_s > 0 &&
+           now_ns - start_ns_ > static_cast<int64_t>(opt_.start_timeout_s * 1e9);
   }
 
   bool rig_silent(int64_t now_ns) const {
@@ -311,6 +325,10 @@ void add_options(CLI::App& app, Options& opt) {
   app.add_option("--rig-timeout", opt.rig_timeout_s,
                  "exit when no frame from the rig for this long, s")
       ->check(hil::rt::finite_range(0.01, 3600.0, "seconds"));
+  app.add_option("--start-timeout", opt.start_timeout_s,
+                 "exit 5 when no frame from the rig arrived this long after start, s (0: wait "
+                 "forever)")
+      ->check(hil::rt::finite_range(0, 86400.0, "seconds"));
   app.add_option("--trigger", opt.trigger,
                  "what starts a control period: timer (own clock at the control rate) or sensor "
                  "(every Nth sensor frame)")

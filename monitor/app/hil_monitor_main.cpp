@@ -43,6 +43,7 @@
 #include "hil/rt/clock.hpp"
 #include "hil/rt/exit_codes.hpp"
 #include "hil/rt/heap_reserve.hpp"
+#include "hil/rt/output_file.hpp"
 #include "hil/rt/stop_signals.hpp"
 
 namespace {
@@ -156,7 +157,7 @@ int apply_dds_config(const Options& opt) {
 
 // The report file, the deadline checks and the recording: each only when asked for.
 struct Outputs {
-  std::ofstream report_file;
+  hil::rt::OutputFile report_file;
   std::unique_ptr<hil::monitor::DeadlineChecker> checker;
   std::unique_ptr<hil::monitor::CsvRecorder> recorder;
 };
@@ -164,13 +165,11 @@ struct Outputs {
 // -1 to go on, or the exit code (the error is printed).
 int open_outputs(const Options& opt, Outputs& out) {
   // Opened now so that a bad path fails before a long run, not after it.
-  if (!opt.report_json.empty()) {
-    out.report_file.open(opt.report_json, std::ios::out | std::ios::trunc);
-    if (!out.report_file) {
-      fmt::print(stderr, "hil-monitor: --report-json: cannot open '{}' for writing\n",
-                 opt.report_json);
-      return hil::rt::kExitRuntimeError;
-    }
+  try {
+    out.report_file = hil::rt::OutputFile("--report-json", opt.report_json);
+  } catch (const hil::rt::OutputOpenError& e) {
+    fmt::print(stderr, "hil-monitor: {}\n", e.what());
+    return hil::rt::kExitUsage;
   }
   if (!opt.checks_file.empty()) {
     try {
@@ -462,11 +461,11 @@ struct MonitorRun {
 
   // --report-json; false (printed) if the file could not be written.
   bool write_report_json(const RunFigures& f) {
-    std::ofstream& report_file = outputs.report_file;
-    report_file << report_json(f).dump(2) << '\n';
-    report_file.close();
-    if (!report_file) {
-      fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);
+    try {
+      outputs.report_file.stream() << report_json(f).dump(2) << '\n';
+      outputs.report_file.close();
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "hil-monitor: {}\n", e.what());
       return false;
     }
     return true;

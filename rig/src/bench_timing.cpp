@@ -132,7 +132,7 @@ nlohmann::json table(const Histogram& h) {
 
 }  // namespace
 
-nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
+nlohmann::json run_bench_timing(const BenchTimingOptions& o, std::ostream* histogram_out) {
   if (o.rounds < 1 || o.seconds <= 0 || o.rate_hz <= 0) {
     throw std::runtime_error("bench-timing: --rounds >= 1, --seconds > 0, --rate-hz > 0");
   }
@@ -161,12 +161,10 @@ nlohmann::json run_bench_timing(const BenchTimingOptions& o) {
     const double c = j["cyclictest"][k].get<double>();
     j["ratio"][k] = c > 0 ? j["rig"][k].get<double>() / c : 0.0;
   }
-  if (!o.histogram_file.empty()) {
+  if (histogram_out != nullptr) {
     // Column 0: the rig's loop, column 1: cyclictest; both in cyclictest's own format.
-    std::ofstream out(o.histogram_file);
     const std::array columns = {rt::histogram_column(*rig), rt::histogram_column(*cyc)};
-    rt::write_cyclictest_histogram(out, columns);
-    if (!out) throw std::runtime_error("cannot write --histogram-file " + o.histogram_file);
+    rt::write_cyclictest_histogram(*histogram_out, columns);
   }
   return j;
 }

@@ -11,6 +11,7 @@
 #include "hil/rig/rig_options.hpp"
 #include "hil/rt/cli_parse.hpp"
 #include "hil/rt/exit_codes.hpp"
+#include "hil/rt/output_file.hpp"
 
 namespace hil::rig {
 
@@ -55,20 +56,21 @@ int bench_timing_main(BenchTimingOptions bench, const std::string& plant,
       bench.fw_path =
           (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "hil-fw").string();
     }
-    // Checked before the measurement, so a bad path does not cost the run.
-    std::ofstream report_out;
-    if (!bench.report_json.empty()) {
-      report_out.open(bench.report_json);
-      if (!report_out) throw std::runtime_error("cannot open --report-json " + bench.report_json);
-    }
-    const auto report = run_bench_timing(bench);
+    // Opened before the measurement, so a bad path does not cost the run.
+    rt::OutputFile report_out("--report-json", bench.report_json);
+    rt::OutputFile histogram("--histogram-file", bench.histogram_file);
+    const auto report =
+        run_bench_timing(bench, histogram.is_open() ? &histogram.stream() : nullptr);
+    histogram.close();
     std::cout << bench_timing_to_text(report);
     if (report_out.is_open()) {
-      report_out << report.dump(2) << "\n";
+      report_out.stream() << report.dump(2) << "\n";
       report_out.close();
-      if (!report_out) throw std::runtime_error("cannot write --report-json " + bench.report_json);
     }
     return rt::kExitOk;
+  } catch (const rt::OutputOpenError& e) {
+    spdlog::error("bench-timing: {}", e.what());
+    return rt::kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("bench-timing: {}", e.what());
     return rt::kExitRuntimeError;

@@ -2,9 +2,6 @@
 // publishes telemetry over DDS and prints what the run showed. The work is in RigApp; this file
 // parses the options, opens the outputs and turns the outcome into the exit code.
 #include <CLI/CLI.hpp>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -16,21 +13,10 @@
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
 #include "hil/rt/exit_codes.hpp"
+#include "hil/rt/output_file.hpp"
 #include "hil/rt/toml_config.hpp"
 
 namespace {
-
-// --report-json is opened before the run, so a bad path stops it before it starts.
-std::ofstream open_output(const std::string& path, const char* option) {
-  std::ofstream out;
-  if (path.empty()) return out;
-  out.open(path);
-  if (!out) {
-    throw std::runtime_error(std::string("cannot open ") + option + " " + path + ": " +
-                             std::strerror(errno));
-  }
-  return out;
-}
 
 int exit_code(hil::rig::RunEnd end, const hil::rig::RigOptions& opt) {
   switch (end) {
@@ -48,7 +34,9 @@ int exit_code(hil::rig::RunEnd end, const hil::rig::RigOptions& opt) {
 int run(const hil::rig::RigOptions& opt) {
   // Before any thread: threads inherit the blocked mask; only the main thread takes the signals.
   hil::rt::StopSignals stop;
-  std::ofstream report_json = open_output(opt.report_json, "--report-json");
+  // Outputs first: a bad path stops the rig before it starts (exit 2), not after the run.
+  hil::rt::OutputFile report_json("--report-json", opt.report_json);
+  hil::rt::OutputFile histogram("--histogram-file", opt.histogram_file);
   hil::rig::RigApp app(opt, stop);
   if (const std::string refused = app.start(); !refused.empty()) {
     spdlog::error("{}", refused);
@@ -60,11 +48,13 @@ int run(const hil::rig::RigOptions& opt) {
     if (report.contains("can")) std::cout << hil::rig::can_report_text(report["can"]);
     std::cout << hil::rig::report_to_text(report) << std::flush;
   }
-  if (!opt.histogram_file.empty()) app.write_histogram(opt.histogram_file);
+  if (histogram.is_open()) {
+    app.write_histogram(histogram.stream());
+    histogram.close();
+  }
   if (report_json.is_open()) {
-    report_json << report.dump(2) << "\n";
+    report_json.stream() << report.dump(2) << "\n";
     report_json.close();
-    if (!report_json) throw std::runtime_error("cannot write --report-json " + opt.report_json);
   }
   if (report["dut_plant"]["refused"].get<bool>()) {
     spdlog::error(
@@ -110,6 +100,9 @@ int main(int argc, char** argv) {
   }
   try {
     return run(opt);
+  } catch (const hil::rt::OutputOpenError& e) {
+    std::cerr << "hil-rig: " << e.what() << "\n";
+    return hil::rt::kExitUsage;
   } catch (const hil::rig::InterruptedDuringSetUp& e) {
     spdlog::warn("{}", e.what());
     return hil::rt::kExitInterrupted;

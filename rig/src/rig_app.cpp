@@ -307,13 +307,11 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
   return report;
 }
 
-void RigApp::write_histogram(const std::string& path) const {
+void RigApp::write_histogram(std::ostream& out) const {
   const auto& ls = wiring_->loop().stats();
-  std::ofstream out(path);
   const std::array columns = {
       rt::histogram_column(ls.wakeup_latency, ls.overflow_cycles, ls.overflow_cycles_recorded)};
   rt::write_cyclictest_histogram(out, columns);
-  if (!out) throw std::runtime_error("cannot write --histogram-file " + path);
 }
 
 // Status and start/stop events come from the main (non-RT) thread; the writer is thread-safe.

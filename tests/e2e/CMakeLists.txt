@@ -28,15 +28,16 @@ hil_warnings(test_e2e_monitor)
 gtest_discover_tests(test_e2e_monitor DISCOVERY_TIMEOUT 30
   PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE LABELS "long;e2e;monitor;dds;process")
 
-# Every float option of every binary refuses NaN and +-inf naming the option (issue 15).
-add_executable(test_float_options test_float_options.cpp)
-target_link_libraries(test_float_options PRIVATE hil_test_process GTest::gtest_main)
-target_compile_definitions(test_float_options PRIVATE
+# Every float option of every binary refuses NaN and +-inf naming the option; no program waits
+# forever for a missing peer; a bad output path stops a program at start-up (issue 15).
+add_executable(test_e2e_unattended test_float_options.cpp test_unattended.cpp)
+target_link_libraries(test_e2e_unattended PRIVATE hil_test_process GTest::gtest_main)
+target_compile_definitions(test_e2e_unattended PRIVATE
   HIL_RIG="$<TARGET_FILE:hil-rig>"
   HIL_FW="$<TARGET_FILE:hil-fw>"
   HIL_MONITOR="$<TARGET_FILE:hil-monitor>"
   HIL_SOAK="$<TARGET_FILE:hil-soak>"
   HIL_MODEL="$<TARGET_FILE:hil-model>")
-add_dependencies(test_float_options hil-rig hil-fw hil-monitor hil-soak hil-model)
-hil_warnings(test_float_options)
-gtest_discover_tests(test_float_options DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS "process")
+add_dependencies(test_e2e_unattended hil-rig hil-fw hil-monitor hil-soak hil-model)
+hil_warnings(test_e2e_unattended)
+gtest_discover_tests(test_e2e_unattended DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS "process")

@@ -2,6 +2,7 @@
 // `hil-rig bench-timing`: the rig's own loop (plant, pty link, reference firmware) and cyclictest
 // with the same priority, interval and CPU, alternating in one run, so both see the same machine.
 // Prints both latency tables and the ratios rig / cyclictest.
+#include <iosfwd>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -32,7 +33,9 @@ struct BenchTimingOptions {
 };
 
 // Runs the benchmark and returns the report; throws std::runtime_error (e.g. cyclictest missing).
-nlohmann::json run_bench_timing(const BenchTimingOptions& options);
+// Both histograms go to `histogram_out` in cyclictest's format when it is given.
+nlohmann::json run_bench_timing(const BenchTimingOptions& options,
+                                std::ostream* histogram_out = nullptr);
 std::string bench_timing_to_text(const nlohmann::json& report);
 
 }  // namespace hil::rig

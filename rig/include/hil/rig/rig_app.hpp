@@ -2,6 +2,7 @@
 // The rig process as one object: it owns the plant, the link, DDS, the loop and its queues, the
 // telemetry pump, the systemd notifier and the DUT process, and starts and stops them in one
 // order. hil-rig's main() parses options, runs a RigApp and writes what it reports.
+#include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -55,7 +56,7 @@ class RigApp {
   nlohmann::json stop(RunEnd end);
 
   // After stop(): the loop's wake-up latency histogram in cyclictest's format.
-  void write_histogram(const std::string& path) const;
+  void write_histogram(std::ostream& out) const;
 
  private:
   void open_telemetry();

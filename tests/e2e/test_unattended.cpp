@@ -1,0 +1,102 @@
+// Issue 15, fit for unattended use: no program waits forever for a peer that never comes, and a
+// bad output path stops a program before it starts, naming the option, the path and the errno
+// (a report lost after a long run was the old behaviour).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+
+#include "process.hpp"
+
+namespace {
+
+using hil::test::Process;
+using namespace std::chrono_literals;
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A pty whose master nobody reads or writes: a device where no rig ever speaks.
+struct SilentPty {
+  SilentPty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    if (master >= 0 && grantpt(master) == 0 && unlockpt(master) == 0) slave = ptsname(master);
+  }
+  ~SilentPty() {
+    if (master >= 0) close(master);
+  }
+  SilentPty(const SilentPty&) = delete;
+  SilentPty& operator=(const SilentPty&) = delete;
+  int master = -1;
+  std::string slave;
+};
+
+// Without --start-timeout hil-fw waited forever without a word (--rig-timeout only runs once the
+// rig has spoken).
+TEST(Unattended, FirmwareGivesUpOnARigThatNeverSpeaks) {
+  SilentPty pty;
+  ASSERT_FALSE(pty.slave.empty());
+  const std::string dir = hil::test::make_temp_dir();
+  Process fw({HIL_FW, "--device", pty.slave, "--priority", "0", "--start-timeout", "1"},
+             dir + "/fw.log");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(fw.wait(10s), 5) << hil::test::read_file(dir + "/fw.log");
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  const std::string log = hil::test::read_file(dir + "/fw.log");
+  EXPECT_TRUE(contains(log, "no frame from the rig on " + pty.slave)) << log;
+  EXPECT_TRUE(contains(log, "--start-timeout 1.0 s")) << log;
+}
+
+// hil-rig opened --histogram-file only after the run, so a bad path cost the histogram of the
+// whole run; --report-json was opened first but its message had no errno. Both now stop the rig
+// before the DUT starts, with exit 2.
+TEST(Unattended, RigWithABadOutputPathStopsBeforeTheDutStarts) {
+  for (const char* option : {"--report-json", "--histogram-file"}) {
+    SCOPED_TRACE(option);
+    const std::string dir = hil::test::make_temp_dir();
+    const std::string marker = dir + "/dut-started";
+    Process rig(
+        {HIL_RIG, "--rig-name", "unattended-out", "--link", "pty", "--dut-cmd", "touch " + marker,
+         "--duration", "1", "--no-telemetry", option, dir + "/no-such-dir/out"},
+        dir + "/rig.log");
+    EXPECT_EQ(rig.wait(20s), 2);
+    const std::string log = hil::test::read_file(dir + "/rig.log");
+    EXPECT_TRUE(contains(log, std::string(option) + " " + dir +
+                                  "/no-such-dir/out: cannot open for writing: No such file or "
+                                  "directory"))
+        << log;
+    EXPECT_NE(access(marker.c_str(), F_OK), 0) << "the DUT was started";
+  }
+}
+
+// bench-timing --report-json /proc/b.json wrote nothing; it must stop before measuring, exit 2.
+TEST(Unattended, BenchTimingWithABadReportPathStopsBeforeMeasuring) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process bench({HIL_RIG, "bench-timing", "--seconds", "1", "--rounds", "1", "--report-json",
+                 "/proc/hil-bench.json"},
+                dir + "/bench.log");
+  EXPECT_EQ(bench.wait(20s), 2);
+  const std::string log = hil::test::read_file(dir + "/bench.log");
+  EXPECT_TRUE(contains(log, "--report-json /proc/hil-bench.json: cannot open for writing: "))
+      << log;
+  EXPECT_FALSE(contains(log, "cyclictest")) << "it measured before failing:\n" << log;
+}
+
+TEST(Unattended, MonitorWithABadReportPathStopsAtStartUp) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process monitor({HIL_MONITOR, "--rig", "unattended-none", "--duration", "30", "--report-json",
+                   dir + "/no-such-dir/m.json"},
+                  dir + "/monitor.log");
+  EXPECT_EQ(monitor.wait(10s), 2);
+  const std::string log = hil::test::read_file(dir + "/monitor.log");
+  EXPECT_TRUE(contains(log, "--report-json " + dir +
+                                "/no-such-dir/m.json: cannot open for writing: No such file or "
+                                "directory"))
+      << log;
+}
+
+}  // namespace
