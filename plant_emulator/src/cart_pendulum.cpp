@@ -296,11 +296,13 @@ void CartPendulum::read_sensors(std::span<int32_t> counts) const noexcept {
 }
 
 void CartPendulum::reset(std::span<const double> x0) {
-  if (x0.size() != model_->state_size) {
+  // The mechanical state alone (4) starts the motor current at 0 A, as the robot's reset does: the
+  // constructor passes the preset's 4-entry initial state whatever the drive (issue 15).
+  if (x0.size() != model_->state_size && x0.size() != 4) {
     throw std::invalid_argument("CartPendulum::reset: state has " + std::to_string(x0.size()) +
                                 " entries; allowed exactly " + std::to_string(model_->state_size) +
                                 " [x_m, x_dot_m_s, theta_rad, theta_dot_rad_s" +
-                                (model_->current_state ? ", motor_current_A]" : "]"));
+                                (model_->current_state ? ", motor_current_A] (or 4)" : "]"));
   }
   for (std::size_t i = 0; i < x0.size(); ++i) {
     if (!std::isfinite(x0[i])) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
 
@@ -168,6 +169,38 @@ TEST(CartPendulumConfig, PresetsLoadAndBadValuesNameTheKey) {
                                          "\"servo\" | \"dc_motor\"");
   }
   std::filesystem::remove(bad);
+}
+
+// A valid preset must build (issue 15, found by fuzzing): with an inductance the motor current is a
+// fifth state, and the constructor's reset from the preset's 4-entry initial state threw
+// "state has 4 entries; allowed exactly 5" after the loader had accepted the file.
+TEST(CartPendulumConfig, DcMotorWithInductanceBuildsAndRunsFromItsPreset) {
+  const std::filesystem::path dir = std::filesystem::path(HIL_SOURCE_DIR) / "config/plants";
+  std::ifstream in(dir / "cart_pendulum_dc_motor.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "inductance_H = 0.0";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "inductance_H = 2");
+  const auto path = std::filesystem::temp_directory_path() / "hil_cart_inductance.toml";
+  {
+    std::ofstream out(path);
+    out << text;
+  }
+  const auto params = load_cart_pendulum_params(path);
+  std::filesystem::remove(path);
+  CartPendulum plant(params);
+  ASSERT_EQ(plant.state().size(), 5u);
+  EXPECT_EQ(plant.state()[4], 0.0) << "the current starts at 0 A";
+  const std::array<double, 1> duty = {0.5};
+  plant.set_actuators(duty);
+  for (int i = 0; i < 1000; ++i) plant.step(1e-4);
+  EXPECT_GT(std::abs(plant.state()[4]), 0.0) << "a duty drives a current through the winding";
+  EXPECT_TRUE(std::isfinite(plant.state()[0]));
+  // The full state is accepted too; a wrong length still names the allowed ones.
+  const std::array<double, 5> full = {0.0, 0.0, 0.05, 0.0, 0.1};
+  EXPECT_NO_THROW(plant.reset(full));
+  const std::array<double, 3> three = {0.0, 0.0, 0.0};
+  EXPECT_THROW(plant.reset(three), std::invalid_argument);
 }
 
 }  // namespace

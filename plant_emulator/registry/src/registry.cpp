@@ -16,6 +16,7 @@
 #include "hil/plant/rwp_config.hpp"
 #include "hil/plant/two_wheeled_robot.hpp"
 #include "hil/plant/two_wheeled_robot_config.hpp"
+#include "hil/rt/config_error.hpp"
 
 namespace hil::plant {
 namespace {
@@ -34,9 +35,21 @@ const P& as(const Plant& plant) {
   return *p;
 }
 
+// A preset the loader accepted must build; if the plant's constructor still refuses it (a check the
+// loader lacks), the error names the file like every other configuration error (issue 15).
+template <class P, class Params>
+std::unique_ptr<Plant> build(const std::filesystem::path& file, const Params& params) {
+  try {
+    return std::make_unique<P>(params);
+  } catch (const std::invalid_argument& e) {
+    throw rt::ConfigError(file.string(), "",
+                          file.string() + ": the plant cannot be built from it: " + e.what());
+  }
+}
+
 // --- rwp ---------------------------------------------------------------------------------------
 std::unique_ptr<Plant> make_rwp(const std::filesystem::path& file) {
-  return std::make_unique<ReactionWheelPendulum>(load_rwp_params(file));
+  return build<ReactionWheelPendulum>(file, load_rwp_params(file));
 }
 std::unique_ptr<fw::Controller> rwp_controller(const Plant& plant, double period_s) {
   const auto& p = as<ReactionWheelPendulum>(plant);
@@ -56,7 +69,7 @@ double rwp_angle_rad(const Plant& plant) noexcept {
 
 // --- cart_pendulum -----------------------------------------------------------------------------
 std::unique_ptr<Plant> make_cart(const std::filesystem::path& file) {
-  return std::make_unique<CartPendulum>(load_cart_pendulum_params(file));
+  return build<CartPendulum>(file, load_cart_pendulum_params(file));
 }
 std::unique_ptr<fw::Controller> cart_controller(const Plant& plant, double period_s) {
   const auto& p = as<CartPendulum>(plant);
@@ -76,7 +89,7 @@ double cart_angle_rad(const Plant& plant) noexcept {
 
 // --- two_wheeled_robot -------------------------------------------------------------------------
 std::unique_ptr<Plant> make_robot(const std::filesystem::path& file) {
-  return std::make_unique<TwoWheeledRobot>(load_two_wheeled_robot_params(file));
+  return build<TwoWheeledRobot>(file, load_two_wheeled_robot_params(file));
 }
 std::unique_ptr<fw::Controller> robot_controller(const Plant& plant, double period_s) {
   const auto& p = as<TwoWheeledRobot>(plant);
