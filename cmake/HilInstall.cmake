@@ -43,10 +43,23 @@ install(FILES ${CMAKE_SOURCE_DIR}/systemd/tmpfiles.d/hil-rig.conf DESTINATION ${
 install(FILES ${CMAKE_SOURCE_DIR}/systemd/journald/journald@hil.conf
         DESTINATION ${HIL_SYSTEMD_LIBDIR}/systemd/journald@hil.conf.d RENAME 50-hil-rig.conf)
 
-configure_file(${CMAKE_SOURCE_DIR}/config/rig-example.toml.in ${CMAKE_BINARY_DIR}/config/rig-example.toml @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/config/rig-example.toml DESTINATION ${hil_confdir_dest} RENAME example.toml)
+# The rig example twice: with the install paths (installed) and with this build tree's paths
+# (build/config/rig-example.toml, usable as it is: hil-rig --config build/config/rig-example.toml).
+set(HIL_STATEDIR /var/lib/hil-rig)
+configure_file(${CMAKE_SOURCE_DIR}/config/rig-example.toml.in
+               ${CMAKE_BINARY_DIR}/install-config/rig-example.toml @ONLY)
+block()
+  set(HIL_CONFDIR ${CMAKE_BINARY_DIR}/config)
+  set(HIL_BINDIR ${CMAKE_BINARY_DIR}/bin)
+  set(HIL_DATADIR ${CMAKE_SOURCE_DIR}/config)
+  set(HIL_STATEDIR ${CMAKE_BINARY_DIR})
+  configure_file(${CMAKE_SOURCE_DIR}/config/rig-example.toml.in
+                 ${CMAKE_BINARY_DIR}/config/rig-example.toml @ONLY)
+endblock()
+install(FILES ${CMAKE_BINARY_DIR}/install-config/rig-example.toml DESTINATION ${hil_confdir_dest}
+        RENAME example.toml)
 install(FILES ${CMAKE_SOURCE_DIR}/config/soak-example.toml DESTINATION ${hil_confdir_dest}/soak RENAME example.toml)
-install(FILES ${CMAKE_BINARY_DIR}/config/rig-example.toml ${CMAKE_SOURCE_DIR}/config/soak-example.toml
+install(FILES ${CMAKE_BINARY_DIR}/install-config/rig-example.toml ${CMAKE_SOURCE_DIR}/config/soak-example.toml
               ${CMAKE_SOURCE_DIR}/config/soak-ci.toml
               ${CMAKE_SOURCE_DIR}/docs/deployment.md ${CMAKE_SOURCE_DIR}/docs/soak.md
         DESTINATION ${hil_docdir_dest})

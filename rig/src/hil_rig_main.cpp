@@ -18,6 +18,25 @@
 
 namespace {
 
+// CLI11 reads --config as INI-like TOML and takes a string with no closing quote as the rest of the
+// line; toml++ reads the file first, so a syntax error stops the rig naming file, line and column.
+// Empty when there is no --config or the file is valid TOML.
+std::string config_syntax_error(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    std::string file;
+    if (arg == "--config" && i + 1 < argc) file = argv[i + 1];
+    if (arg.rfind("--config=", 0) == 0) file = arg.substr(9);
+    if (file.empty()) continue;
+    try {
+      (void)hil::rt::config::parse_file(file);
+    } catch (const hil::rt::ConfigError& e) {
+      return e.what();
+    }
+  }
+  return "";
+}
+
 int exit_code(hil::rig::RunEnd end, const hil::rig::RigOptions& opt) {
   switch (end) {
     case hil::rig::RunEnd::kFinished:
@@ -78,6 +97,10 @@ int main(int argc, char** argv) {
   // config/rig-example.toml.
   app.set_config("--config", "", "read options from this TOML file (keys: the long option names)");
   app.allow_config_extras(CLI::config_extras_mode::error);
+  if (const std::string error = config_syntax_error(argc, argv); !error.empty()) {
+    std::cerr << "hil-rig: " << error << "\n";
+    return hil::rt::kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

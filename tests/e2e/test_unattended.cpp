@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -97,6 +98,38 @@ TEST(Unattended, MonitorWithABadReportPathStopsAtStartUp) {
                                 "/no-such-dir/m.json: cannot open for writing: No such file or "
                                 "directory"))
       << log;
+}
+
+// CLI11 took `dut-cmd = "hil-fw --device {tty}` (no closing quote) as the rest of the line and
+// ran; the file is now read as TOML first.
+TEST(Unattended, RigConfigWithAnUnterminatedStringIsRefusedNamingLineAndColumn) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string config = dir + "/rig.toml";
+  {
+    std::FILE* f = std::fopen(config.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("duration = 1\ndut-cmd = \"hil-fw --device {tty}\n", f);
+    std::fclose(f);
+  }
+  Process rig({HIL_RIG, "--config", config, "--no-telemetry", "--link", "pty"}, dir + "/rig.log");
+  EXPECT_EQ(rig.wait(10s), 2);
+  const std::string log = hil::test::read_file(dir + "/rig.log");
+  EXPECT_TRUE(contains(log, config + ": line 2, column ")) << log;
+  EXPECT_TRUE(contains(log, "TOML syntax error")) << log;
+}
+
+// The example carried only install paths (@HIL_DATADIR@ -> /usr/local/...): the build tree has its
+// own copy with its paths, and it runs as it is.
+TEST(Unattended, RigExampleConfigRunsFromTheBuildTree) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process rig({HIL_RIG, "--config", HIL_BINARY_DIR "/config/rig-example.toml", "--rig-name",
+               "unattended-example", "--duration", "1", "--report-json", dir + "/rig.json"},
+              dir + "/rig.log");
+  EXPECT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  // The reference firmware the example names (build/bin/hil-fw) ran and answered.
+  const std::string report = hil::test::read_file(dir + "/rig.json");
+  EXPECT_TRUE(contains(report, "\"actuator_frames\"")) << report;
+  EXPECT_FALSE(contains(report, "\"actuator_frames\": 0,")) << report;
 }
 
 }  // namespace
