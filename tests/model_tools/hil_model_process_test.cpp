@@ -89,6 +89,11 @@ TEST(HilModelProcess, BadInputNamesTheOption) {
   const auto q = run("lqr --A \"0,1;1,0\" --B \"0;1\" --ts 0.01 --q 1,2,3");
   EXPECT_EQ(q.status, 2);
   EXPECT_NE(q.out.find("--q has 3 entries; allowed exactly 2"), std::string::npos) << q.out;
+  // Issue 15: B / 0 printed inf and nan (null in the JSON) and exited 0.
+  const auto z = run("linearize --plant rwp --input-scale 0 --json");
+  EXPECT_EQ(z.status, 2);
+  EXPECT_NE(z.out.find("--input-scale: '0' is not a number in (0, inf)"), std::string::npos)
+      << z.out;
 }
 
 TEST(HilModelProcess, DeprecatedPresetOptionStillWorksWithANote) {
