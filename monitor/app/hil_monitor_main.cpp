@@ -398,6 +398,8 @@ struct MonitorRun {
       }
       if (now_ns >= next_tick_ns) {
         print_second(now_ns);
+        // Whole rows reach the file once a second: a SIGKILL loses at most the last second.
+        if (outputs.recorder) outputs.recorder->flush();
         while (next_tick_ns <= now_ns) next_tick_ns += kSecondNs;
       }
     }

@@ -106,6 +106,7 @@ std::string CsvRecorder::part_name(const std::string& path, std::size_t n) {
 
 void CsvRecorder::open_next() {
   if (file_ != nullptr) {
+    flush();
     if (std::fclose(file_) != 0) {
       file_ = nullptr;
       fail("cannot close", files_.back());
@@ -115,7 +116,9 @@ void CsvRecorder::open_next() {
   const std::string name = part_name(path_, files_.size());
   file_ = std::fopen(name.c_str(), "w");
   if (file_ == nullptr) fail("cannot open", name);
-  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+  // stdio's own buffer would write a row split at its boundary; pending_ holds whole rows instead.
+  std::setvbuf(file_, nullptr, _IONBF, 0);
+  pending_.reserve(kPendingBytes);
   files_.push_back(name);
   file_bytes_ = 0;
   rows_in_file_ = 0;
@@ -123,11 +126,23 @@ void CsvRecorder::open_next() {
 }
 
 void CsvRecorder::write_line(const std::string& line) {
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() ||
-      std::fputc('\n', file_) == EOF) {
+  append(line);
+  append("\n");
+}
+
+void CsvRecorder::append(std::string_view bytes) {
+  if (pending_.size() + bytes.size() > pending_.capacity()) flush();
+  pending_.append(bytes);
+  file_bytes_ += bytes.size();
+}
+
+void CsvRecorder::flush() {
+  if (file_ == nullptr || pending_.empty()) return;
+  // One write of whole rows (the stream is unbuffered).
+  if (std::fwrite(pending_.data(), 1, pending_.size(), file_) != pending_.size()) {
     fail("cannot write", files_.back());
   }
-  file_bytes_ += line.size() + 1;
+  pending_.clear();
 }
 
 void CsvRecorder::start_file() {
@@ -186,8 +201,7 @@ void CsvRecorder::record(const ReceivedTelemetry& r) {
   fmt::memory_buffer b;  // inline storage: no heap per row
   format_row(r, gap_before, columns_, b);
   rotate_before(b.size());
-  if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) fail("cannot write", files_.back());
-  file_bytes_ += b.size();
+  append(std::string_view(b.data(), b.size()));
   ++rows_;
   ++rows_in_file_;
 }
@@ -195,6 +209,7 @@ void CsvRecorder::record(const ReceivedTelemetry& r) {
 void CsvRecorder::close() {
   if (file_ == nullptr) return;
   if (!file_started_) start_file();  // an empty recording still has its header
+  flush();
   std::FILE* f = std::exchange(file_, nullptr);
   if (std::fclose(f) != 0) fail("cannot write", files_.back());
 }

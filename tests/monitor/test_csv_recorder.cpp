@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -123,6 +124,37 @@ TEST_F(CsvRecorderTest, HeaderAndRowsWithColumnsInHeaderOrder) {
   EXPECT_EQ(col("duty0"), "0.125");
   EXPECT_EQ(col("dut_alive"), "1");
   EXPECT_EQ(col("end_of_run"), "0");
+}
+
+// What a SIGKILL leaves (issue 15): the file on disk holds whole rows only, and after flush() (once
+// a second in hil-monitor) every row so far. stdio's 1 MiB buffer used to write a row split at
+// its boundary, and nothing reached the disk until the buffer filled.
+TEST_F(CsvRecorderTest, TheFileOnDiskHoldsOnlyWholeRowsAndFlushWritesThemAll) {
+  const std::string path = (dir_ / "t.csv").string();
+  CsvRecorder rec(path, uint64_t{1} << 30);
+  const std::size_t header_cells = split(CsvRecorder::header()).size();
+  const auto check_whole_rows = [&](const char* when) {
+    SCOPED_TRACE(when);
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.empty()) return std::size_t{0};
+    EXPECT_EQ(text.back(), '\n') << "the file ends in half a row";
+    std::size_t rows = 0;
+    for (const auto& line : lines_of(path)) {
+      EXPECT_EQ(split(line).size(), header_cells) << line;
+      ++rows;
+    }
+    return rows - 1;  // the header
+  };
+  uint64_t seq = 0;
+  for (int chunk = 0; chunk < 20; ++chunk) {
+    for (int i = 0; i < 997; ++i) rec.record(sample("rigA", seq++));
+    check_whole_rows("while recording");
+  }
+  EXPECT_GT(check_whole_rows("before flush"), 0u) << "nothing reached the disk before a flush";
+  rec.flush();
+  EXPECT_EQ(check_whole_rows("after flush"), seq);
+  rec.close();
 }
 
 TEST_F(CsvRecorderTest, PositionalHeaderHasEveryChannel) {

@@ -42,6 +42,9 @@ class CsvRecorder {
 
   // Appends one row; rotates first if the row would not fit. Throws on write errors.
   void record(const ReceivedTelemetry& r);
+  // Writes the rows appended so far to the file (whole rows: the file never ends in half a row,
+  // so a SIGKILL loses at most the rows since the last flush). hil-monitor calls it once a second.
+  void flush();
   // Flushes and closes the current file; further record() calls throw.
   void close();
 
@@ -59,6 +62,8 @@ class CsvRecorder {
   void open_next();
   void start_file();  // the header (fixed on first use) and the known tables' comments
   void write_line(const std::string& line);
+  // Appends whole lines to pending_; writes pending_ first when they would not fit in it.
+  void append(std::string_view bytes);
   // Continues in a new part (header and comments written) if `bytes` more would not fit in this
   // one and it has rows; returns whether it did.
   bool rotate_before(std::size_t bytes);
@@ -66,7 +71,9 @@ class CsvRecorder {
   std::string path_;
   uint64_t max_bytes_;
   std::string rig_;
-  std::FILE* file_ = nullptr;
+  std::FILE* file_ = nullptr;  // unbuffered: pending_ is the buffer, written in whole rows
+  static constexpr std::size_t kPendingBytes = 256 * 1024;
+  std::string pending_;  // capacity kPendingBytes, reserved once
   bool file_started_ = false;
   uint64_t file_bytes_ = 0, rows_in_file_ = 0;
   uint64_t rows_ = 0, gap_events_ = 0, missing_ = 0, out_of_order_ = 0;
