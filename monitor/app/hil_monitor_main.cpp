@@ -16,6 +16,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -103,9 +104,10 @@ void add_options(CLI::App& app, Options& opt) {
       });
   app.add_option("--duration", opt.duration_s, "stop after S seconds; 0: until SIGINT/SIGTERM")
       ->check(seconds_in(0, 1e7));
-  app.add_flag("--exit-on-end-of-run", opt.exit_on_end_of_run,
-               "exit once every watched rig sent end_of_run, after --idle-timeout without "
-               "samples once some arrived, or after --start-timeout if none ever did");
+  app.add_flag(
+      "--exit-on-end-of-run", opt.exit_on_end_of_run,
+      "exit once every watched rig sent end_of_run or was lost, after --idle-timeout without "
+      "samples once some arrived, or after --start-timeout if none ever did");
   app.add_option("--idle-timeout", opt.idle_timeout_s,
                  "seconds without samples before exiting (with --exit-on-end-of-run)")
       ->check(seconds_in(0.001, 86400));
@@ -125,7 +127,9 @@ void add_options(CLI::App& app, Options& opt) {
                  "deadline checks (TOML, e.g. config/monitor-checks.toml): violations are printed "
                  "and published as events");
   app.add_flag("--check", opt.check,
-               "exit 3 if any check of --checks failed, 4 if nothing could be checked");
+               "exit 1 if any check of --checks failed, or a rig was lost, never ended its run or "
+               "shared its name with another (rig_alive, end_of_run, unique_rig_name); 3 if "
+               "nothing could be checked");
   app.add_option("--record", opt.record,
                  "write every telemetry sample to this CSV file (rotated: FILE, FILE.1, ...)");
   app.add_option("--record-max-bytes", opt.record_max_bytes,
@@ -216,11 +220,18 @@ int open_dds(const Options& opt, bool with_event_writer, DdsEndpoints& dds) {
 }
 
 // What the final report states about the run as a whole.
+// One verdict on a rig itself (MonitorRun::rig_checks).
+struct RigCheck {
+  std::string rig, check, text;
+  bool passed = true;
+};
+
 struct RunFigures {
   const char* ended_by = "signal";
   double elapsed_s = 0;
   double cpu_s = 0;
   uint64_t dds_lost = 0;
+  std::vector<RigCheck> rig_checks;
 };
 
 // One monitoring run: the receive loop (telemetry, the 1 Hz rig topics, checks, recording,
@@ -288,6 +299,15 @@ struct MonitorRun {
     statuses.clear();
     topics.take(statuses);
     for (const auto& st : statuses) directory.accept(st);
+    // After the statuses: a rig that wrote "stopped" and then exited is not lost.
+    directory.writers_gone(topics.take_gone_status_writers());
+    for (const auto& a : directory.take_alerts()) {
+      fmt::print("hil-monitor: {} [{}] {}\n",
+                 hil::monitor::view(a.kind) == std::string_view("rig_lost") ? "RIG LOST"
+                                                                            : "DUPLICATE RIG NAME",
+                 hil::monitor::view(a.rig_name), hil::monitor::view(a.text));
+      std::fflush(stdout);
+    }
     timing.clear();
     topics.take(timing);
     for (const auto& t : timing) {
@@ -342,6 +362,18 @@ struct MonitorRun {
     }
   }
 
+  // True when some watched rig was lost and every other one has ended its run.
+  bool all_ended_or_lost() const {
+    bool any_lost = false;
+    for (const auto& [name, stats] : monitor.rigs()) {
+      const auto it = directory.rigs().find(name);
+      const bool lost = it != directory.rigs().end() && it->second.lost_now();
+      if (!lost && !stats.end_of_run_seen()) return false;
+      any_lost = any_lost || lost;
+    }
+    return any_lost;
+  }
+
   // The second's summary lines (or the live table).
   void print_second(int64_t now_ns) {
     const auto windows = monitor.close_windows(now_ns);
@@ -387,6 +419,8 @@ struct MonitorRun {
           wait_for_rigs_stopped();
           return "end_of_run";
         }
+        // Every rig either ended or vanished (its liveliness lease ran out): nothing more comes.
+        if (all_ended_or_lost()) return "rig_lost";
         if (monitor.any_received() && now_ns - last_sample_ns >= idle_timeout_ns) {
           return "idle_timeout";
         }
@@ -433,6 +467,11 @@ struct MonitorRun {
           "events\n",
           name, r.status ? hil::monitor::view(r.status->state) : "unknown", r.timing_seq.received(),
           r.link_seq.received(), r.timing_seq.missing() + r.link_seq.missing(), r.events_total);
+      if (r.lost) text += fmt::format("    LOST: {}\n", r.lost_text);
+      if (r.duplicate_name) text += fmt::format("    DUPLICATE NAME: {}\n", r.duplicate_text);
+    }
+    for (const auto& c : f.rig_checks) {
+      if (!c.passed) text += fmt::format("  check {} [{}] FAILED: {}\n", c.check, c.rig, c.text);
     }
     if (outputs.checker) text += outputs.checker->report_text();
     if (const auto& recorder = outputs.recorder) {
@@ -449,6 +488,7 @@ struct MonitorRun {
     nlohmann::json j = monitor.report_json(f.ended_by, f.elapsed_s, f.dds_lost);
     j["rig_topics"] = directory.report_json();
     j["checks"] = outputs.checker ? outputs.checker->report_json() : nlohmann::json(nullptr);
+    j["rig_checks"] = rig_checks_json(f.rig_checks);
     j["recording"] = recording_json();
     j["cpu"] = {{"seconds", f.cpu_s},
                 {"percent_of_one_cpu", f.elapsed_s > 0 ? 100.0 * f.cpu_s / f.elapsed_s : 0.0}};
@@ -472,15 +512,56 @@ struct MonitorRun {
     return true;
   }
 
+  // The checks on the rigs themselves, judged whether or not --check is given: rig_alive (the
+  // rig was not lost), end_of_run (the monitor ran until the rig's end and saw it: judged when it
+  // stopped for --exit-on-end-of-run, not on --duration or a signal), unique_rig_name.
+  std::vector<RigCheck> rig_checks(const char* ended_by) const {
+    std::vector<RigCheck> out;
+    const bool run_over = opt.exit_on_end_of_run && std::string_view(ended_by) != "duration" &&
+                          std::string_view(ended_by) != "signal";
+    for (const auto& [name, r] : directory.rigs()) {
+      out.push_back({name, "rig_alive", r.lost ? r.lost_text : "", !r.lost});
+      out.push_back({name, "unique_rig_name", r.duplicate_text, !r.duplicate_name});
+    }
+    for (const auto& [name, stats] : monitor.rigs()) {
+      if (!run_over) break;
+      const bool ended = stats.end_of_run_seen();
+      out.push_back({name, "end_of_run",
+                     ended ? ""
+                           : fmt::format("rig '{}' never ended its run (monitor ended by {})", name,
+                                         ended_by),
+                     ended});
+    }
+    return out;
+  }
+
+  static nlohmann::json rig_checks_json(const std::vector<RigCheck>& checks) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& c : checks) {
+      a.push_back({{"rig", c.rig}, {"check", c.check}, {"passed", c.passed}, {"text", c.text}});
+    }
+    return a;
+  }
+
   // --exit-on-end-of-run without telemetry, then --check's verdict, over exit_code so far.
-  int verdict(int exit_code) const {
+  int verdict(int exit_code, const std::vector<RigCheck>& checks) const {
     if (opt.exit_on_end_of_run && !monitor.any_received()) {
       fmt::print(stderr, "hil-monitor: no telemetry received{}\n",
                  opt.rig.empty() ? std::string() : fmt::format(" from rig '{}'", opt.rig));
       exit_code = hil::rt::kExitPeerMissing;
     }
+    bool rig_check_failed = false;
+    for (const auto& c : checks) {
+      if (c.passed) continue;
+      rig_check_failed = true;
+      if (opt.check) fmt::print(stderr, "hil-monitor: --check: {} FAILED: {}\n", c.check, c.text);
+    }
     if (opt.check && exit_code == 0) {
-      if (outputs.checker->intervals_checked() == 0) {
+      if (rig_check_failed) {
+        // A named check failed: that decides even when no interval could be judged.
+        fmt::print(stderr, "hil-monitor: --check: checks FAILED\n");
+        exit_code = hil::rt::kExitFailed;
+      } else if (outputs.checker->intervals_checked() == 0) {
         fmt::print(stderr, "hil-monitor: --check: nothing was checked (no rig statistics)\n");
         exit_code = hil::rt::kExitNotJudged;
       } else if (outputs.checker->any_failed()) {
@@ -498,6 +579,7 @@ struct MonitorRun {
     f.elapsed_s = static_cast<double>(hil::rt::monotonic_ns() - start_ns) / 1e9;
     f.cpu_s = cpu_seconds() - cpu_start_s;
     f.dds_lost = dds.subscriber->dds_samples_lost();
+    f.rig_checks = rig_checks(ended_by);
     int exit_code = hil::rt::kExitOk;
     if (outputs.recorder && !close_recording()) exit_code = hil::rt::kExitRuntimeError;
     fmt::print("{}", report_text(f));
@@ -505,7 +587,7 @@ struct MonitorRun {
     if (outputs.report_file.is_open() && !write_report_json(f)) {
       exit_code = hil::rt::kExitRuntimeError;
     }
-    return verdict(exit_code);
+    return verdict(exit_code, f.rig_checks);
   }
 };
 

@@ -44,8 +44,11 @@ std::string render_live_view(const std::vector<std::pair<std::string, WindowSumm
     const WindowSummary& w = wit != by_rig.end() ? *wit->second : kNone;
     const auto rit = rigs.rigs().find(name);
     const RigInfo* r = rit != rigs.rigs().end() ? &rit->second : nullptr;
-    const std::string state =
+    // "lost": its status writer vanished without "stopped"; "dup": two rigs share the name.
+    std::string state =
         r != nullptr && r->status ? std::string(view(r->status->state)) : std::string("?");
+    if (r != nullptr && r->lost_now()) state = "lost";
+    if (r != nullptr && r->duplicate_name) state = "dup";
     const LinkStatisticsSample* l = r != nullptr && r->link ? &*r->link : nullptr;
     const TimingStatisticsSample* t = r != nullptr && r->timing ? &*r->timing : nullptr;
     std::string last_event = "-";

@@ -2,6 +2,10 @@
 
 #include <utility>
 
+#include <fmt/format.h>
+
+#include "hil/rt/clock.hpp"
+
 namespace hil::monitor {
 
 namespace {
@@ -47,14 +51,81 @@ RigInfo& RigDirectory::rig(std::string_view name) {
   return it->second;
 }
 
+bool RigInfo::lost_now() const {
+  if (!status) return false;
+  const auto it = instances.find(status->instance_id);
+  return it != instances.end() && it->second.gone && it->second.state != "stopped";
+}
+
+namespace {
+std::string describe(uint64_t id, const RigInstance& i) {
+  return fmt::format("instance {:016x} (host {}, pid {})", id, i.host, i.pid);
+}
+}  // namespace
+
+void RigDirectory::raise(RigInfo& r, std::string_view rig, const char* kind,
+                         const std::string& text) {
+  EventSample e;
+  set_fixed(e.rig_name, rig);
+  set_fixed(e.source, "monitor");
+  e.seq = alerts_.size();
+  e.time_ns = rt::monotonic_ns();
+  set_fixed(e.kind, kind);
+  set_fixed(e.check, std::string_view(kind) == std::string_view("rig_lost") ? "rig_alive"
+                                                                            : "unique_rig_name");
+  set_fixed(e.text, text);
+  ++r.events_total;
+  if (r.events.size() == kMaxEvents) r.events.erase(r.events.begin());
+  r.events.push_back(e);
+  alerts_.push_back(e);
+}
+
+std::vector<EventSample> RigDirectory::take_alerts() {
+  std::vector<EventSample> out;
+  out.swap(alerts_);
+  return out;
+}
+
 bool RigDirectory::accept(const RigStatusSample& s) {
   if (!watches(view(s.rig_name))) return ++ignored_, false;
-  RigInfo& r = rig(view(s.rig_name));
-  // A restarted rig begins again at seq 0: a new pid resets the accounting.
-  if (r.status && r.status->pid != s.pid) r.status_seq = SequenceTracker{};
+  const std::string_view name = view(s.rig_name);
+  RigInfo& r = rig(name);
+  // A restarted rig (a new instance) begins again at seq 0: the accounting restarts.
+  if (r.status && r.status->instance_id != s.instance_id) r.status_seq = SequenceTracker{};
   r.status_seq.observe(s.seq);
   r.status = s;
+  RigInstance& mine = r.instances[s.instance_id];
+  mine.writer_handle = s.writer_handle;
+  mine.state = std::string(view(s.state));
+  mine.host = std::string(view(s.host));
+  mine.pid = s.pid;
+  if (mine.state == "stopped" || r.duplicate_name) return true;
+  for (const auto& [id, other] : r.instances) {
+    if (id == s.instance_id || other.gone || other.state == "stopped") continue;
+    r.duplicate_name = true;
+    r.duplicate_text = fmt::format("two rigs named '{}' on this domain: {} and {}", name,
+                                   describe(id, other), describe(s.instance_id, mine));
+    raise(r, name, "duplicate_rig_name", r.duplicate_text);
+    break;
+  }
   return true;
+}
+
+void RigDirectory::writers_gone(const std::vector<uint64_t>& handles) {
+  for (const uint64_t h : handles) {
+    for (auto& [name, r] : rigs_) {
+      for (auto& [id, inst] : r.instances) {
+        if (inst.writer_handle != h || inst.gone) continue;
+        inst.gone = true;
+        if (inst.state == "stopped") continue;
+        r.lost = true;
+        r.lost_text = fmt::format(
+            "rig '{}' lost: {} stopped sending (no status for its liveliness lease) while {}", name,
+            describe(id, inst), inst.state);
+        raise(r, name, "rig_lost", r.lost_text);
+      }
+    }
+  }
 }
 
 bool RigDirectory::accept(const TimingStatisticsSample& s) {
@@ -150,6 +221,19 @@ nlohmann::json RigDirectory::report_json() const {
     for (const auto& [source, q] : r.event_seq) event_gaps += q.missing();
     j["event_missing"] = event_gaps;
     j["check_violations"] = r.check_violations;
+    j["lost"] = r.lost;
+    j["lost_text"] = r.lost_text;
+    j["duplicate_name"] = r.duplicate_name;
+    j["duplicate_text"] = r.duplicate_text;
+    nlohmann::json instances = nlohmann::json::array();
+    for (const auto& [id, inst] : r.instances) {
+      instances.push_back({{"instance_id", fmt::format("{:016x}", id)},
+                           {"host", inst.host},
+                           {"pid", inst.pid},
+                           {"state", inst.state},
+                           {"gone", inst.gone}});
+    }
+    j["instances"] = instances;
     rigs[name] = j;
   }
   return {{"rigs", rigs},

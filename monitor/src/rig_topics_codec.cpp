@@ -43,7 +43,7 @@ void copy_string(const char (&from)[M], std::array<char, M>& to) noexcept {
 #define HIL_EVENT_STRINGS(X) X(rig_name) X(source) X(kind) X(check) X(text)
 
 #define HIL_STATUS_FIELDS(X)                                                                  \
-  X(seq) X(rig_time_ns) X(pid) X(loop_rate_hz) X(sensor_rate_hz) X(telemetry_rate_hz)         \
+  X(seq) X(instance_id) X(rig_time_ns) X(pid) X(loop_rate_hz) X(sensor_rate_hz) X(telemetry_rate_hz)         \
   X(duration_s) X(rt_fully_granted)
 #define HIL_STATUS_STRINGS(X) \
   X(rig_name) X(state) X(host) X(plant) X(link) X(link_path) X(dut_command)

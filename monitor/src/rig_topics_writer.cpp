@@ -1,5 +1,7 @@
 #include "hil/monitor/rig_topics_writer.hpp"
 
+#include <array>
+#include <random>
 #include <utility>
 
 #include "rig_topics_codec.hpp"
@@ -10,9 +12,14 @@ namespace hil::monitor {
 namespace {
 
 dds_entity_t make_writer(dds_entity_t participant, const dds_topic_descriptor_t* type,
-                         const char* name, dds_durability_kind_t durability, int depth) {
+                         const char* name, dds_durability_kind_t durability, int depth,
+                         bool with_lease = false) {
   const dds_entity_t topic = detail::create_topic(participant, type, name);
   const detail::QosPtr qos = detail::make_reliable_qos(durability, depth);
+  if (with_lease) {
+    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC,
+                        detail::to_dds_duration(kRigLivelinessLease));
+  }
   const dds_entity_t w = dds_create_writer(participant, topic, qos.get(), nullptr);
   if (w < 0)
     detail::throw_dds_error((std::string("cannot create DDS writer for ") + name).c_str(), w);
@@ -35,15 +42,50 @@ RigTopicsWriter::RigTopicsWriter(int32_t participant, std::string rig_name, std:
   events_ = make_writer(participant, &hil_Event_desc, kEventTopicName,
                         DDS_DURABILITY_TRANSIENT_LOCAL, kEventHistoryDepth);
   status_ = make_writer(participant, &hil_RigStatus_desc, kStatusTopicName,
-                        DDS_DURABILITY_TRANSIENT_LOCAL, kStatusHistoryDepth);
+                        DDS_DURABILITY_TRANSIENT_LOCAL, kStatusHistoryDepth, true);
   ports_ = make_writer(participant, &hil_PortTable_desc, kPortsTopicName,
                        DDS_DURABILITY_TRANSIENT_LOCAL, kPortsHistoryDepth);
+  std::random_device entropy;
+  while (instance_id_ == 0)
+    instance_id_ = (static_cast<uint64_t>(entropy()) << 32) ^ static_cast<uint64_t>(entropy());
+  if (!rig_name_.empty()) {
+    const dds_entity_t topic =
+        detail::create_topic(participant, &hil_RigStatus_desc, kStatusTopicName);
+    const detail::QosPtr qos =
+        detail::make_reliable_qos(DDS_DURABILITY_TRANSIENT_LOCAL, kStatusReaderHistoryDepth);
+    status_reader_ = dds_create_reader(participant, topic, qos.get(), nullptr);
+    if (status_reader_ < 0)
+      detail::throw_dds_error("cannot create DDS reader for hil_rig_status", status_reader_);
+  }
 }
 
 RigTopicsWriter::~RigTopicsWriter() {
+  if (status_reader_ > 0) dds_delete(status_reader_);
   for (const dds_entity_t w : {ports_, status_, events_, link_, timing_}) {
     dds_wait_for_acks(w, DDS_SECS(1) / 4);
     dds_delete(w);
+  }
+}
+
+std::vector<RigStatusSample> RigTopicsWriter::take_name_collisions() {
+  std::vector<RigStatusSample> out;
+  if (status_reader_ <= 0) return out;
+  constexpr std::size_t kBatch = 8;
+  std::array<hil_RigStatus, kBatch> samples{};
+  std::array<void*, kBatch> pointers{};
+  std::array<dds_sample_info_t, kBatch> infos{};
+  for (std::size_t i = 0; i < kBatch; ++i) pointers[i] = &samples[i];
+  for (;;) {
+    const dds_return_t n = dds_take(status_reader_, pointers.data(), infos.data(), kBatch, kBatch);
+    if (n <= 0) return out;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      if (!infos[i].valid_data) continue;
+      RigStatusSample s;
+      from_dds(samples[i], s);
+      if (view(s.rig_name) != rig_name_ || s.instance_id == instance_id_) continue;
+      if (other_instances_.insert(s.instance_id).second) out.push_back(s);
+    }
+    if (static_cast<std::size_t>(n) < kBatch) return out;
   }
 }
 
@@ -78,6 +120,7 @@ bool RigTopicsWriter::publish(EventSample e) {
 }
 
 bool RigTopicsWriter::publish(RigStatusSample s) {
+  s.instance_id = instance_id_;
   return publish_numbered<hil_RigStatus>(s, status_seq_, status_);
 }
 

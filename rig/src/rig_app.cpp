@@ -288,6 +288,8 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
   auto report = make_report(run, wiring_->task().results(), loop.stats(), link_.link->stats(), tf,
                             pump_->events(), loop_config_);
   report["interrupted"] = end == RunEnd::kInterrupted;
+  // Other rig processes seen with this rig's name on the DDS domain (docs/monitor.md).
+  report["name_collisions"] = pump_->name_collisions();
   const rt::HeapFigures heap = rt::heap_figures();
   report["heap"] = {{"reserve_bytes", static_cast<uint64_t>(opt_.heap_reserve_mib) << 20},
                     {"heap_bytes", heap.heap_bytes},

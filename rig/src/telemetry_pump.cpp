@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "hil/rt/clock.hpp"
+
 namespace hil::rig {
 
 TelemetryPump::TelemetryPump(TelemetryQueue& telemetry, EventQueue& events,
@@ -107,6 +109,26 @@ void TelemetryPump::drain() {
   }
 }
 
+// Another rig process publishing status under this rig's name: both would be merged by every
+// monitor (the name is the DDS key). Warned here, on the other rig, and at the monitors, whose
+// checks refuse the run (unique_rig_name, docs/monitor.md).
+void TelemetryPump::check_name_collisions() {
+  for (const auto& other : rig_topics_->take_name_collisions()) {
+    const std::string text = fmt::format(
+        "another rig named '{}' is on this DDS domain: host {}, pid {}, instance {:016x} "
+        "(this rig: instance {:016x}); monitors cannot tell the two apart",
+        monitor::view(other.rig_name), monitor::view(other.host), other.pid, other.instance_id,
+        rig_topics_->instance_id());
+    spdlog::warn("{}", text);
+    ++name_collisions_;
+    monitor::EventSample e;
+    e.time_ns = rt::monotonic_ns();
+    monitor::set_fixed(e.kind, "duplicate_rig_name");
+    monitor::set_fixed(e.text, text);
+    rig_topics_->publish(e);
+  }
+}
+
 void TelemetryPump::run() {
   // The port table first: a monitor names the columns of the run's first samples with it.
   if (rig_topics_ != nullptr && ports_) {
@@ -114,8 +136,13 @@ void TelemetryPump::run() {
   }
   // Polling at 1 ms keeps at most ~10 samples in the queue at 10 kHz, far below its capacity,
   // and keeps the loop thread free of any wake-up signalling (a futex would be a lock).
+  auto next_collision_check = std::chrono::steady_clock::now();
   while (!stop_.load()) {
     drain();
+    if (rig_topics_ != nullptr && std::chrono::steady_clock::now() >= next_collision_check) {
+      check_name_collisions();
+      next_collision_check += kCollisionCheckPeriod;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   drain();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -28,6 +29,17 @@ inline constexpr int kStatisticsHistoryDepth = 100;
 inline constexpr int kEventHistoryDepth = 100;
 // Reliable, transient-local, keep-last 1: the rig's current state for monitors started after it.
 inline constexpr int kStatusHistoryDepth = 1;
+// A reader of hil_rig_status keeps more: two rigs with one name write the same instance, and a
+// monitor must see both statuses even when they arrive together (duplicate detection).
+inline constexpr int kStatusReaderHistoryDepth = 16;
+
+// The liveliness lease of the rig's status writer (automatic liveliness: Cyclone's own threads
+// assert it, the rig's loop and publisher threads do nothing for it). A rig that sends nothing for
+// this long (SIGKILL, crash, power, network) is "lost" at every monitor: its writer is reported
+// not alive, within about the lease plus the monitor's 50 ms polling. Short enough for a CI
+// verdict in seconds, long enough that a loaded host does not lose a live rig (Cyclone's threads
+// renew it several times per lease). docs/monitor.md "Lost rigs".
+inline constexpr std::chrono::milliseconds kRigLivelinessLease{2000};
 
 // A NUL-terminated string of at most N characters (an IDL string<N>).
 template <std::size_t N>
@@ -90,6 +102,7 @@ struct EventSample {
 struct RigStatusSample {
   RigName rig_name{};
   uint64_t seq = 0;
+  uint64_t instance_id = 0;  // set by the writer (RigTopicsWriter::instance_id())
   int64_t rig_time_ns = 0;
   FixedString<15> state{};  // "starting", "running", "stopped"
   FixedString<63> host{};
@@ -100,6 +113,8 @@ struct RigStatusSample {
   FixedString<159> dut_command{};
   double loop_rate_hz = 0, sensor_rate_hz = 0, telemetry_rate_hz = 0, duration_s = 0;
   bool rt_fully_granted = false;
+  // Not on the wire: the DDS publication handle of the writer, filled in by RigTopicsReader.
+  uint64_t writer_handle = 0;
 };
 
 static_assert(std::is_trivially_copyable_v<TimingStatisticsSample>);

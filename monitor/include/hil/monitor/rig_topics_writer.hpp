@@ -5,7 +5,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "hil/monitor/port_table.hpp"
 #include "hil/monitor/rig_topics.hpp"
@@ -33,6 +35,13 @@ class RigTopicsWriter {
   bool publish(RigStatusSample s);
   bool publish(PortTableSample t);  // topic hil_ports (port_table.hpp)
 
+  // This process's random, non-zero instance id, put into every status sample.
+  uint64_t instance_id() const { return instance_id_; }
+  // Other rig instances with this writer's rig name on the domain (their status samples, each
+  // instance once, the first time it is seen). Empty for a writer without a rig name (the
+  // monitor's). Never blocks; not RT-safe (dds_take): the rig's publisher thread calls it.
+  std::vector<RigStatusSample> take_name_collisions();
+
   uint64_t errors() const { return errors_.load(std::memory_order_relaxed); }
   uint64_t events_published() const { return event_seq_.load(std::memory_order_relaxed); }
 
@@ -43,6 +52,9 @@ class RigTopicsWriter {
   bool publish_numbered(Sample s, std::atomic<uint64_t>& seq, int32_t writer);
 
   std::string rig_name_, source_;
+  uint64_t instance_id_ = 0;
+  int32_t status_reader_ = 0;           // hil_rig_status, for take_name_collisions()
+  std::set<uint64_t> other_instances_;  // already reported by take_name_collisions()
   int32_t timing_ = 0, link_ = 0, events_ = 0, status_ = 0, ports_ = 0;  // dds_entity_t writers
   std::atomic<uint64_t> timing_seq_{0}, link_seq_{0}, event_seq_{0}, status_seq_{0}, ports_seq_{0};
   std::atomic<uint64_t> errors_{0};

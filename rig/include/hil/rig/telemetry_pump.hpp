@@ -2,6 +2,7 @@
 // Non-RT thread that drains the loop's telemetry queue into DDS, and the event queue into the log.
 // It is the only consumer of both queues; the loop thread is the only producer.
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,11 +48,16 @@ class TelemetryPump {
   void stop();
 
   uint64_t samples_drained() const { return drained_.load(); }
+  // Other rig instances seen with this rig's name (warned and published as duplicate_rig_name).
+  uint64_t name_collisions() const { return name_collisions_.load(); }
+  // How often the thread looks for them on hil_rig_status.
+  static constexpr std::chrono::milliseconds kCollisionCheckPeriod{500};
   const RigEventLog& events() const { return events_log_; }  // after stop()
 
  private:
   void run();
   void drain();
+  void check_name_collisions();
 
   TelemetryQueue& telemetry_;
   EventQueue& events_;
@@ -68,6 +74,7 @@ class TelemetryPump {
   std::atomic<uint64_t> timing_snapshots_{0};
   RigEventLog events_log_;  // bounded: first and last events, counts per kind
   std::atomic<uint64_t> drained_{0};
+  std::atomic<uint64_t> name_collisions_{0};
   std::atomic<bool> stop_{false};
   int fifo_priority_ = 0;
   std::thread thread_;
