@@ -418,6 +418,123 @@ TEST(MonitorE2E, SigkillMonitorMidRunAndRestartDoNotDisturbTheRigEarlyAndLateMon
   std::filesystem::remove_all(dir);
 }
 
+// ---- A rig that vanishes, and two rigs with one name (issue 15) ----
+
+// The checks of write_checks() without the DUT sections: these tests judge the rigs themselves.
+std::string write_loop_checks(const std::string& dir) {
+  const std::string path = dir + "/loop-checks.toml";
+  std::ofstream(path) << "[checks]\ngrace_s = 1.0\n[loop]\nmax_overruns_per_s = 100000\n";
+  return path;
+}
+
+std::vector<std::string> rig_argv(const std::string& dir, const std::string& rig,
+                                  const std::string& tag, double duration_s) {
+  return {HIL_RIG,
+          "--rig-name",
+          rig,
+          "--link",
+          "pty",
+          "--dut-cmd",
+          std::string(HIL_FW) + " --link {tty}",
+          "--duration",
+          std::to_string(duration_s),
+          "--dds-config",
+          kDdsConfig,
+          "--wait-for-monitor",
+          "20",
+          "--quiet",
+          "--report-json",
+          dir + "/" + tag + ".json"};
+}
+
+std::vector<std::string> checking_monitor_argv(const std::string& dir, const std::string& rig) {
+  // --idle-timeout far above the lease: the monitor must end through the lease, not through it.
+  return {HIL_MONITOR,
+          "--dds-config",
+          kDdsConfig,
+          "--rig",
+          rig,
+          "--exit-on-end-of-run",
+          "--idle-timeout",
+          "30",
+          "--quiet",
+          "--checks",
+          write_loop_checks(dir),
+          "--check",
+          "--report-json",
+          dir + "/monitor.json"};
+}
+
+bool failed_rig_check(const json& m, const std::string& rig, const std::string& check) {
+  for (const auto& c : m["rig_checks"]) {
+    if (c["rig"] == rig && c["check"] == check && !c["passed"].get<bool>()) return true;
+  }
+  return false;
+}
+
+// SIGKILL of the rig mid-run: its status writer's liveliness lease (2 s) runs out, the monitor
+// reports the rig lost (event, report) and --check fails on rig_alive and end_of_run, within a
+// few seconds and long before its idle timeout (30 s).
+TEST(MonitorE2E, SigkilledRigIsReportedLostAndFailsCheckWithinTheLease) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("mlost");
+  Process monitor(checking_monitor_argv(dir, rig), dir + "/monitor.log");
+  Process r(rig_argv(dir, rig, "rig", 30), dir + "/rig.log");
+  // Under way: the monitor has judged a few intervals (1 s grace, 1 Hz statistics).
+  std::this_thread::sleep_for(5s);
+  ASSERT_TRUE(r.running()) << read_file(dir + "/rig.log");
+  r.signal(SIGKILL);
+  const int64_t kill_ns = monotonic_ns();
+  EXPECT_EQ(r.wait(5s), 128 + SIGKILL);
+  const int rc = monitor.wait(15s);
+  const double detect_s = static_cast<double>(monotonic_ns() - kill_ns) / 1e9;
+  const std::string log = read_file(dir + "/monitor.log");
+  SCOPED_TRACE(log);
+  EXPECT_EQ(rc, 1);
+  EXPECT_LT(detect_s, 8.0);  // lease 2 s + polling; the idle timeout would be 30 s
+  std::printf("rig lost reported %.2f s after the SIGKILL\n", detect_s);
+  EXPECT_NE(log.find("RIG LOST [" + rig + "]"), std::string::npos);
+  EXPECT_NE(log.find("rig_alive FAILED"), std::string::npos);
+  const json m = load_json(dir + "/monitor.json");
+  EXPECT_EQ(m["ended_by"], "rig_lost") << m.dump(2);
+  const json& info = m["rig_topics"]["rigs"][rig];
+  EXPECT_TRUE(info["lost"].get<bool>()) << info.dump(2);
+  EXPECT_EQ(events_of(m, rig, "rig_lost").size(), 1u);
+  EXPECT_TRUE(failed_rig_check(m, rig, "rig_alive")) << m["rig_checks"].dump(2);
+  EXPECT_TRUE(failed_rig_check(m, rig, "end_of_run")) << m["rig_checks"].dump(2);
+  std::filesystem::remove_all(dir);
+}
+
+// Two rigs with one --rig-name on one domain: both warn naming the other's instance, the monitor
+// warns and --check fails on unique_rig_name.
+TEST(MonitorE2E, TwoRigsWithOneNameBothWarnAndTheMonitorRefusesTheRun) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique("mdup");
+  Process monitor(checking_monitor_argv(dir, rig), dir + "/monitor.log");
+  Process a(rig_argv(dir, rig, "rig-a", 5), dir + "/rig-a.log");
+  Process b(rig_argv(dir, rig, "rig-b", 5), dir + "/rig-b.log");
+  EXPECT_EQ(a.wait(40s), 0) << read_file(dir + "/rig-a.log");
+  EXPECT_EQ(b.wait(40s), 0) << read_file(dir + "/rig-b.log");
+  const int rc = monitor.wait(20s);
+  const std::string log = read_file(dir + "/monitor.log");
+  SCOPED_TRACE(log);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(log.find("DUPLICATE RIG NAME [" + rig + "]"), std::string::npos);
+  EXPECT_NE(log.find("unique_rig_name FAILED"), std::string::npos);
+  for (const char* tag : {"rig-a", "rig-b"}) {
+    EXPECT_NE(read_file(dir + "/" + tag + ".log").find("another rig named '" + rig + "'"),
+              std::string::npos)
+        << tag;
+    EXPECT_EQ(load_json(dir + "/" + tag + ".json")["name_collisions"].get<uint64_t>(), 1u) << tag;
+  }
+  const json m = load_json(dir + "/monitor.json");
+  const json& info = m["rig_topics"]["rigs"][rig];
+  EXPECT_TRUE(info["duplicate_name"].get<bool>()) << info.dump(2);
+  EXPECT_EQ(info["instances"].size(), 2u);
+  EXPECT_TRUE(failed_rig_check(m, rig, "unique_rig_name")) << m["rig_checks"].dump(2);
+  std::filesystem::remove_all(dir);
+}
+
 // ---- Two rigs in two network namespaces, one monitor in a third, joined by a bridge ----
 
 struct CommandResult {

@@ -125,4 +125,50 @@ TEST(LiveView, OneRowPerRigWithStateStatisticsAndLastEvent) {
   EXPECT_EQ(hil::monitor::render_live_view({}, d, 1.0, true).rfind("\x1b[H\x1b[2J", 0), 0u);
 }
 
+// Status samples of rig instances (RigStatus.instance_id) from their status writers.
+RigStatusSample status(const char* rig, uint64_t instance, uint64_t writer, const char* state) {
+  RigStatusSample s;
+  set_fixed(s.rig_name, rig);
+  s.instance_id = instance;
+  s.writer_handle = writer;
+  s.pid = static_cast<int32_t>(instance);
+  set_fixed(s.state, state);
+  return s;
+}
+
+TEST(RigDirectory, AWriterGoneWhileRunningIsLostOneGoneAfterStoppedIsNot) {
+  RigDirectory d;
+  d.accept(status("a", 1, 11, "running"));
+  d.accept(status("b", 2, 22, "running"));
+  d.accept(status("b", 2, 22, "stopped"));
+  d.writers_gone({11, 22});
+  EXPECT_TRUE(d.rigs().at("a").lost);
+  EXPECT_TRUE(d.rigs().at("a").lost_now());
+  EXPECT_FALSE(d.rigs().at("b").lost);
+  const auto alerts = d.take_alerts();
+  ASSERT_EQ(alerts.size(), 1u);
+  EXPECT_EQ(hil::monitor::view(alerts[0].kind), "rig_lost");
+  EXPECT_EQ(d.rigs().at("a").events.back().kind, alerts[0].kind);
+  EXPECT_TRUE(d.report_json()["rigs"]["a"]["lost"].get<bool>());
+  // The live view says so.
+  const std::string table = hil::monitor::render_live_view({}, d, 1, false);
+  EXPECT_NE(table.find("lost"), std::string::npos) << table;
+}
+
+TEST(RigDirectory, TwoRunningInstancesOfOneNameAreADuplicateARestartIsNot) {
+  RigDirectory d;
+  d.accept(status("a", 1, 11, "running"));
+  d.accept(status("a", 1, 11, "stopped"));
+  d.accept(status("a", 2, 12, "running"));  // restarted after a normal stop
+  EXPECT_FALSE(d.rigs().at("a").duplicate_name);
+  d.accept(status("a", 3, 13, "running"));  // a second rig with the same name
+  EXPECT_TRUE(d.rigs().at("a").duplicate_name);
+  EXPECT_NE(d.rigs().at("a").duplicate_text.find("0000000000000002"), std::string::npos)
+      << d.rigs().at("a").duplicate_text;
+  const auto alerts = d.take_alerts();
+  ASSERT_EQ(alerts.size(), 1u);
+  EXPECT_EQ(hil::monitor::view(alerts[0].kind), "duplicate_rig_name");
+  EXPECT_EQ(d.report_json()["rigs"]["a"]["instances"].size(), 3u);
+}
+
 }  // namespace
