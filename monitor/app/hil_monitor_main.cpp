@@ -3,7 +3,8 @@
 // table, --live), evaluates the deadline checks of --checks FILE, records telemetry as CSV
 // (--record) and writes a final report (text on stdout, JSON with --report-json). docs/monitor.md.
 //
-// Exit codes (hil/rt/exit_codes.hpp): 0 normal; 1 --check and a check failed; 2 bad option,
+// Exit codes (hil/rt/exit_codes.hpp): 0 normal; 1 --check and a check failed (a deadline check,
+// or rig_alive / end_of_run / unique_rig_name: docs/monitor.md "Rig checks"); 2 bad option,
 // --dds-config or --checks file, or DDS setup error; 3 --check and nothing was checked (no
 // statistics received); 5 --exit-on-end-of-run given and no sample received; 6 the report or the
 // recording could not be written, or a DDS error during the run.
