@@ -99,6 +99,10 @@ TEST(RigTopicsRoundTrip, EveryFieldOfEveryTopicAndLateJoinersGetStatusAndEvents)
   EXPECT_EQ(view(s.state), "running");
   EXPECT_EQ(view(s.host), "host-x");
   EXPECT_EQ(s.pid, 4242);
+  // The writer's random instance id (duplicate rig names) and the writer's handle (lost rigs).
+  EXPECT_NE(s.instance_id, 0u);
+  EXPECT_EQ(s.instance_id, writer.instance_id());
+  EXPECT_NE(s.writer_handle, 0u);
   EXPECT_EQ(view(s.plant), "rwp");
   EXPECT_EQ(view(s.link), "pty");
   EXPECT_EQ(view(s.link_path), "/dev/pts/9");
