@@ -297,11 +297,13 @@ struct MonitorRun {
     hil::monitor::RigTopicsReader& topics = *dds.topics;
     const auto& checker = outputs.checker;
     poll_ports();
+    // The gone writers before the statuses, applied after them: a rig that wrote "stopped" and
+    // then exited is not lost (its "stopped" arrived before its writer went, so it is taken here).
+    const std::vector<uint64_t> gone = topics.take_gone_status_writers();
     statuses.clear();
     topics.take(statuses);
     for (const auto& st : statuses) directory.accept(st);
-    // After the statuses: a rig that wrote "stopped" and then exited is not lost.
-    directory.writers_gone(topics.take_gone_status_writers());
+    directory.writers_gone(gone);
     for (const auto& a : directory.take_alerts()) {
       fmt::print("hil-monitor: {} [{}] {}\n",
                  hil::monitor::view(a.kind) == std::string_view("rig_lost") ? "RIG LOST"
