@@ -13,8 +13,8 @@ hil_warnings(test_e2e_closed_loop)
 gtest_discover_tests(test_e2e_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
 # hil-monitor end to end: 30 s streams at 1 and 10 kHz, deadline checks against faulty firmware,
-# SIGKILL/restart of the monitor, two rigs in network namespaces (needs root, else skipped).
-# About 2.5 min; label "long". RUN_SERIAL: the 10 kHz stream must not compete with parallel tests.
+# SIGKILL/restart of the monitor, two rigs in network namespaces (needs root, else skipped), a
+# SIGKILLed rig reported lost, two rigs with one name refused. About 2.7 min; label "long". RUN_SERIAL: the 10 kHz stream must not compete with parallel tests.
 add_executable(test_e2e_monitor test_monitor_e2e.cpp)
 target_link_libraries(test_e2e_monitor PRIVATE hil_test_process hil_rt nlohmann_json::nlohmann_json
   GTest::gtest_main)

@@ -2,8 +2,9 @@
 // no telemetry gaps over 30 s at 1 kHz and 10 kHz, deadline checks that catch a late and a
 // period-skipping firmware and pass a clean one, a monitor killed with SIGKILL and restarted, a
 // monitor started before and one after the rig, and two rigs in two network namespaces seen by
-// one monitor. Every rig name carries the test's pid: other rigs (a soak run, parallel tests)
-// share DDS domain 0.
+// one monitor, a SIGKILLed rig reported lost within its liveliness lease, and two rigs with one
+// name warned about on both sides and refused by the monitor's --check. Every rig name carries the
+// test's pid: other rigs (a soak run, parallel tests) share DDS domain 0.
 #include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
