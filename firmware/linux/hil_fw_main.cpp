@@ -149,6 +149,21 @@ class FirmwareLoop final : public hil::link::FrameHandler {
           std::fprintf(stderr, "hil-fw: --exit-after %.3f s reached, exiting\n", opt_.exit_after_s);
         return 0;
       }
+      // Everything that arrived first, so each control period runs on the newest sensor frame
+      // (docs/protocol.md, timing): after a stall (the process stopped, a slow host) the backlog
+      // is read in one go and superseded frames are counted, not answered one by one.
+      // A stall of several control periods (the process was stopped, the host starved it): the
+      // estimator's differences would span the whole stall as if it were one period and kick the
+      // plant; it restarts from the newest frame instead.
+      if (!sensor_trigger_ && now_ns - next_tick_ns_ > kStallPeriods * period_ns_) {
+        controller_.reset();
+        ++stalls_;
+      }
+      drain_input();
+      if (sensor_trigger_pending_) {
+        sensor_trigger_pending_ = false;
+        send_output();
+      }
       if (now_ns >= next_tick_ns_) on_timer_tick(now_ns);
       if (now_ns >= next_heartbeat_ns_) send_heartbeat(now_ns);
       if (rig_silent(now_ns)) {
@@ -158,16 +173,19 @@ class FirmwareLoop final : public hil::link::FrameHandler {
       }
       report_hang_up();
       wait_for_input();
-      link_.receive(*this);
     }
     return 0;
   }
+
+  // Sensor frames that a newer one replaced before a control period used them.
+  uint64_t superseded_sensor_frames() const noexcept { return superseded_; }
+  uint64_t stalls() const noexcept { return stalls_; }
 
   void on_frame(const hil::link::Frame& frame, int64_t) noexcept override {
     hil::link::visit_frame(frame, hil::link::Overloaded{
                                       [&](const hil::link::SensorFrame& s) { on_sensor(s); },
                                       [](const hil::link::ActuatorFrame&) {},
-                                      [](const hil::link::Heartbeat&) {},
+                                      [&](const hil::link::Heartbeat& hb) { on_heartbeat(hb); },
                                   });
     last_rig_frame_ns_ = hil::rt::monotonic_ns();
   }
@@ -183,6 +201,38 @@ class FirmwareLoop final : public hil::link::FrameHandler {
            now_ns - last_rig_frame_ns_ > static_cast<int64_t>(opt_.rig_timeout_s * 1e9);
   }
 
+  // Reads until nothing more is waiting (bounded: kMaxDrainReads receive calls of at most 4 KiB).
+  void drain_input() {
+    for (int i = 0; i < kMaxDrainReads; ++i) {
+      if (link_.receive(*this) == 0) break;
+    }
+  }
+
+  // The rig's heartbeat (docs/protocol.md, section 5.3): our own role means the link is looped
+  // back; the rig's uptime going backwards means the rig restarted. Both are reported once per
+  // occurrence on stderr; the controller carries on with the sensor frames it gets.
+  void on_heartbeat(const hil::link::Heartbeat& hb) {
+    if (hb.role == hil::link::Role::kDut) {
+      if (!looped_back_reported_ && !opt_.quiet) {
+        std::fprintf(stderr,
+                     "hil-fw: a heartbeat with the DUT role: the link is looped back or wired "
+                     "to another DUT\n");
+      }
+      looped_back_reported_ = true;
+      return;
+    }
+    const auto back = static_cast<int32_t>(rig_uptime_ms_ - hb.uptime_ms);
+    if (have_rig_uptime_ && back > kRigRestartToleranceMs) {
+      ++rig_restarts_;
+      if (!opt_.quiet) {
+        std::fprintf(stderr, "hil-fw: the rig restarted (its uptime went from %.3f s to %.3f s)\n",
+                     rig_uptime_ms_ / 1e3, hb.uptime_ms / 1e3);
+      }
+    }
+    have_rig_uptime_ = true;
+    rig_uptime_ms_ = hb.uptime_ms;
+  }
+
   void on_timer_tick(int64_t now_ns) {
     if (!sensor_trigger_ && controller_.has_sensor()) send_output();
     // Keep the phase of the control timer, like a hardware timer interrupt would.
@@ -190,11 +240,16 @@ class FirmwareLoop final : public hil::link::FrameHandler {
     while (next_tick_ns_ <= now_ns);
   }
 
+  // The controller keeps the newest codes; an output is computed only after the input is drained
+  // (the timer tick, or the sensor trigger once per drain), so a frame that a newer one replaces
+  // first is never answered.
   void on_sensor(const hil::link::SensorFrame& s) {
+    if (unused_sensor_) ++superseded_;
+    unused_sensor_ = true;
     controller_.on_sensor(s.seq, std::span<const int32_t>(s.counts.data(), s.channel_count));
     if (controller_.has_sensor() && sensor_trigger_ &&
         s.seq % opt_.sensor_frames_per_control == 0) {
-      send_output();
+      sensor_trigger_pending_ = true;
     }
   }
 
@@ -210,6 +265,7 @@ class FirmwareLoop final : public hil::link::FrameHandler {
     // After compute(): the seq of the frame this duty acted on (read before, it named the
     // previous period's frame and the rig measured a period too much).
     a.sensor_seq = controller_.sensor_seq_used();
+    unused_sensor_ = false;
     a.channel_count = static_cast<uint8_t>(n);
     for (std::size_t i = 0; i < n; ++i) a.duty_q15[i] = hil::link::duty_to_q15(duty[i]);
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
@@ -254,6 +310,9 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   }
 
   static constexpr int64_t kHeartbeatPeriodNs = 100'000'000;
+  static constexpr int kMaxDrainReads = 16;
+  static constexpr int64_t kStallPeriods = 2;  // 64 KiB: more than a pty holds
+  static constexpr int32_t kRigRestartToleranceMs = 250;
   const Options& opt_;
   hil::link::OpenLink& open_;
   hil::link::DutLink& link_;
@@ -271,6 +330,14 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   uint32_t hb_seq_ = 0;
   uint64_t periods_ = 0;  // control periods so far (for --skip-every)
   bool rig_lost_reported_ = false;
+  bool sensor_trigger_pending_ = false;
+  bool unused_sensor_ = false;  // a sensor frame arrived that no output used yet
+  uint64_t superseded_ = 0;
+  bool looped_back_reported_ = false;
+  bool have_rig_uptime_ = false;
+  uint32_t rig_uptime_ms_ = 0;
+  uint64_t rig_restarts_ = 0;
+  uint64_t stalls_ = 0;  // controller restarts after a stall
 };
 
 int run(const Options& opt, hil::rt::StopSignals& stop) {
@@ -279,7 +346,16 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
   const PlantController pc = make_plant_controller(opt);
   hil::link::OpenLink open = hil::link::make_link(opt.link);
   FirmwareLoop loop(opt, open, pc);
-  return loop.run(stop);
+  const int rc = loop.run(stop);
+  if (!opt.quiet && loop.superseded_sensor_frames() > 0) {
+    std::fprintf(stderr, "hil-fw: %llu sensor frames superseded by a newer one before use\n",
+                 static_cast<unsigned long long>(loop.superseded_sensor_frames()));
+  }
+  if (!opt.quiet && loop.stalls() > 0) {
+    std::fprintf(stderr, "hil-fw: the controller restarted after %llu stalls of its timer\n",
+                 static_cast<unsigned long long>(loop.stalls()));
+  }
+  return rc;
 }
 
 void add_options(CLI::App& app, Options& opt) {

@@ -48,7 +48,7 @@ class CartPendulumController final : public SingleDutyController {
   // One control period: the saturated servo reference.
   double update() noexcept override;
   const CartPendulumEstimate& estimate() const noexcept { return est_; }
-  void reset() noexcept;
+  void reset() noexcept override;
 
  private:
   CartPendulumControllerConfig cfg_;

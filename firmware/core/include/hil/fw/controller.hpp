@@ -28,6 +28,10 @@ class Controller {
   // One control period: writes min(duty.size(), actuator_count()) duties in [-1, 1] and returns
   // that count.
   virtual std::size_t compute(std::span<double> duty) noexcept = 0;
+  // Forgets the estimator's history and the sensor codes (as at start-up). The caller restarts
+  // the controller after a stall of several control periods: the estimators difference
+  // consecutive samples as if one period lay between them.
+  virtual void reset() noexcept = 0;
 
  protected:
   Controller() = default;

@@ -38,7 +38,7 @@ class RobotBalanceController final : public SingleDutyController {
   double update() noexcept override;
   double angle_rad() const noexcept { return filter_.angle_rad(); }
   double voltage_command_V() const noexcept { return voltage_V_; }
-  void reset() noexcept;
+  void reset() noexcept override;
 
  private:
   RobotBalanceControllerConfig cfg_;

@@ -53,7 +53,7 @@ class RwpLqrController final : public SingleDutyController {
   double update() noexcept override;
 
   const RwpEstimate& estimate() const noexcept { return est_; }
-  void reset() noexcept;
+  void reset() noexcept override;
 
  private:
   RwpControllerConfig cfg_;
