@@ -84,6 +84,10 @@ class OnePeriodLate final : public fw::Controller {
     duty[0] = out;
     return 1;
   }
+  void reset() noexcept override {
+    inner_->reset();
+    pending_ = 0.0;
+  }
 
  private:
   std::unique_ptr<fw::Controller> inner_;
