@@ -71,6 +71,14 @@ int run(const hil::rig::RigOptions& opt) {
         "the DUT was built for another plant or port table (dut_wrong_plant): run failed");
     return hil::rt::kExitFailed;
   }
+  if (report["dut_peer"]["looped_back"].get<bool>()) {
+    spdlog::error("the rig heard its own heartbeats (link_looped_back): run failed");
+    return hil::rt::kExitFailed;
+  }
+  if (report["dut_peer"]["second_peer"].get<bool>()) {
+    spdlog::error("two DUTs answered on one link (dut_second_peer): run failed");
+    return hil::rt::kExitFailed;
+  }
   return exit_code(end, opt);
 }
 

@@ -300,6 +300,14 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
                          {"dut_port_table_hash", r.dut_port_table_hash},
                          {"refused_actuator_frames", r.refused_actuator_frames},
                          {"refused", pump_->events().count(RigEventKind::kDutWrongPlant) > 0}};
+  // Who is on the link (docs/protocol.md, heartbeat): the rig itself (looped back), a restarted
+  // DUT, two DUTs. A looped-back link or a second DUT fails the run.
+  const auto& ev = pump_->events();
+  report["dut_peer"] = {{"looped_back", ev.count(RigEventKind::kLinkLoopedBack) > 0},
+                        {"second_peer", ev.count(RigEventKind::kDutSecondPeer) > 0},
+                        {"restarts", ev.count(RigEventKind::kDutRestarted)},
+                        {"uptime_sequences", r.dut_uptime_sequences},
+                        {"own_role_heartbeats", r.own_role_heartbeats}};
   if (link_.can != nullptr) {
     if (link_.can_log) link_.can_log->close();
     report["can"] = can_report_json(opt_, link_.can->can_stats(), link_.can_log.get());

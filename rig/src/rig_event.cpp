@@ -22,6 +22,12 @@ const char* to_string(RigEventKind kind) {
       return "dut_wait_timed_out";
     case RigEventKind::kDutWrongPlant:
       return "dut_wrong_plant";
+    case RigEventKind::kLinkLoopedBack:
+      return "link_looped_back";
+    case RigEventKind::kDutRestarted:
+      return "dut_restarted";
+    case RigEventKind::kDutSecondPeer:
+      return "dut_second_peer";
   }
   return "unknown";
 }
@@ -36,6 +42,23 @@ std::string describe(const RigEvent& ev) {
         ": the DUT declares plant id {} with port table {:#010x}, not this rig's plant; its "
         "actuator frames are refused (docs/protocol.md, heartbeat)",
         v >> 32, static_cast<uint32_t>(v));
+  } else if (ev.kind == RigEventKind::kLinkLoopedBack) {
+    s += fmt::format(
+        ": a heartbeat with the rig's own role (uptime {:.3f} s): the link is looped back (the rig "
+        "hears itself) or wired to another rig; the run fails (docs/protocol.md, heartbeat)",
+        static_cast<double>(ev.value) / 1e9);
+  } else if (ev.kind == RigEventKind::kDutRestarted) {
+    const auto v = static_cast<uint64_t>(ev.value);
+    s += fmt::format(
+        ": the DUT's uptime went from {:.3f} s (expected) to {:.3f} s and the old uptime sequence "
+        "did not go on: the DUT restarted or was replaced",
+        static_cast<double>(v >> 32) / 1e3, static_cast<double>(static_cast<uint32_t>(v)) / 1e3);
+  } else if (ev.kind == RigEventKind::kDutSecondPeer) {
+    const auto v = static_cast<uint64_t>(ev.value);
+    s += fmt::format(
+        ": two interleaved DUT uptime sequences (at {:.3f} s and {:.3f} s): two DUTs on one link; "
+        "the run fails (docs/protocol.md, heartbeat)",
+        static_cast<double>(v >> 32) / 1e3, static_cast<double>(static_cast<uint32_t>(v)) / 1e3);
   }
   return s;
 }

@@ -57,8 +57,12 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
                    on_dut_heartbeat(hb, now_ns);
                    return nullptr;
                  },
-                 // From the DUT side it makes no sense; the codec counts it as a received frame.
-                 [](const link::SensorFrame&) -> ActuatorPtr { return nullptr; },
+                 // Only the rig sends these: one arriving is the rig's own (a looped-back link)
+                 // or another rig's; the role-0 heartbeats that come with it raise the event.
+                 [this](const link::SensorFrame&) -> ActuatorPtr {
+                   ++results_.sensor_frames_received;
+                   return nullptr;
+                 },
              });
   if (a == nullptr) return;
   if (dut_refused_) {
@@ -82,6 +86,8 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
     last_dut_latency_ns_ = now_ns - sent.sent_ns;
     results_.dut_latency.record(last_dut_latency_ns_);
     interval_dut_latency_.record(last_dut_latency_ns_);
+    // Computed from a sensor frame older than the silence timeout: a DUT working off a backlog.
+    if (last_dut_latency_ns_ > cfg_.dut_timeout_ns) ++results_.stale_answers;
   } else {
     ++results_.unmatched_actuator_frames;  // answers a frame we never sent, or one too old
   }
@@ -170,7 +176,25 @@ void RigLoop::telemetry_task(const rt::CycleInfo&) noexcept {
 // The plant check: a DUT built for another plant (or another port layout, e.g. other encoder
 // resolution) is refused for as long as its heartbeats say so; one event per refusal.
 void RigLoop::on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) noexcept {
+  if (hb.role == link::Role::kRig) {
+    // The rig's own role: the link is looped back (or wired to another rig). Not a DUT's.
+    ++results_.own_role_heartbeats;
+    if (last_own_role_ns_ < 0 || rx_time_ns - last_own_role_ns_ > kLoopedBackEpisodeNs) {
+      emit(RigEventKind::kLinkLoopedBack, rx_time_ns, int64_t{hb.uptime_ms} * 1'000'000);
+    }
+    last_own_role_ns_ = rx_time_ns;
+    return;
+  }
   ++results_.heartbeats_received;
+  const PeerUptimeTracker::Verdict v = peers_.on_heartbeat(hb.uptime_ms, rx_time_ns);
+  const auto pack = [](uint32_t hi, uint32_t lo) {
+    return static_cast<int64_t>((uint64_t{hi} << 32) | lo);
+  };
+  if (v.restarted) emit(RigEventKind::kDutRestarted, rx_time_ns, pack(v.expected_ms, v.uptime_ms));
+  if (v.second_peer) {
+    emit(RigEventKind::kDutSecondPeer, rx_time_ns, pack(v.expected_ms, v.uptime_ms));
+  }
+  results_.dut_uptime_sequences = peers_.sequences();
   results_.dut_plant_id = static_cast<uint8_t>(hb.plant_id);
   results_.dut_port_table_hash = hb.port_table_hash;
   const bool wrong = hb.plant_id != link::PlantId::kUndeclared &&

@@ -78,11 +78,16 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
                {"hangups", link.hangups},
                {"reconnects", link.reconnects},
                {"bytes_sent", link.bytes_sent},
-               {"bytes_received", link.bytes_received}};
+               {"bytes_received", link.bytes_received},
+               // Frames only a rig sends, received: a looped-back link (link_looped_back).
+               {"own_role_heartbeats", loop.own_role_heartbeats},
+               {"sensor_frames_received", loop.sensor_frames_received}};
   nlohmann::json dut = histogram_json(loop.dut_latency);
   dut["actuator_frames"] = loop.actuator_frames;
   dut["unmatched_actuator_frames"] = loop.unmatched_actuator_frames;
+  dut["stale_answers"] = loop.stale_answers;  // answers to frames older than the DUT timeout
   dut["heartbeats_received"] = loop.heartbeats_received;
+  dut["uptime_sequences"] = loop.dut_uptime_sequences;
   dut["sensor_frames_sent"] = loop.sensor_frames;
   j["dut_latency"] = dut;
   j["telemetry"] = {{"enabled", telemetry.enabled},

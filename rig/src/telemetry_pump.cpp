@@ -100,7 +100,10 @@ void TelemetryPump::drain() {
     }
     const auto level = ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kLinkDown ||
                                ev.kind == RigEventKind::kDutWaitTimedOut ||
-                               ev.kind == RigEventKind::kDutWrongPlant
+                               ev.kind == RigEventKind::kDutWrongPlant ||
+                               ev.kind == RigEventKind::kLinkLoopedBack ||
+                               ev.kind == RigEventKind::kDutRestarted ||
+                               ev.kind == RigEventKind::kDutSecondPeer
                            ? spdlog::level::warn
                            : spdlog::level::info;
     spdlog::log(level, "event {}", describe(ev));

@@ -72,5 +72,22 @@ TEST(ControllerInterface, RobotReadsItsConfiguredPortsAndIgnoresTruncatedFrames)
   }
 }
 
+// reset() through the interface (hil-fw calls it after a stall): no sensor codes until the next
+// frame, and the first period after it runs without the history (no velocity across the stall),
+// as a freshly built controller would.
+TEST(ControllerInterface, ResetForgetsTheCodesAndTheEstimatorHistory) {
+  RwpLqrController fresh{RwpControllerConfig{}}, used{RwpControllerConfig{}};
+  Controller& c = used;
+  const std::array<int32_t, 2> before{10, 0}, after{200, 5000};
+  c.on_sensor(1, before);
+  compute_one(c);
+  c.reset();
+  EXPECT_FALSE(c.has_sensor());
+  c.on_sensor(2, after);
+  fresh.on_sensor(2, after[0], after[1]);
+  EXPECT_DOUBLE_EQ(compute_one(c), fresh.update());
+  EXPECT_EQ(c.sensor_seq_used(), 2u);
+}
+
 }  // namespace
 }  // namespace hil::fw

@@ -504,3 +504,89 @@ TEST(RigLoop, DutDeclaringNoPlantIsAccepted) {
 }
 
 }  // namespace
+
+// Who is on the link (docs/protocol.md, heartbeat; issue 15). Cycles are 100 us: a heartbeat
+// every 1000 cycles is one every 100 ms.
+namespace {
+
+Heartbeat beat(hil::link::Role role, uint32_t uptime_ms) {
+  Heartbeat hb;
+  hb.role = role;
+  hb.uptime_ms = uptime_ms;
+  return hb;
+}
+constexpr auto kDutRole = hil::link::Role::kDut;
+int64_t packed(uint32_t hi, uint32_t lo) {
+  return static_cast<int64_t>((uint64_t{hi} << 32) | lo);
+}
+
+// The rig's own role coming back: one event per episode (a new one after 1 s without), counted
+// apart from the DUT's heartbeats, and the rig's own sensor frames counted as received.
+TEST(RigLoop, HeartbeatsWithTheRigsRoleAreALoopedBackLinkOneEventPerEpisode) {
+  auto rig = make_rig(no_wait());
+  rig->take_events();
+  for (uint64_t c : {1000u, 2000u, 3000u}) {
+    rig->link.deliver_at(LoopRig::time_of(c), beat(hil::link::Role::kRig, 40 + c / 10));
+  }
+  rig->link.deliver_at(LoopRig::time_of(3001), SensorFrame{});
+  rig->link.deliver_at(LoopRig::time_of(14001), beat(hil::link::Role::kRig, 1440));  // 1.1 s later
+  rig->run_to(15000);
+  EXPECT_EQ(rig->take_events(),
+            (std::vector<Event>{{Kind::kLinkLoopedBack, LoopRig::time_of(1000), 140'000'000},
+                                {Kind::kLinkLoopedBack, LoopRig::time_of(14001), 1'440'000'000}}));
+  const auto& r = rig->loop.results();
+  EXPECT_EQ(r.own_role_heartbeats, 4u);
+  EXPECT_EQ(r.heartbeats_received, 0u);
+  EXPECT_EQ(r.sensor_frames_received, 1u);
+  EXPECT_EQ(r.dut_uptime_sequences, 0u);
+}
+
+// Uptime going backwards and the old sequence not going on: one dut_restarted, judged at the new
+// sequence's second heartbeat; value: where the old one was expected, the new one's first uptime.
+TEST(RigLoop, DutUptimeGoingBackwardsForGoodIsOneRestart) {
+  auto rig = make_rig(no_wait());
+  rig->take_events();
+  for (uint32_t k = 1; k <= 3; ++k) {
+    rig->link.deliver_at(LoopRig::time_of(1000 * k), beat(kDutRole, 100 * k));
+  }
+  rig->link.deliver_at(LoopRig::time_of(5000), beat(kDutRole, 50));  // 200 ms after uptime 300
+  rig->link.deliver_at(LoopRig::time_of(6000), beat(kDutRole, 150));
+  rig->link.deliver_at(LoopRig::time_of(7000), beat(kDutRole, 250));
+  rig->run_to(8000);
+  EXPECT_EQ(rig->take_events(),
+            (std::vector<Event>{{Kind::kDutRestarted, LoopRig::time_of(6000), packed(500, 50)}}));
+  EXPECT_EQ(rig->loop.results().dut_uptime_sequences, 2u);
+  EXPECT_EQ(rig->loop.results().heartbeats_received, 6u);
+}
+
+// A DUT that was stopped for 0.5 s keeps its uptime sequence (its clock ran on): nothing raised.
+TEST(RigLoop, DutStoppedForAWhileIsNeitherRestartedNorASecondPeer) {
+  auto rig = make_rig(no_wait());
+  rig->take_events();
+  rig->link.deliver_at(LoopRig::time_of(1000), beat(kDutRole, 1000));
+  rig->link.deliver_at(LoopRig::time_of(2000), beat(kDutRole, 1100));
+  rig->link.deliver_at(LoopRig::time_of(7000), beat(kDutRole, 1600));
+  rig->link.deliver_at(LoopRig::time_of(7001), beat(kDutRole, 1600));  // a catch-up burst
+  rig->link.deliver_at(LoopRig::time_of(8000), beat(kDutRole, 1700));
+  rig->run_to(9000);
+  EXPECT_TRUE(rig->take_events().empty());
+  EXPECT_EQ(rig->loop.results().dut_uptime_sequences, 1u);
+}
+
+// Two DUTs on one link: two interleaved uptime sequences. One dut_second_peer (at the first
+// heartbeat of the older one after the newer one appeared), no restart.
+TEST(RigLoop, TwoInterleavedDutUptimeSequencesAreOneSecondPeer) {
+  auto rig = make_rig(no_wait());
+  rig->take_events();
+  for (uint32_t k = 1; k <= 6; ++k) {
+    rig->link.deliver_at(LoopRig::time_of(1000 * k), beat(kDutRole, 5000 + 100 * k));
+    rig->link.deliver_at(LoopRig::time_of(1000 * k + 500), beat(kDutRole, 200 + 100 * k));
+  }
+  rig->run_to(7000);
+  EXPECT_EQ(
+      rig->take_events(),
+      (std::vector<Event>{{Kind::kDutSecondPeer, LoopRig::time_of(2000), packed(350, 5200)}}));
+  EXPECT_EQ(rig->loop.results().dut_uptime_sequences, 2u);
+}
+
+}  // namespace

@@ -17,13 +17,24 @@ enum class RigEventKind : uint8_t {
   // The DUT's heartbeat declares another plant or port table: its actuator frames are refused.
   // value: (declared plant id << 32) | declared port-table hash.
   kDutWrongPlant,
+  // A heartbeat with the rig's own role (0): the link is looped back (the rig hears itself) or
+  // wired to another rig. One event per episode (again after 1 s without such heartbeats).
+  // value: that heartbeat's uptime in ns.
+  kLinkLoopedBack,
+  // The DUT's uptime sequence broke and the old one did not go on: the DUT restarted (uptime
+  // backwards) or was replaced. value: (uptime the old sequence was expected at, ms << 32) |
+  // the new sequence's first uptime, ms.
+  kDutRestarted,
+  // Two DUT uptime sequences interleave: two DUTs (e.g. two firmware processes) on one link. One
+  // event per episode. value: (uptime of the first, ms << 32) | uptime of the second, ms.
+  kDutSecondPeer,
 };
 
 struct RigEvent {
   RigEventKind kind{};
   int64_t time_ns = 0;    // CLOCK_MONOTONIC
   double sim_time_s = 0;  // plant time when it happened
-  int64_t value = 0;  // kind-specific: silence in ns (kDutSilent/kDutBack), kDutWrongPlant above
+  int64_t value = 0;      // kind-specific: silence in ns (kDutSilent/kDutBack), the others above
 };
 
 const char* to_string(RigEventKind kind);

@@ -10,6 +10,7 @@
 #include "hil/monitor/rig_topics.hpp"
 #include "hil/monitor/telemetry_sample.hpp"
 #include "hil/plant/plant.hpp"
+#include "hil/rig/peer_uptime_tracker.hpp"
 #include "hil/rig/rig_event.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/cyclic_executor.hpp"
@@ -59,6 +60,14 @@ struct RigLoopResults {
   rt::LatencyHistogram dut_latency;  // sensor frame sent -> actuator frame answering it
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t refused_actuator_frames = 0;  // from a DUT that declared another plant
+  // Actuator frames answering a sensor frame sent longer ago than dut_timeout_ns (a DUT working
+  // through stale sensor frames, e.g. after it was stopped; docs/protocol.md, timing).
+  uint64_t stale_answers = 0;
+  // A looped-back link (or one wired to another rig): heartbeats with the rig's role and sensor
+  // frames received (neither counts in heartbeats_received).
+  uint64_t own_role_heartbeats = 0, sensor_frames_received = 0;
+  // DUT heartbeat uptime sequences seen (PeerUptimeTracker): 1 for one DUT that never restarted.
+  uint64_t dut_uptime_sequences = 0;
   // The DUT's last heartbeat declaration (0 = undeclared, or no heartbeat yet).
   uint8_t dut_plant_id = 0;
   uint32_t dut_port_table_hash = 0;
@@ -150,6 +159,10 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   int64_t last_dut_latency_ns_ = -1;
   bool dut_alive_ = false;
   bool dut_refused_ = false;  // the DUT's last heartbeat declared another plant
+  // Looped-back link: one kLinkLoopedBack per episode (again after this long without one).
+  static constexpr int64_t kLoopedBackEpisodeNs = 1'000'000'000;
+  int64_t last_own_role_ns_ = -1;
+  PeerUptimeTracker peers_;  // restarted DUT, two DUTs on one link
   bool link_up_ = true;
   std::array<double, monitor::kMaxActuators> duty_{};
   // Telemetry aggregates since the previous sample.
