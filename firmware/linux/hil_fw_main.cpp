@@ -310,8 +310,10 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   }
 
   static constexpr int64_t kHeartbeatPeriodNs = 100'000'000;
-  static constexpr int kMaxDrainReads = 16;
-  static constexpr int64_t kStallPeriods = 2;  // 64 KiB: more than a pty holds
+  static constexpr int kMaxDrainReads = 16;  // 64 KiB: more than a pty holds
+  // A stall: the timer is this many periods late (50 ms at 200 Hz, the rig's default DUT
+  // timeout). Shorter delays (a loaded host) keep the estimator, as before.
+  static constexpr int64_t kStallPeriods = 10;
   static constexpr int32_t kRigRestartToleranceMs = 250;
   const Options& opt_;
   hil::link::OpenLink& open_;
@@ -352,7 +354,7 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
                  static_cast<unsigned long long>(loop.superseded_sensor_frames()));
   }
   if (!opt.quiet && loop.stalls() > 0) {
-    std::fprintf(stderr, "hil-fw: the controller restarted after %llu stalls of its timer\n",
+    std::fprintf(stderr, "hil-fw: controller restarts after a stall of its timer: %llu\n",
                  static_cast<unsigned long long>(loop.stalls()));
   }
   return rc;
