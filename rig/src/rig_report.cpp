@@ -97,10 +97,16 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
                     {"publish_errors", telemetry.publish_errors}};
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : events.kept()) {
+    // Packed values (two figures in one, rig_event.hpp) are no duration: 0 ms, the description
+    // says what they are.
+    const bool packed = e.kind == RigEventKind::kDutWrongPlant ||
+                        e.kind == RigEventKind::kDutRestarted ||
+                        e.kind == RigEventKind::kDutSecondPeer;
     ev.push_back({{"kind", to_string(e.kind)},
                   {"sim_time_s", e.sim_time_s},
                   {"time_ns", e.time_ns},
-                  {"value_ms", static_cast<double>(e.value) / 1e6}});
+                  {"value_ms", packed ? 0.0 : static_cast<double>(e.value) / 1e6},
+                  {"description", describe(e)}});
   }
   j["events"] = ev;  // the first and the last RigEventLog::kKeep events
   nlohmann::json counts = nlohmann::json::object();

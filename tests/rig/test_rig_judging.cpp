@@ -99,4 +99,36 @@ TEST(RigJudging, ReportNamesTheQuantityAndKeepsTheDegreeKeys) {
       << text;
 }
 
+// Issue 15: the link-peer events are counted in the report, a packed value is no duration
+// (value_ms 0) and every event carries its description; the loop's peer figures are there.
+TEST(RigReport, LinkPeerEventsAreCountedAndDescribed) {
+  hil::rig::RigEventLog events;
+  using Kind = hil::rig::RigEventKind;
+  events.add({Kind::kLinkLoopedBack, 1, 0.1, 2'000'000});
+  events.add({Kind::kDutRestarted, 2, 0.2, static_cast<int64_t>((uint64_t{5000} << 32) | 40)});
+  events.add({Kind::kDutSecondPeer, 3, 0.3, static_cast<int64_t>((uint64_t{900} << 32) | 83)});
+  hil::rig::RigLoopResults loop;
+  loop.own_role_heartbeats = 7;
+  loop.sensor_frames_received = 70;
+  loop.dut_uptime_sequences = 2;
+  loop.stale_answers = 3;
+  const auto j = hil::rig::make_report(hil::rig::RunDescription{}, loop, hil::rt::LoopStats{},
+                                       hil::link::LinkStats{}, hil::rig::TelemetryFigures{}, events,
+                                       hil::rig::RigLoopConfig{});
+  EXPECT_EQ(j["event_counts"]["link_looped_back"], 1);
+  EXPECT_EQ(j["event_counts"]["dut_restarted"], 1);
+  EXPECT_EQ(j["event_counts"]["dut_second_peer"], 1);
+  EXPECT_EQ(j["link"]["own_role_heartbeats"], 7);
+  EXPECT_EQ(j["link"]["sensor_frames_received"], 70);
+  EXPECT_EQ(j["dut_latency"]["uptime_sequences"], 2);
+  EXPECT_EQ(j["dut_latency"]["stale_answers"], 3);
+  ASSERT_EQ(j["events"].size(), 3u);
+  EXPECT_DOUBLE_EQ(j["events"][0]["value_ms"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(j["events"][1]["value_ms"].get<double>(), 0.0);
+  const std::string restarted = j["events"][1]["description"];
+  EXPECT_NE(restarted.find("from 5.000 s (expected) to 0.040 s"), std::string::npos) << restarted;
+  const std::string second = j["events"][2]["description"];
+  EXPECT_NE(second.find("two DUTs on one link"), std::string::npos) << second;
+}
+
 }  // namespace
