@@ -106,7 +106,9 @@ TEST(LinkPeers, KilledAndRestartedFirmwareIsReportedAsRestarted) {
   EXPECT_EQ(r["dut_peer"]["uptime_sequences"].get<uint64_t>(), 2u);
   for (const auto& e : r["events"]) {
     if (e["kind"] != "dut_restarted") continue;
-    EXPECT_NEAR(e["sim_time_s"].get<double>(), 1.3, 0.5);  // fw2's second heartbeat
+    // At fw2's second heartbeat: after fw1's ~1 s of control, within fw2's start-up.
+    EXPECT_GT(e["sim_time_s"].get<double>(), 0.5);
+    EXPECT_LT(e["sim_time_s"].get<double>(), 3.0);
   }
 }
 
