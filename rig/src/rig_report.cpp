@@ -78,11 +78,16 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
                {"hangups", link.hangups},
                {"reconnects", link.reconnects},
                {"bytes_sent", link.bytes_sent},
-               {"bytes_received", link.bytes_received}};
+               {"bytes_received", link.bytes_received},
+               // Frames only a rig sends, received: a looped-back link (link_looped_back).
+               {"own_role_heartbeats", loop.own_role_heartbeats},
+               {"sensor_frames_received", loop.sensor_frames_received}};
   nlohmann::json dut = histogram_json(loop.dut_latency);
   dut["actuator_frames"] = loop.actuator_frames;
   dut["unmatched_actuator_frames"] = loop.unmatched_actuator_frames;
+  dut["stale_answers"] = loop.stale_answers;  // answers to frames older than the DUT timeout
   dut["heartbeats_received"] = loop.heartbeats_received;
+  dut["uptime_sequences"] = loop.dut_uptime_sequences;
   dut["sensor_frames_sent"] = loop.sensor_frames;
   j["dut_latency"] = dut;
   j["telemetry"] = {{"enabled", telemetry.enabled},
@@ -92,10 +97,16 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
                     {"publish_errors", telemetry.publish_errors}};
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : events.kept()) {
+    // Packed values (two figures in one, rig_event.hpp) are no duration: 0 ms, the description
+    // says what they are.
+    const bool packed = e.kind == RigEventKind::kDutWrongPlant ||
+                        e.kind == RigEventKind::kDutRestarted ||
+                        e.kind == RigEventKind::kDutSecondPeer;
     ev.push_back({{"kind", to_string(e.kind)},
                   {"sim_time_s", e.sim_time_s},
                   {"time_ns", e.time_ns},
-                  {"value_ms", static_cast<double>(e.value) / 1e6}});
+                  {"value_ms", packed ? 0.0 : static_cast<double>(e.value) / 1e6},
+                  {"description", describe(e)}});
   }
   j["events"] = ev;  // the first and the last RigEventLog::kKeep events
   nlohmann::json counts = nlohmann::json::object();
