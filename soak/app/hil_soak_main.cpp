@@ -1,6 +1,8 @@
 // hil-soak: long runs of rig + firmware + monitor that show whether anything leaks or drifts.
-//   hil-soak run    --config soak.toml --out DIR      run, record, report (exit 0 = pass, 1 = fail)
+//   hil-soak run    --config soak.toml --out DIR      run, record, report
 //   hil-soak report --from DIR --out DIR              report from a recorded run directory
+// Exit: 0 PASS, 1 FAIL (a check failed, a child exited early), 2 bad input (option,
+// configuration, malformed record), 3 NOT JUDGED (a configured check had no data).
 // See docs/soak.md.
 #include <unistd.h>
 
@@ -48,15 +50,12 @@ int write_report(const std::string& from, const std::string& out, const hil::soa
   std::ofstream(fs::path(out) / "soak-report.json") << analysis.dump(2) << '\n';
   const std::string md = hil::soak::report_markdown(analysis, plot.drawn ? "trends.svg" : "");
   std::ofstream(fs::path(out) / "soak-report.md") << md;
-  const bool pass = hil::soak::soak_passed(analysis);
-  std::cout << "hil-soak: " << (pass ? "PASS" : "FAIL") << ", report in "
+  std::cout << "hil-soak: " << hil::soak::verdict_label(analysis) << ", report in "
             << (fs::path(out) / "soak-report.md").string() << "\n";
-  for (const auto& c : analysis["checks"]) {
-    if (c["result"] == "fail")
-      std::cout << "  failed: " << c["name"].get<std::string>() << " = " << c["measured"]
-                << " (limit " << c["limit"] << ")\n";
+  for (const auto& reason : analysis["verdict_reasons"]) {
+    std::cout << "  " << reason.get<std::string>() << "\n";
   }
-  return pass ? 0 : 1;
+  return hil::soak::soak_exit_code(analysis);
 }
 
 }  // namespace
@@ -127,6 +126,10 @@ int main(int argc, char** argv) {
       const auto r = hil::soak::run_soak(cfg, o);
       std::cout << "hil-soak: rig exit " << r.rig_exit << ", monitor exit " << r.monitor_exit
                 << (r.interrupted ? " (interrupted)" : "") << std::endl;
+      if (!r.early_exit.empty()) {
+        std::cout << "hil-soak: " << r.early_exit << "; the other processes were stopped"
+                  << std::endl;
+      }
       return write_report(out_dir, out_dir, cfg, rig_name);
     }
     return write_report(from_dir, out_dir.empty() ? from_dir : out_dir, cfg,

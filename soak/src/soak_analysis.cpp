@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
+#include "hil/rt/exit_codes.hpp"
 #include "hil/soak/linear_fit.hpp"
 
 namespace hil::soak {
@@ -26,10 +30,97 @@ nlohmann::json num(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-double get(const nlohmann::json& j, const nlohmann::json::json_pointer& p, double fallback) {
-  if (j.is_null() || !j.contains(p) || !j.at(p).is_number()) return fallback;
-  return j.at(p).get<double>();
+// A figure of a check for the verdict's reasons: integers without decimals, else 4 significant.
+std::string f_num(const nlohmann::json& v) {
+  if (!v.is_number()) return "–";
+  const double d = v.get<double>();
+  if (std::abs(d - std::round(d)) < 1e-9 && std::abs(d) < 1e15) return fmt::format("{:.0f}", d);
+  return fmt::format("{:.4g}", d);
 }
+
+// One final report (rig.json, monitor.json) or run.json, read by key: an absent key (or null, as a
+// NaN is written) is "not there"; a value of another type than the one expected is an error
+// naming the file, the key and the expected type, never silently "not there".
+class ReportReader {
+ public:
+  ReportReader(const nlohmann::json& j, std::string file) : j_(j), file_(std::move(file)) {
+    if (!j_.is_null() && !j_.is_object()) fail("", "a JSON object");
+  }
+  bool present() const { return !j_.is_null(); }
+
+  // The value at `key` ("/loop/cycles"), nullptr when it or a parent is absent or null; a parent
+  // that is not an object is an error.
+  const nlohmann::json* at(const std::string& key) const {
+    const nlohmann::json* cur = &j_;
+    if (cur->is_null()) return nullptr;
+    std::size_t pos = 1;
+    while (pos <= key.size()) {
+      const std::size_t slash = std::min(key.find('/', pos), key.size());
+      if (!cur->is_object()) fail(key.substr(0, pos - 1), "an object", cur);
+      const auto it = cur->find(key.substr(pos, slash - pos));
+      if (it == cur->end() || it->is_null()) return nullptr;
+      cur = &*it;
+      pos = slash + 1;
+    }
+    return cur;
+  }
+  std::optional<double> number(const std::string& key) const {
+    const nlohmann::json* v = at(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_number()) fail(key, "a number", v);
+    return v->get<double>();
+  }
+  double number_or(const std::string& key, double fallback) const {
+    return number(key).value_or(fallback);
+  }
+  std::optional<bool> boolean(const std::string& key) const {
+    const nlohmann::json* v = at(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_boolean()) fail(key, "a boolean", v);
+    return v->get<bool>();
+  }
+  std::optional<std::string> string(const std::string& key) const {
+    const nlohmann::json* v = at(key);
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_string()) fail(key, "a string", v);
+    return v->get<std::string>();
+  }
+  const nlohmann::json* object(const std::string& key) const {
+    const nlohmann::json* v = at(key);
+    if (v != nullptr && !v->is_object()) fail(key, "an object", v);
+    return v;
+  }
+  const nlohmann::json* array(const std::string& key) const {
+    const nlohmann::json* v = at(key);
+    if (v != nullptr && !v->is_array()) fail(key, "an array", v);
+    return v;
+  }
+  // A reader of a sub-object, for the same file ("/rigs/NAME").
+  ReportReader sub(const nlohmann::json& v, const std::string& key) const {
+    return ReportReader(v, file_, prefix_ + key);
+  }
+
+  [[noreturn]] void fail(const std::string& key, const char* expected,
+                         const nlohmann::json* found = nullptr) const {
+    const std::string k = prefix_ + key;
+    throw std::runtime_error(
+        fmt::format("{}: {}expected {}{}", file_, k.empty() ? "" : "key " + k + ": ", expected,
+                    found ? fmt::format(", found {} {}", found->type_name(), excerpt(found->dump()))
+                          : std::string(", found ") + j_.type_name()));
+  }
+
+ private:
+  ReportReader(const nlohmann::json& j, std::string file, std::string prefix)
+      : j_(j), file_(std::move(file)), prefix_(std::move(prefix)) {
+    if (!j_.is_null() && !j_.is_object()) fail("", "an object");
+  }
+  static std::string excerpt(const std::string& s) {
+    return s.size() > 40 ? s.substr(0, 40) + "..." : s;
+  }
+  const nlohmann::json& j_;
+  std::string file_;
+  std::string prefix_;
+};
 
 nlohmann::json process_trend(const ResourceSeries& s, double warmup_s) {
   std::vector<double> t_h, rss, fds;
@@ -119,55 +210,73 @@ nlohmann::json intervals(const std::vector<MonitorSecond>& sec, double interval_
   return out;
 }
 
+// The checks and the verdict. A configured check whose figure the record does not have is "not
+// judged" (with the reason), never passed: the verdict is then "not judged" unless another check
+// failed, and a verdict with no check passed at all is never "pass".
 struct Checker {
   nlohmann::json list = nlohmann::json::array();
 
   void max(const std::string& name, double measured, const std::optional<double>& limit,
-           const std::string& unit) {
-    add(name, measured, limit, unit, true);
+           const std::string& unit, const std::string& no_data = kNoData) {
+    add(name, measured, limit, unit, true, no_data);
   }
   void min(const std::string& name, double measured, const std::optional<double>& limit,
-           const std::string& unit) {
-    add(name, measured, limit, unit, false);
+           const std::string& unit, const std::string& no_data = kNoData) {
+    add(name, measured, limit, unit, false, no_data);
   }
   void add(const std::string& name, double measured, const std::optional<double>& limit,
-           const std::string& unit, bool is_max) {
+           const std::string& unit, bool is_max, const std::string& no_data) {
     nlohmann::json c{{"name", name},
                      {"measured", num(measured)},
                      {"unit", unit},
                      {"kind", is_max ? "max" : "min"}};
     if (!limit) {
       c["limit"] = nullptr;
-      c["result"] = "not checked";
+      c["result"] = kNotChecked;
     } else if (!std::isfinite(measured)) {
       c["limit"] = *limit;
-      c["result"] = "no data";
+      c["result"] = kNotJudged;
+      c["reason"] = no_data;
     } else {
       c["limit"] = *limit;
       const bool ok = is_max ? measured <= *limit : measured >= *limit;
-      c["result"] = ok ? "pass" : "fail";
+      c["result"] = ok ? kPass : kFail;
     }
     list.push_back(c);
   }
-  void flag(const std::string& name, bool ok, const std::string& detail) {
-    list.push_back({{"name", name},
-                    {"measured", detail},
-                    {"unit", ""},
-                    {"kind", "condition"},
-                    {"limit", "required"},
-                    {"result", ok ? "pass" : "fail"}});
+  // A required condition; unknown (nullopt) is not judged.
+  void flag(const std::string& name, std::optional<bool> ok, const std::string& detail,
+            const std::string& no_data = kNoData) {
+    nlohmann::json c{{"name", name},
+                     {"measured", detail},
+                     {"unit", ""},
+                     {"kind", "condition"},
+                     {"limit", "required"}};
+    c["result"] = !ok ? kNotJudged : *ok ? kPass : kFail;
+    if (!ok) c["reason"] = no_data;
+    list.push_back(c);
   }
+
+  static constexpr const char* kPass = "pass";
+  static constexpr const char* kFail = "fail";
+  static constexpr const char* kNotJudged = "not judged";
+  static constexpr const char* kNotChecked = "not checked";
+  static inline const std::string kNoData = "no data in the record";
 };
+
+double or_nan(const std::optional<double>& v) {
+  return v.value_or(std::nan(""));
+}
 
 }  // namespace
 
 nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
-  using P = nlohmann::json::json_pointer;
   const auto& a = cfg.analysis;
   nlohmann::json j;
-  const nlohmann::json& rig = rec.rig_report;
-  const nlohmann::json& mon = rec.monitor_report;
-  const bool complete = !rig.is_null();
+  const ReportReader rig(rec.rig_report, rec.dir + "/rig.json");
+  const ReportReader mon(rec.monitor_report, rec.dir + "/monitor.json");
+  const ReportReader info(rec.run_info, rec.dir + "/run.json");
+  const bool complete = rig.present();
   j["run"] = {
       {"title", a.title},
       {"note", a.note},
@@ -191,6 +300,29 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
     }();
     j["run"]["load1_max"] = *std::max_element(rec.load1.begin(), rec.load1.end());
   }
+  // A child of `hil-soak run` that ended before the planned end (run.json "early_exit"; null when
+  // none did; absent in a record of an older runner or another script).
+  const bool early_exit_known = rec.run_info.is_object() && rec.run_info.contains("early_exit");
+  const nlohmann::json* early = info.object("/early_exit");
+  std::string early_reason;
+  if (early != nullptr) {
+    const ReportReader e = info.sub(*early, "/early_exit");
+    early_reason = e.string("/reason").value_or("a process exited early");
+    nlohmann::json tail = nlohmann::json::array();
+    if (const nlohmann::json* t = e.array("/output_tail")) {
+      for (const auto& l : *t) {
+        if (!l.is_string()) e.fail("/output_tail", "an array of strings", &l);
+        tail.push_back(l);
+      }
+    }
+    j["run"]["early_exit"] = {{"process", e.string("/process").value_or("")},
+                              {"status", num(or_nan(e.number("/status")))},
+                              {"after_s", num(or_nan(e.number("/after_s")))},
+                              {"planned_s", num(or_nan(e.number("/planned_s")))},
+                              {"reason", early_reason},
+                              {"output_file", e.string("/output_file").value_or("")},
+                              {"output_tail", tail}};
+  }
 
   // Resources.
   j["processes"] = nlohmann::json::array();
@@ -199,14 +331,30 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   // The processes' own heap figures at exit (hil-rig / hil-monitor --heap-reserve-mib): whether
   // live memory stayed inside the pre-touched reserve, which keeps RSS flat.
   j["heap"] = nlohmann::json::object();
-  for (const auto& [name, report] : {std::pair{"rig", &rig}, std::pair{"monitor", &mon}}) {
-    if (!report->is_null() && report->contains("heap") && (*report)["heap"].is_object()) {
-      j["heap"][name] = (*report)["heap"];
+  for (const auto* r : {&rig, &mon}) {
+    if (r->object("/heap") != nullptr) {
+      nlohmann::json out = nlohmann::json::object();
+      for (const char* k : {"reserve_bytes", "heap_bytes", "in_use_bytes"}) {
+        out[k] = num(or_nan(r->number(std::string("/heap/") + k)));
+      }
+      j["heap"][r == &rig ? "rig" : "monitor"] = out;
+    }
+  }
+
+  // The monitor's first rig (its report is keyed by rig name).
+  std::optional<ReportReader> mon_rig;
+  bool mon_end_of_run = false;
+  if (const nlohmann::json* rigs = mon.object("/rigs")) {
+    for (const auto& [name, v] : rigs->items()) {
+      const ReportReader one = mon.sub(v, "/rigs/" + name);
+      mon_end_of_run = mon_end_of_run || one.boolean("/end_of_run").value_or(false);
+      if (!mon_rig) mon_rig.emplace(one);
     }
   }
 
   // Loop timing.
-  const MonitorSecond last = rec.seconds.empty() ? MonitorSecond{} : rec.seconds.back();
+  const bool have_seconds = !rec.seconds.empty();
+  const MonitorSecond last = have_seconds ? rec.seconds.back() : MonitorSecond{};
   std::vector<double> wake_all, dut_all;
   double alive = 0;
   for (const auto& s : rec.seconds) {
@@ -214,66 +362,73 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
     if (s.dut_latency_us >= 0) dut_all.push_back(s.dut_latency_us);
     if (s.dut_alive) alive += 1;
   }
-  const double loop_rate = get(rig, P("/rig/loop_rate_hz"), kDefaultLoopRateHz);
-  double cycles = get(rig, P("/loop/cycles"), get(mon, P("/rigs/0/last_sample/cycles_total"), -1));
-  if (!mon.is_null() && mon.contains("rigs") && mon["rigs"].is_object() && !mon["rigs"].empty()) {
-    cycles = get(rig, P("/loop/cycles"),
-                 get(mon["rigs"].begin().value(), P("/last_sample/cycles_total"), -1));
-  }
-  const bool cycles_estimated = cycles < 0;
-  if (cycles_estimated) cycles = static_cast<double>(rec.seconds.size()) * loop_rate;
-  const double overruns = get(rig, P("/loop/overruns"), last.overruns_total);
-  j["timing"] = {
-      {"source", complete ? "rig report (every cycle)" : "monitor lines (1-s maxima)"},
-      {"cycles", cycles},
-      {"cycles_estimated", cycles_estimated},
-      {"overruns", overruns},
-      {"overrun_fraction", cycles > 0 ? overruns / cycles : 0.0},
-      {"skipped_periods", num(get(rig, P("/loop/skipped_periods"), std::nan("")))},
-      {"wakeup_p50_us", num(get(rig, P("/loop/wakeup_latency/p50_us"), std::nan("")))},
-      {"wakeup_p99_us", num(get(rig, P("/loop/wakeup_latency/p99_us"), std::nan("")))},
-      {"wakeup_p999_us", num(get(rig, P("/loop/wakeup_latency/p999_us"), std::nan("")))},
-      {"wakeup_max_us", num(get(rig, P("/loop/wakeup_latency/max_us"), percentile(wake_all, 1.0)))},
-      {"wakeup_1s_max_p50_us", num(percentile(wake_all, 0.5))},
-      {"wakeup_1s_max_p99_us", num(percentile(wake_all, 0.99))},
-      {"exec_p99_us", num(get(rig, P("/loop/exec_time/p99_us"), std::nan("")))},
-      {"exec_max_us", num(get(rig, P("/loop/exec_time/max_us"), std::nan("")))}};
+  const double loop_rate = rig.number_or("/rig/loop_rate_hz", kDefaultLoopRateHz);
+  std::optional<double> cycles = rig.number("/loop/cycles");
+  if (!cycles && mon_rig) cycles = mon_rig->number("/last_sample/cycles_total");
+  const bool cycles_estimated = !cycles;
+  if (!cycles) cycles = static_cast<double>(rec.seconds.size()) * loop_rate;
+  std::optional<double> overruns = rig.number("/loop/overruns");
+  if (!overruns && have_seconds) overruns = last.overruns_total;
+  // Nothing measured the loop (no rig report, no monitor line): no fraction, not 0.
+  const double overrun_fraction =
+      overruns && *cycles > 0 ? *overruns / *cycles : (overruns ? 0.0 : std::nan(""));
+  j["timing"] = {{"source", complete ? "rig report (every cycle)" : "monitor lines (1-s maxima)"},
+                 {"cycles", *cycles},
+                 {"cycles_estimated", cycles_estimated},
+                 {"overruns", num(or_nan(overruns))},
+                 {"overrun_fraction", num(overrun_fraction)},
+                 {"skipped_periods", num(or_nan(rig.number("/loop/skipped_periods")))},
+                 {"wakeup_p50_us", num(or_nan(rig.number("/loop/wakeup_latency/p50_us")))},
+                 {"wakeup_p99_us", num(or_nan(rig.number("/loop/wakeup_latency/p99_us")))},
+                 {"wakeup_p999_us", num(or_nan(rig.number("/loop/wakeup_latency/p999_us")))},
+                 {"wakeup_max_us",
+                  num(rig.number_or("/loop/wakeup_latency/max_us", percentile(wake_all, 1.0)))},
+                 {"wakeup_1s_max_p50_us", num(percentile(wake_all, 0.5))},
+                 {"wakeup_1s_max_p99_us", num(percentile(wake_all, 0.99))},
+                 {"exec_p99_us", num(or_nan(rig.number("/loop/exec_time/p99_us")))},
+                 {"exec_max_us", num(or_nan(rig.number("/loop/exec_time/max_us")))}};
   j["intervals"] = intervals(rec.seconds, a.interval_s);
 
-  // Link, DUT, telemetry.
-  j["link"] = {{"frames_sent", get(rig, P("/link/frames_sent"), last.frames_sent)},
-               {"frames_received", get(rig, P("/link/frames_received"), last.frames_received)},
-               {"frames_bad", get(rig, P("/link/frames_bad"), last.frames_bad)},
-               {"crc_errors", num(get(rig, P("/link/crc_errors"), std::nan("")))},
-               {"tx_dropped", num(get(rig, P("/link/tx_dropped"), std::nan("")))},
-               {"hangups", num(get(rig, P("/link/hangups"), std::nan("")))},
-               {"reconnects", num(get(rig, P("/link/reconnects"), std::nan("")))}};
+  // Link, DUT, telemetry: the rig's report, else the monitor's last line, else nothing.
+  const auto from_rig_or_line = [&](const std::string& key, double line_value) {
+    if (const auto v = rig.number(key)) return *v;
+    return have_seconds ? line_value : std::nan("");
+  };
+  const double frames_bad = from_rig_or_line("/link/frames_bad", last.frames_bad);
+  j["link"] = {
+      {"frames_sent", num(from_rig_or_line("/link/frames_sent", last.frames_sent))},
+      {"frames_received", num(from_rig_or_line("/link/frames_received", last.frames_received))},
+      {"frames_bad", num(frames_bad)},
+      {"crc_errors", num(or_nan(rig.number("/link/crc_errors")))},
+      {"tx_dropped", num(or_nan(rig.number("/link/tx_dropped")))},
+      {"hangups", num(or_nan(rig.number("/link/hangups")))},
+      {"reconnects", num(or_nan(rig.number("/link/reconnects")))}};
   const double seconds = static_cast<double>(rec.seconds.size());
+  const double alive_fraction = seconds > 0 ? alive / seconds : std::nan("");
+  const double dut_p99 = rig.number_or("/dut_latency/p99_us", percentile(dut_all, 0.99));
   j["dut"] = {
-      {"latency_p50_us", num(get(rig, P("/dut_latency/p50_us"), percentile(dut_all, 0.5)))},
-      {"latency_p99_us", num(get(rig, P("/dut_latency/p99_us"), percentile(dut_all, 0.99)))},
-      {"latency_max_us", num(get(rig, P("/dut_latency/max_us"), percentile(dut_all, 1.0)))},
+      {"latency_p50_us", num(rig.number_or("/dut_latency/p50_us", percentile(dut_all, 0.5)))},
+      {"latency_p99_us", num(dut_p99)},
+      {"latency_max_us", num(rig.number_or("/dut_latency/max_us", percentile(dut_all, 1.0)))},
       {"latency_source",
        complete ? "rig report (every answer)" : "monitor lines (last answer each second)"},
-      {"alive_fraction", seconds > 0 ? alive / seconds : std::nan("")},
+      {"alive_fraction", num(alive_fraction)},
       {"silent_events", rec.dut_silent_events},
-      {"max_abs_angle_window_deg",
-       num(get(rig, P("/balance/max_abs_angle_window_deg"), std::nan("")))}};
-  double missing = last.missing_total, gap_events = last.gap_events_total;
-  if (!mon.is_null() && mon.contains("rigs") && mon["rigs"].is_object() && !mon["rigs"].empty()) {
-    const auto& r0 = mon["rigs"].begin().value();
-    missing = get(r0, P("/missing_samples"), missing);
-    gap_events = get(r0, P("/gap_events"), gap_events);
+      {"max_abs_angle_window_deg", num(or_nan(rig.number("/balance/max_abs_angle_window_deg")))}};
+  double missing = have_seconds ? last.missing_total : std::nan("");
+  double gap_events = have_seconds ? last.gap_events_total : std::nan("");
+  if (mon_rig) {
+    missing = mon_rig->number_or("/missing_samples", missing);
+    gap_events = mon_rig->number_or("/gap_events", gap_events);
   }
-  j["telemetry"] = {{"gap_events", gap_events},
-                    {"missing_samples", missing},
-                    {"queue_drops", num(get(rig, P("/telemetry/queue_drops"), std::nan("")))},
-                    {"publish_errors", num(get(rig, P("/telemetry/publish_errors"), std::nan("")))},
-                    {"dds_samples_lost", num(get(mon, P("/dds_samples_lost"), std::nan("")))},
-                    {"monitor_end_of_run",
-                     mon.is_null() ? nlohmann::json(nullptr)
-                                   : nlohmann::json(mon.dump().find("\"end_of_run\":true") !=
-                                                    std::string::npos)}};
+  const double queue_drops = or_nan(rig.number("/telemetry/queue_drops"));
+  j["telemetry"] = {
+      {"gap_events", num(gap_events)},
+      {"missing_samples", num(missing)},
+      {"queue_drops", num(queue_drops)},
+      {"publish_errors", num(or_nan(rig.number("/telemetry/publish_errors")))},
+      {"dds_samples_lost", num(or_nan(mon.number("/dds_samples_lost")))},
+      {"monitor_end_of_run", mon.present() ? nlohmann::json(mon_end_of_run) : nlohmann::json()}};
 
   // Logs: what would reach the journal, and the 24 h projection.
   double bytes = 0, lines = 0;
@@ -299,38 +454,45 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
   // Checks.
   Checker c;
   const auto& t = cfg.thresholds;
+  if (early_exit_known) {
+    c.flag("ran to the planned end", early == nullptr,
+           early == nullptr ? "yes" : "no: " + early_reason);
+  }
   for (const auto& p : j["processes"]) {
     const std::string n = p["name"].get<std::string>();
     const bool fitted = p.value("fitted", false);
+    const auto total = p["samples_total"].get<std::size_t>();
+    const auto in_fit = p["samples_fitted"].get<std::size_t>();
+    const std::string why =
+        total == 0 ? "no sample of this process in resources.csv"
+        : in_fit == 0
+            ? fmt::format("no sample after the {:.0f} s warm-up ({} before it)", a.warmup_s, total)
+            : fmt::format("{} sample after the {:.0f} s warm-up (a fit needs 2)", in_fit,
+                          a.warmup_s);
     c.max(n + " RSS slope",
           fitted ? p["rss_sustained_slope_kib_per_h"].get<double>() : std::nan(""),
-          t.rss_slope_kib_per_h_max, "KiB/h");
+          t.rss_slope_kib_per_h_max, "KiB/h", why);
     c.max(n + " RSS growth after warm-up",
-          fitted ? p["rss_growth_kib"].get<double>() : std::nan(""), t.rss_growth_kib_max, "KiB");
+          fitted ? p["rss_growth_kib"].get<double>() : std::nan(""), t.rss_growth_kib_max, "KiB",
+          why);
     c.max(n + " fd growth after warm-up", fitted ? p["fd_growth"].get<double>() : std::nan(""),
-          t.fd_growth_max, "fds");
+          t.fd_growth_max, "fds", why);
   }
-  c.max("overrun fraction", j["timing"]["overrun_fraction"].get<double>(), t.overrun_fraction_max,
-        "");
+  const std::string no_loop = "no rig report and no monitor line";
+  c.max("overrun fraction", overrun_fraction, t.overrun_fraction_max, "", no_loop);
   c.max("wake-up latency max",
         j["timing"]["wakeup_max_us"].is_null() ? std::nan("")
                                                : j["timing"]["wakeup_max_us"].get<double>(),
-        t.wakeup_max_us_max, "us");
-  c.max("telemetry samples missing", missing, t.telemetry_missing_max, "samples");
-  c.max("telemetry queue drops",
-        j["telemetry"]["queue_drops"].is_null() ? std::nan("")
-                                                : j["telemetry"]["queue_drops"].get<double>(),
-        t.telemetry_queue_drops_max, "samples");
-  c.max("link bad frames", j["link"]["frames_bad"].get<double>(), t.link_bad_frames_max, "frames");
-  c.min("DUT alive fraction",
-        j["dut"]["alive_fraction"].is_null() ? std::nan("")
-                                             : j["dut"]["alive_fraction"].get<double>(),
-        t.dut_alive_fraction_min, "");
-  c.max("DUT latency p99",
-        j["dut"]["latency_p99_us"].is_null() ? std::nan("")
-                                             : j["dut"]["latency_p99_us"].get<double>(),
-        t.dut_latency_p99_us_max, "us");
-  c.max("log volume", bytes_per_h, t.log_bytes_per_h_max, "bytes/h");
+        t.wakeup_max_us_max, "us", no_loop);
+  c.max("telemetry samples missing", missing, t.telemetry_missing_max, "samples",
+        "no monitor report and no monitor line");
+  c.max("telemetry queue drops", queue_drops, t.telemetry_queue_drops_max, "samples",
+        "no rig report (rig.json empty or absent)");
+  c.max("link bad frames", frames_bad, t.link_bad_frames_max, "frames", no_loop);
+  c.min("DUT alive fraction", alive_fraction, t.dut_alive_fraction_min, "", "no monitor line");
+  c.max("DUT latency p99", dut_p99, t.dut_latency_p99_us_max, "us",
+        "no DUT answer in the rig report or the monitor lines");
+  c.max("log volume", bytes_per_h, t.log_bytes_per_h_max, "bytes/h", "the record covers no time");
   if (t.require_clean_exit) {
     c.flag("run complete (rig.json written)", complete, complete ? "yes" : "no (partial record)");
     const bool rig_ok = rec.rig_exit && *rec.rig_exit == 0;
@@ -340,14 +502,64 @@ nlohmann::json analyse_soak(const SoakRecord& rec, const SoakConfig& cfg) {
            rec.monitor_exit ? std::to_string(*rec.monitor_exit) : "unknown");
   }
   j["checks"] = c.list;
-  bool pass = true;
-  for (const auto& x : c.list) pass = pass && x["result"] != "fail";
-  j["verdict"] = pass ? "pass" : "fail";
+
+  // Verdict: fail if any check failed; else not judged if a configured check could not be
+  // judged or none was judged at all; else pass.
+  nlohmann::json reasons = nlohmann::json::array();
+  std::size_t passed = 0, failed = 0, not_judged = 0;
+  for (const auto& x : c.list) {
+    const std::string r = x["result"].get<std::string>();
+    if (r == Checker::kPass) ++passed;
+    if (r == Checker::kFail) {
+      ++failed;
+      reasons.push_back(x["kind"] == "condition"
+                            ? fmt::format("{}: {}", x["name"].get<std::string>(),
+                                          x["measured"].get<std::string>())
+                            : fmt::format("{}: {} {} (limit {} {})", x["name"].get<std::string>(),
+                                          f_num(x["measured"]), x["unit"].get<std::string>(),
+                                          x["kind"] == "max" ? "≤" : "≥", f_num(x["limit"])));
+    }
+  }
+  for (const auto& x : c.list) {
+    if (x["result"] == Checker::kNotJudged) {
+      ++not_judged;
+      if (failed == 0)
+        reasons.push_back(fmt::format("{}: not judged ({})", x["name"].get<std::string>(),
+                                      x["reason"].get<std::string>()));
+    }
+  }
+  if (failed == 0 && passed == 0 && not_judged == 0) {
+    reasons.push_back(
+        "no check is configured ([thresholds] is empty and require_clean_exit is "
+        "false): nothing was judged");
+  }
+  j["verdict"] = failed > 0                        ? kVerdictFail
+                 : (not_judged > 0 || passed == 0) ? kVerdictNotJudged
+                                                   : kVerdictPass;
+  j["verdict_reasons"] = reasons;
+  j["checks_summary"] = {{"passed", passed},
+                         {"failed", failed},
+                         {"not_judged", not_judged},
+                         {"not_checked", c.list.size() - passed - failed - not_judged}};
   return j;
 }
 
 bool soak_passed(const nlohmann::json& analysis) {
-  return analysis.value("verdict", "") == "pass";
+  return analysis.value("verdict", "") == kVerdictPass;
+}
+
+int soak_exit_code(const nlohmann::json& analysis) {
+  const std::string v = analysis.value("verdict", "");
+  if (v == kVerdictPass) return hil::rt::kExitOk;
+  if (v == kVerdictNotJudged) return hil::rt::kExitNotJudged;
+  return hil::rt::kExitFailed;
+}
+
+std::string verdict_label(const nlohmann::json& analysis) {
+  const std::string v = analysis.value("verdict", "");
+  if (v == kVerdictPass) return "PASS";
+  if (v == kVerdictNotJudged) return "NOT JUDGED";
+  return "FAIL";
 }
 
 namespace {
@@ -371,8 +583,27 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
   const auto& r = j["run"];
   std::string s;
   s += fmt::format("# {}\n\n", r["title"].get<std::string>());
-  s += fmt::format("**Verdict: {}**{}\n\n", j["verdict"] == "pass" ? "PASS" : "FAIL",
+  s += fmt::format("**Verdict: {}**{}\n\n", verdict_label(j),
                    r["complete"].get<bool>() ? "" : " (partial record: the run had not finished)");
+  if (j["verdict"] != kVerdictPass) {
+    s += j["verdict"] == kVerdictNotJudged
+             ? "Not judged: no check failed, but these could not be judged (a check that saw "
+               "nothing does not pass):\n\n"
+             : "Failed:\n\n";
+    for (const auto& reason : j["verdict_reasons"]) s += "- " + reason.get<std::string>() + "\n";
+    s += "\n";
+  }
+  if (r.contains("early_exit")) {
+    const auto& e = r["early_exit"];
+    s += fmt::format("**{}** (after {} s of {} s planned); the other processes were stopped.\n\n",
+                     e["reason"].get<std::string>(), f(e["after_s"]), f(e["planned_s"]));
+    if (!e["output_tail"].empty()) {
+      s += fmt::format("Last lines of its output (`{}`):\n\n```\n",
+                       e["output_file"].get<std::string>());
+      for (const auto& l : e["output_tail"]) s += l.get<std::string>() + "\n";
+      s += "```\n\n";
+    }
+  }
   if (!r["note"].get<std::string>().empty())
     s += fmt::format("> {}\n\n", r["note"].get<std::string>());
   s += fmt::format(
@@ -402,10 +633,13 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
   for (const auto& c : j["checks"]) {
     const std::string unit = c["unit"].get<std::string>();
     const std::string op = c["kind"] == "max" ? "≤ " : c["kind"] == "min" ? "≥ " : "";
+    const std::string result = c["result"].get<std::string>();
     s += fmt::format("| {} | {}{} | {} | {} |\n", c["name"].get<std::string>(), f(c["measured"], 3),
                      unit.empty() || c["measured"].is_null() ? "" : " " + unit,
                      c["limit"].is_null() ? "–" : op + f(c["limit"], 3),
-                     c["result"].get<std::string>());
+                     result == "not judged" ? "**NOT JUDGED**: " + c["reason"].get<std::string>()
+                     : result == "fail"     ? "**FAIL**"
+                                            : result);
   }
 
   s += "\n## Memory and file descriptors\n\nSlope: least squares over the samples after the "
@@ -435,19 +669,25 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
          "stays within its pre-touched reserve):\n\n| process | reserve | heap | in use at exit |\n"
          "|---|---|---|---|\n";
     for (const auto& [name, h] : j["heap"].items()) {
-      s += fmt::format(
-          "| {} | {} KiB | {} KiB | {} KiB |\n", name, h.value("reserve_bytes", uint64_t{0}) / 1024,
-          h.value("heap_bytes", uint64_t{0}) / 1024, h.value("in_use_bytes", uint64_t{0}) / 1024);
+      const auto kib = [&](const char* k) {
+        return h[k].is_number() ? f(nlohmann::json(std::floor(h[k].get<double>() / 1024))) + " KiB"
+                                : std::string("–");
+      };
+      s += fmt::format("| {} | {} | {} | {} |\n", name, kib("reserve_bytes"), kib("heap_bytes"),
+                       kib("in_use_bytes"));
     }
   }
 
   const auto& t = j["timing"];
   s += fmt::format(
-      "\n## Loop timing\n\nSource: {}. Cycles {}{}, overruns {} ({:.3f} %), skipped "
+      "\n## Loop timing\n\nSource: {}. Cycles {}{}, overruns {} ({} %), skipped "
       "periods {}.\n\n",
       t["source"].get<std::string>(), f(t["cycles"]),
       t["cycles_estimated"].get<bool>() ? " (estimated from the run time)" : "", f(t["overruns"]),
-      100.0 * t["overrun_fraction"].get<double>(), f(t["skipped_periods"]));
+      t["overrun_fraction"].is_null()
+          ? std::string("–")
+          : fmt::format("{:.3f}", 100.0 * t["overrun_fraction"].get<double>()),
+      f(t["skipped_periods"]));
   s += fmt::format(
       "Wake-up latency: p50 {} us, p99 {} us, p99.9 {} us, max {} us. Per-second "
       "maxima: median {} us, p99 {} us. Execution time p99 {} us, max {} us.\n\n",

@@ -5,12 +5,14 @@
 
 #include <signal.h>
 #include <sys/utsname.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -18,6 +20,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "hil/rt/stop_signals.hpp"
@@ -25,6 +28,15 @@
 namespace hil::soak {
 namespace fs = std::filesystem;
 namespace {
+
+constexpr std::size_t kOutputTailLines = 20;
+// After a child ended early: how long the monitor may take to finish by itself (it may have seen
+// the rig's end_of_run), and the grace of SIGTERM before SIGKILL.
+constexpr double kAfterEarlyExitWaitS = 2;
+constexpr double kStopGraceS = 10;
+// A rig sent SIGTERM (deadline, hil-soak interrupted, the monitor ended early) is killed if it has
+// not ended after this long: hil-soak never waits for a child without a bound.
+constexpr double kRigTermTimeoutS = 30;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -51,10 +63,54 @@ std::chrono::milliseconds ms(double s) {
   return std::chrono::milliseconds(static_cast<long long>(s * 1000));
 }
 
-// Waits up to timeout_s for the child; its exit code, or -1.
+// Waits up to timeout_s for the child to exit by itself, then stops it (SIGTERM to its group,
+// SIGKILL after grace_s); its exit code either way.
 int wait_or_stop(hil::rt::ChildProcess& child, double timeout_s, double grace_s) {
   if (const auto code = child.wait(ms(timeout_s))) return *code;
   return child.stop(ms(grace_s));
+}
+
+// The last `n` lines of a child's output file (each cut at 300 characters), for the report of a
+// child that ended early: usually the reason is in them (a bad option, a missing file).
+std::vector<std::string> tail_lines(const fs::path& p, std::size_t n) {
+  std::ifstream in(p);
+  std::deque<std::string> last;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.size() > 300) line = line.substr(0, 300) + "...";
+    last.push_back(line);
+    if (last.size() > n) last.pop_front();
+  }
+  return {last.begin(), last.end()};
+}
+
+// The firmware (the rig's child) outliving the rig, e.g. when the rig was killed: SIGTERM, then
+// SIGKILL after 2 s. Only if the pid still is an hil-fw (not a reused pid).
+void stop_orphan(std::optional<pid_t> pid, const std::string& comm) {
+  const auto alive = [&] {
+    const auto st = pid ? hil::rt::read_proc_stat(*pid) : std::nullopt;
+    return st && st->comm == comm && !st->gone();
+  };
+  if (!alive()) return;
+  ::kill(*pid, SIGTERM);
+  for (int i = 0; i < 400 && alive(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (alive()) ::kill(*pid, SIGKILL);
+}
+
+// A child's exit before the planned end, as run.json records it.
+nlohmann::json early_exit_json(const std::string& who, const hil::rt::ChildProcess& child,
+                               double after_s, double planned_s, const fs::path& output) {
+  const int status = hil::rt::exit_code(child.wait_status());
+  std::string reason = fmt::format("{} exited early with status {}", who, status);
+  if (WIFSIGNALED(child.wait_status())) reason += " (" + child.status_text() + ")";
+  return {{"process", who},
+          {"status", status},
+          {"after_s", after_s},
+          {"planned_s", planned_s},
+          {"reason", reason},
+          {"output_file", output.filename().string()},
+          {"output_tail", tail_lines(output, kOutputTailLines)}};
 }
 
 void append_line(const fs::path& p, const std::string& line) {
@@ -206,12 +262,23 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   csv << "t_s,rig_rss_kib,rig_fds,mon_rss_kib,mon_fds,fw_rss_kib,fw_fds,load1\n";
   std::optional<pid_t> fw;
   bool term_sent = false;
-  std::optional<int> rig_code;
+  double term_sent_at = 0;
+  std::optional<int> rig_code, mon_code;
+  nlohmann::json early_exit;  // null: no child ended before the planned end
+  const auto send_term = [&](bool interrupted) {
+    if (term_sent) return;
+    result.interrupted = result.interrupted || interrupted;
+    rig_child.signal(SIGTERM);  // the rig stops at a cycle boundary and writes its report
+    term_sent = true;
+    term_sent_at = now_s();
+  };
   double next_sample = start;
   while (!rig_code) {
     const double t = now_s();
     if (t >= next_sample) {
-      if (!fw || !read_process_resources(*fw)) fw = find_descendant(rig, "hil-fw");
+      if (!fw || !read_process_resources(*fw)) {
+        if (const auto f = find_descendant(rig, "hil-fw")) fw = f;
+      }
       const auto r = read_process_resources(rig);
       const auto m = read_process_resources(mon);
       const auto f = fw ? read_process_resources(*fw) : std::nullopt;
@@ -222,22 +289,50 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
     }
     if (!rig_child.running()) {
       rig_code = hil::rt::exit_code(rig_child.wait_status());
+      // Wall time since the start is at least the plant time the rig ran, so a rig that ends
+      // before duration_s without being told to ended early (failed start-up, crash, ...).
+      if (!term_sent && now_s() - start < duration_s && early_exit.is_null()) {
+        early_exit =
+            early_exit_json("rig", rig_child, now_s() - start, duration_s, out / "rig.txt");
+      }
       break;
+    }
+    if (!mon_code && !mon_child.running()) {
+      mon_code = hil::rt::exit_code(mon_child.wait_status());
+      // Before the planned end the rig has no monitor to judge it: stop it (it writes its
+      // report). After it, the monitor has seen end_of_run while the rig is still writing.
+      if (!term_sent && now_s() - start < duration_s) {
+        early_exit =
+            early_exit_json("monitor", mon_child, now_s() - start, duration_s, out / "monitor.txt");
+        send_term(false);
+      }
     }
     const double wait_s = std::min(0.2, std::max(0.0, next_sample - now_s()));
     const bool signalled = stop->wait_ns(static_cast<int64_t>(wait_s * 1e9));
-    if ((signalled || now_s() > deadline) && !term_sent) {
-      result.interrupted = signalled;
-      rig_child.signal(SIGTERM);  // the rig stops at a cycle boundary and writes its report
-      term_sent = true;
+    if (signalled || now_s() > deadline) send_term(signalled);
+    if (term_sent && now_s() - term_sent_at > kRigTermTimeoutS) {
+      // It did not stop on SIGTERM: kill its group (hil-fw is in a group of its own, see below).
+      rig_code = rig_child.stop(ms(kStopGraceS));
     }
   }
   result.rig_exit = *rig_code;
   append_line(out / "rig.txt", fmt::format("rig exit {}", result.rig_exit));
-  // The monitor ends by itself on the rig's end_of_run sample (or after its idle timeout).
-  result.monitor_exit = wait_or_stop(mon_child, 45, 10);
+  if (!early_exit.is_null()) {
+    // Nothing more to record: the monitor gets a moment to finish (it may have seen end_of_run),
+    // then it is stopped; no 45 s wait for samples that will not come.
+    result.monitor_exit =
+        mon_code ? *mon_code : wait_or_stop(mon_child, kAfterEarlyExitWaitS, kStopGraceS);
+  } else {
+    // The monitor ends by itself on the rig's end_of_run sample (or after its idle timeout).
+    result.monitor_exit = mon_code ? *mon_code : wait_or_stop(mon_child, 45, kStopGraceS);
+  }
   append_line(out / "monitor.txt", fmt::format("monitor exit {}", result.monitor_exit));
+  // hil-fw runs in its own process group under the rig: when the rig did not end cleanly (killed,
+  // crashed) it can outlive it.
+  stop_orphan(fw, "hil-fw");
   stop.reset();  // the signals as before
+  result.early_exit = early_exit.is_null() ? "" : early_exit["reason"].get<std::string>();
+  info["early_exit"] = early_exit;
 
   info["ended_utc"] = utc_now();
   info["wall_time_s"] = now_s() - start;

@@ -2,6 +2,8 @@
 // Runs one soak: hil-monitor, then hil-rig (which starts hil-fw on a pty), samples the RSS and
 // open fds of all three every sample_interval_s, and leaves the record (see soak_record.hpp) in
 // the run directory. SIGINT/SIGTERM to hil-soak stop the rig early (it still writes its report).
+// When the rig or the monitor exits before the planned end (a bad rig option, a crash), the other
+// is stopped at once and run.json records the early exit, which fails the verdict.
 #include <sys/types.h>
 #include <optional>
 #include <string>
@@ -21,6 +23,9 @@ struct SoakRunResult {
   int rig_exit = -1;
   int monitor_exit = -1;
   bool interrupted = false;
+  // "rig exited early with status 2" when a child ended before the planned end (then the other
+  // was stopped at once); "" otherwise. run.json "early_exit" has it with the child's output tail.
+  std::string early_exit;
 };
 
 SoakRunResult run_soak(const SoakConfig& config, const SoakRunOptions& options);
