@@ -634,12 +634,15 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
     const std::string unit = c["unit"].get<std::string>();
     const std::string op = c["kind"] == "max" ? "≤ " : c["kind"] == "min" ? "≥ " : "";
     const std::string result = c["result"].get<std::string>();
-    s += fmt::format("| {} | {}{} | {} | {} |\n", c["name"].get<std::string>(), f(c["measured"], 3),
-                     unit.empty() || c["measured"].is_null() ? "" : " " + unit,
-                     c["limit"].is_null() ? "–" : op + f(c["limit"], 3),
-                     result == "not judged" ? "**NOT JUDGED**: " + c["reason"].get<std::string>()
-                     : result == "fail"     ? "**FAIL**"
-                                            : result);
+    s += fmt::format(
+        "| {} | {}{} | {} | {} |\n", c["name"].get<std::string>(), f(c["measured"], 3),
+        unit.empty() || c["measured"].is_null() ? "" : " " + unit,
+        c["limit"].is_null()
+            ? "–"
+            : op + f(c["limit"], 3) + (unit.empty() || c["kind"] == "condition" ? "" : " " + unit),
+        result == "not judged" ? "**NOT JUDGED**: " + c["reason"].get<std::string>()
+        : result == "fail"     ? "**FAIL**"
+                               : result);
   }
 
   s += "\n## Memory and file descriptors\n\nSlope: least squares over the samples after the "

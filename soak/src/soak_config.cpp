@@ -1,5 +1,6 @@
 #include "hil/soak/soak_config.hpp"
 
+#include <filesystem>
 #include <string_view>
 
 #include "hil/rt/toml_config.hpp"
@@ -23,6 +24,38 @@ constexpr std::string_view kThresholdKeys[] = {
     "telemetry_missing_max",  "telemetry_queue_drops_max", "wakeup_max_us_max"};
 constexpr SectionKeys kSchema[] = {
     {"run", kRunKeys}, {"analysis", kAnalysisKeys}, {"thresholds", kThresholdKeys}};
+
+// Every "{configdir}" in `s` replaced by `dir`.
+std::string expand_configdir(std::string s, const std::string& dir) {
+  constexpr std::string_view kToken = "{configdir}";
+  for (std::size_t at = s.find(kToken); at != std::string::npos; at = s.find(kToken, at)) {
+    s.replace(at, kToken.size(), dir);
+    at += dir.size();
+  }
+  return s;
+}
+
+// Paths in a soak configuration are relative to the directory of the file (never to the working
+// directory of hil-soak): a relative run.dds_config is resolved against it, and "{configdir}" in
+// rig_args, monitor_args and dut_cmd expands to it.
+void resolve_paths(const std::string& path, SoakRunConfig& run) {
+  namespace fs = std::filesystem;
+  const std::string dir = fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+  if (!run.dds_config.empty()) {
+    fs::path p(expand_configdir(run.dds_config, dir));
+    if (p.is_relative()) p = fs::path(dir) / p;
+    run.dds_config = p.lexically_normal().string();
+    if (!fs::is_regular_file(run.dds_config)) {
+      throw SoakConfigError(path, "run.dds_config",
+                            path + ": run.dds_config: no such file: " + run.dds_config +
+                                " (a relative path is relative to the directory of " + path + ")");
+    }
+  }
+  run.dut_cmd = expand_configdir(run.dut_cmd, dir);
+  for (auto* args : {&run.rig_args, &run.monitor_args}) {
+    for (std::string& a : *args) a = expand_configdir(a, dir);
+  }
+}
 
 void read_run(const TomlReader& r, SoakRunConfig& run) {
   run.duration_s = r.number("run.duration_s", Range::closed(10, 1e7)).value_or(run.duration_s);
@@ -71,6 +104,7 @@ SoakConfig load_soak_config(const std::string& path) {
   SoakConfig c;
   c.path = path;
   read_run(r, c.run);
+  resolve_paths(path, c.run);
   read_analysis(r, c.analysis);
   read_thresholds(r, c.thresholds);
   return c;

@@ -4,7 +4,8 @@ add_executable(test_soak test_linear_fit.cpp test_soak_record.cpp test_soak_anal
   test_soak_config.cpp)
 target_link_libraries(test_soak PRIVATE hil_soak_core hil_test_process GTest::gtest_main)
 target_compile_definitions(test_soak PRIVATE HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  HIL_SOAK_CI_CONFIG="${CMAKE_SOURCE_DIR}/config/soak-ci.toml")
+  HIL_SOAK_CI_CONFIG="${CMAKE_SOURCE_DIR}/config/soak-ci.toml"
+  HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 hil_warnings(test_soak)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 30)
 
@@ -14,6 +15,9 @@ target_compile_definitions(test_soak_e2e PRIVATE
   HIL_SOAK="$<TARGET_FILE:hil-soak>"
   HIL_SOAK_SHORT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-short.toml"
   HIL_SOAK_LEAK_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-leak.toml"
+  HIL_SOAK_RIG_FAILS_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-rig-fails.toml"
+  HIL_SOAK_RIG_DURATION_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-rig-duration.toml"
+  HIL_SOAK_MONITOR_FAILS_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/soak-monitor-fails.toml"
   HIL_SOAK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_soak_e2e hil-soak hil-rig hil-fw hil-monitor)
 hil_warnings(test_soak_e2e)

@@ -196,3 +196,156 @@ TEST(SoakAnalysis, ASingleStepIsNotASustainedSlopeButALeakIs) {
   }
   EXPECT_EQ(check(analyse_soak(r, cfg), "rig RSS growth after warm-up")["result"], "fail");
 }
+
+// Issue 15: a check that could not be judged never counts as passed.
+
+// A 30 s run with config/soak-ci.toml (warm-up 60 s): no sample after the warm-up, so the nine
+// memory and fd checks cannot be judged; the verdict was PASS, it is NOT JUDGED (exit 3).
+TEST(SoakAnalysis, ThirtySecondsWithTheCiConfigIsNotJudged) {
+  const SoakConfig cfg = load_soak_config(HIL_SOAK_CI_CONFIG);
+  SoakRecord r = ci_shaped(-1, 0);
+  for (auto& p : r.processes) {
+    while (!p.t_s.empty() && p.t_s.back() > 30) {
+      p.t_s.pop_back();
+      p.rss_kib.pop_back();
+      p.fds.pop_back();
+    }
+  }
+  r.seconds.resize(30);
+  r.duration_s = 30;
+  r.logs = {{"rig.txt", 2000, 20}, {"monitor.txt", 30 * 150, 30}};
+  const auto a = analyse_soak(r, cfg);
+  int not_judged = 0;
+  for (const auto& c : a["checks"]) {
+    const std::string n = c["name"].get<std::string>();
+    if (n.find("RSS") != std::string::npos || n.find("fd growth") != std::string::npos) {
+      EXPECT_EQ(c["result"], "not judged") << c.dump();
+      EXPECT_NE(c["reason"].get<std::string>().find("no sample after the 60 s warm-up"),
+                std::string::npos)
+          << c.dump();
+      ++not_judged;
+    } else {
+      EXPECT_NE(c["result"], "fail") << c.dump();
+    }
+  }
+  EXPECT_EQ(not_judged, 9);
+  EXPECT_EQ(a["verdict"], "not judged");
+  EXPECT_FALSE(soak_passed(a));
+  EXPECT_EQ(soak_exit_code(a), 3);
+  EXPECT_EQ(verdict_label(a), "NOT JUDGED");
+  EXPECT_EQ(a["checks_summary"]["not_judged"], 9);
+  const std::string md = report_markdown(a, "");
+  EXPECT_NE(md.find("**Verdict: NOT JUDGED**"), std::string::npos) << md;
+  EXPECT_NE(md.find("| rig RSS slope | – | ≤ 512 KiB/h | **NOT JUDGED**: no sample after the 60 s "
+                    "warm-up"),
+            std::string::npos)
+      << md;
+  // A failed check still makes it FAIL (exit 1), not merely not judged.
+  r.rig_exit = 6;
+  const auto failed = analyse_soak(r, cfg);
+  EXPECT_EQ(failed["verdict"], "fail");
+  EXPECT_EQ(soak_exit_code(failed), 1);
+}
+
+TEST(SoakAnalysis, NothingJudgedIsNeverPass) {
+  SoakConfig none;  // no thresholds
+  none.thresholds.require_clean_exit = false;
+  const auto a = analyse_soak(synthetic(0), none);
+  EXPECT_EQ(a["verdict"], "not judged");
+  EXPECT_EQ(soak_exit_code(a), 3);
+  EXPECT_NE(a["verdict_reasons"].dump().find("nothing was judged"), std::string::npos);
+  // An empty record with the usual thresholds: nothing measured the loop, the link or telemetry;
+  // those checks are not judged instead of passing on zeros.
+  SoakRecord empty;
+  empty.dir = "empty";
+  for (const char* n : {"rig", "monitor", "firmware"}) empty.processes.push_back({n, {}, {}, {}});
+  auto c = thresholds();
+  c.thresholds.require_clean_exit = false;
+  c.thresholds.telemetry_missing_max = 0;
+  const auto e = analyse_soak(empty, c);
+  EXPECT_EQ(e["verdict"], "not judged") << e["checks"].dump(2);
+  for (const char* n : {"overrun fraction", "link bad frames", "telemetry samples missing",
+                        "log volume", "rig RSS slope"}) {
+    EXPECT_EQ(check(e, n)["result"], "not judged") << n;
+  }
+  EXPECT_EQ(check(e, "rig RSS slope")["reason"], "no sample of this process in resources.csv");
+}
+
+namespace {
+
+std::string analysis_error(const SoakRecord& r) {
+  try {
+    analyse_soak(r, thresholds());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// rig.json with wrong field types fell back to other figures (or to nothing) and said PASS; now it
+// is an error naming the file, the key and the expected type.
+TEST(SoakAnalysis, WrongTypesInTheReportsAreNamedErrors) {
+  SoakRecord r = synthetic(0);
+  r.dir = "/runs/x";
+  r.rig_report["loop"]["cycles"] = "72000000";
+  std::string e = analysis_error(r);
+  EXPECT_NE(e.find("/runs/x/rig.json: key /loop/cycles: expected a number, found string"),
+            std::string::npos)
+      << e;
+  r = synthetic(0);
+  r.rig_report["link"] = "none";
+  e = analysis_error(r);
+  EXPECT_NE(e.find("rig.json: key /link: expected an object, found string"), std::string::npos)
+      << e;
+  r = synthetic(0);
+  r.rig_report["heap"] = {{"reserve_bytes", "lots"}};
+  e = analysis_error(r);
+  EXPECT_NE(e.find("rig.json: key /heap/reserve_bytes: expected a number"), std::string::npos) << e;
+  r = synthetic(0);
+  r.rig_report = nlohmann::json::array();
+  EXPECT_NE(analysis_error(r).find("rig.json: expected a JSON object, found array"),
+            std::string::npos)
+      << analysis_error(r);
+  r = synthetic(0);
+  r.monitor_report = {{"rigs", {{"soak", {{"missing_samples", true}}}}}};
+  e = analysis_error(r);
+  EXPECT_NE(
+      e.find("monitor.json: key /rigs/soak/missing_samples: expected a number, found boolean"),
+      std::string::npos)
+      << e;
+  r = synthetic(0);
+  r.run_info = {{"early_exit", {{"reason", 3}}}};
+  e = analysis_error(r);
+  EXPECT_NE(e.find("run.json: key /early_exit/reason: expected a string"), std::string::npos) << e;
+  // null is "absent" (a NaN is written as null), not a wrong type.
+  r = synthetic(0);
+  r.rig_report["loop"]["skipped_periods"] = nullptr;
+  EXPECT_EQ(analysis_error(r), "");
+}
+
+// A child that exited before the planned end (run.json "early_exit") fails the verdict, with the
+// reason and its output tail in the report.
+TEST(SoakAnalysis, AnEarlyExitFailsTheVerdict) {
+  SoakRecord r = synthetic(0);
+  r.run_info = {{"early_exit", nullptr}};
+  EXPECT_EQ(check(analyse_soak(r, thresholds()), "ran to the planned end")["result"], "pass");
+  r.run_info = {{"early_exit",
+                 {{"process", "rig"},
+                  {"status", 2},
+                  {"after_s", 0.3},
+                  {"planned_s", 60},
+                  {"reason", "rig exited early with status 2"},
+                  {"output_file", "rig.txt"},
+                  {"output_tail", {"--plant-config: File does not exist: /x.toml"}}}}};
+  const auto a = analyse_soak(r, thresholds());
+  EXPECT_EQ(a["verdict"], "fail");
+  EXPECT_EQ(check(a, "ran to the planned end")["result"], "fail");
+  EXPECT_EQ(a["verdict_reasons"][0], "ran to the planned end: no: rig exited early with status 2");
+  const std::string md = report_markdown(a, "");
+  EXPECT_NE(md.find("**rig exited early with status 2** (after 0.3 s of 60 s planned)"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("--plant-config: File does not exist: /x.toml"), std::string::npos) << md;
+}

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string_view>
 
 #include "hil/soak/soak_config.hpp"
 #include "process.hpp"
@@ -54,4 +58,84 @@ TEST(SoakConfig, UnknownKeyAndWrongTypeAreErrors) {
   EXPECT_NE(error_of("[run]\nduration_s = \"long\"\n").find("run.duration_s"), std::string::npos);
   EXPECT_NE(error_of("[run]\nrig_args = [1, 2]\n").find("array of strings"), std::string::npos);
   EXPECT_NE(error_of("[run\n").find("line 1"), std::string::npos);
+}
+
+// Paths in a soak configuration are relative to the file's directory, whatever the working
+// directory of hil-soak: run.dds_config, and {configdir} in rig_args / monitor_args / dut_cmd.
+TEST(SoakConfig, RelativePathsAreRelativeToTheConfigFile) {
+  const std::string dir = hil::test::make_temp_dir();
+  std::ofstream(dir + "/dds.xml") << "<CycloneDDS/>\n";
+  const std::string path = dir + "/soak.toml";
+  std::ofstream(path) << "[run]\ndds_config = \"dds.xml\"\n"
+                         "rig_args = [\"--plant-config\", \"{configdir}/plants/rwp.toml\"]\n"
+                         "monitor_args = [\"--x\", \"{configdir}\"]\n"
+                         "dut_cmd = \"{bindir}/hil-fw --device {tty} --log {configdir}/fw.log\"\n";
+  const auto c = load_soak_config(path);
+  EXPECT_EQ(c.run.dds_config, dir + "/dds.xml");
+  ASSERT_EQ(c.run.rig_args.size(), 2u);
+  EXPECT_EQ(c.run.rig_args[1], dir + "/plants/rwp.toml");
+  EXPECT_EQ(c.run.monitor_args[1], dir);
+  EXPECT_EQ(c.run.dut_cmd, "{bindir}/hil-fw --device {tty} --log " + dir + "/fw.log");
+}
+
+TEST(SoakConfig, AMissingDdsConfigNamesTheFileKeyAndTheRule) {
+  const std::string e = error_of("[run]\ndds_config = \"nowhere.xml\"\n");
+  EXPECT_NE(e.find("soak.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("run.dds_config"), std::string::npos) << e;
+  EXPECT_NE(e.find("/nowhere.xml"), std::string::npos) << e;
+  EXPECT_NE(e.find("relative to the directory of"), std::string::npos) << e;
+}
+
+// The shipped soak configurations refer only to files in the repository (issue 15: soak-ci.toml
+// pointed at ../shared/docs/platform-notes.md, soak-2h-vm.toml at /work/soak-2h-c/...). Every
+// path-like word of the file (comments included) that is relative must name an existing file
+// inside the repository, resolved against config/ (the loader's rule); absolute ones may only be
+// the installed locations of docs/deployment.md.
+TEST(SoakConfig, ShippedSoakConfigsReferOnlyToFilesInTheRepository) {
+  namespace fs = std::filesystem;
+  const fs::path repo = fs::weakly_canonical(HIL_SOURCE_DIR);
+  const fs::path config_dir = repo / "config";
+  for (const char* name : {"soak-ci.toml", "soak-2h-vm.toml", "soak-example.toml"}) {
+    const std::string path = (config_dir / name).string();
+    const SoakConfig c = load_soak_config(path);  // also checks run.dds_config exists
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto is_path_char = [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) ||
+             std::string_view("_./{}-").find(ch) != std::string_view::npos;
+    };
+    std::size_t checked = 0;
+    for (std::size_t i = 0; i < text.size();) {
+      if (!is_path_char(text[i])) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < text.size() && is_path_char(text[j])) ++j;
+      std::string word = text.substr(i, j - i);
+      i = j;
+      while (!word.empty() && word.back() == '.') word.pop_back();  // end of a sentence
+      const bool file_like =
+          word.find('/') != std::string::npos &&
+          (word.ends_with(".md") || word.ends_with(".toml") || word.ends_with(".xml") ||
+           word.ends_with(".txt") || word.ends_with(".cpp"));
+      if (!file_like) continue;
+      if (word.starts_with("/usr/share/hil-rig/") || word.starts_with("/etc/hil-rig/")) continue;
+      EXPECT_FALSE(word.starts_with("/")) << name << ": absolute path outside the repo: " << word;
+      if (word.starts_with("{configdir}/")) word = word.substr(std::string("{configdir}/").size());
+      const fs::path p = fs::weakly_canonical(config_dir / word);
+      EXPECT_TRUE(fs::exists(p)) << name << ": " << word << " (resolved against config/): " << p;
+      const auto rel = p.lexically_relative(repo).string();
+      EXPECT_FALSE(rel.empty() || rel.starts_with("..")) << name << ": outside the repo: " << word;
+      ++checked;
+    }
+    for (const auto& a : c.run.rig_args) {
+      if (a.find('/') != std::string::npos) {
+        EXPECT_TRUE(fs::exists(a)) << name << ": rig_args: " << a;
+      }
+    }
+    if (std::string(name) != "soak-example.toml") {
+      EXPECT_GT(checked, 0u) << name;
+    }
+  }
 }

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "hil/soak/soak_record.hpp"
+#include "process.hpp"
 
 using namespace hil::soak;
 
@@ -58,4 +62,134 @@ TEST(SoakRecord, ReadsAPartialRecordOfARealRun) {
 
 TEST(SoakRecord, MissingDirectoryIsAnError) {
   EXPECT_THROW(load_soak_record("/nonexistent/soak"), std::runtime_error);
+}
+
+// Parser hardening (issue 15, found by fuzzing `hil-soak report`).
+
+// "[" and 30 000 characters without "]": std::regex recursed once per character and overflowed
+// an 8 MB stack at -O2. The hand-written parser is linear and says "not a monitor line".
+TEST(SoakRecord, AnUnclosedBracketOf30000CharactersIsNotAMonitorLine) {
+  std::string rig = "unchanged";
+  MonitorSecond s;
+  EXPECT_FALSE(parse_monitor_line("[" + std::string(30000, 'x'), rig, s));
+  EXPECT_FALSE(parse_monitor_line("[" + std::string(30000, '1'), rig, s));
+  EXPECT_FALSE(parse_monitor_line("[soak] " + std::string(30000, '1'), rig, s));
+  EXPECT_EQ(rig, "unchanged");
+  EXPECT_FALSE(parse_log_time_s("[" + std::string(30000, '1')).has_value());
+  EXPECT_FALSE(parse_exit_line("rig exit", "rig").has_value());
+  // A monitor line with a 30 000-digit rig name and values is still parsed.
+  ASSERT_TRUE(parse_monitor_line(
+      "[" + std::string(30000, 'r') + "] 1.0 Hz seq 1 gaps 0 (0 missing) wake max - overruns 2",
+      rig, s));
+  EXPECT_EQ(rig.size(), 30000u);
+  EXPECT_DOUBLE_EQ(s.overruns_total, 2);
+}
+
+namespace {
+
+std::string field_error(const std::string& line) {
+  std::string rig;
+  MonitorSecond s;
+  try {
+    parse_monitor_line(line, rig, s);
+  } catch (const SoakFieldError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+}  // namespace
+
+// What escaped as "stod" (std::invalid_argument / std::out_of_range without file or line): each
+// malformed value of a monitor line is a SoakFieldError naming the field.
+TEST(SoakRecord, AMalformedMonitorValueNamesTheField) {
+  EXPECT_EQ(field_error("[soak] . Hz seq 1 gaps 0 (0 missing)"), "rate (Hz)");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 gaps 0 (0 missing) wake max . us"), "wake max");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 gaps " + std::string(400, '9') + " (0 missing)"),
+            "gaps");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 gaps 0 (x missing)"), "missing");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 gaps 0 (0 missing) overruns 1e999"), "overruns");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 frames s/r/bad 1/2"), "frames s/r/bad");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 frames s/r/bad 1/x/3"), "frames received");
+  EXPECT_EQ(field_error("[soak] 1.0 Hz seq 1 dut lat nan us alive"), "dut lat");
+  // Not monitor lines at all (no "N Hz seq" head): not an error.
+  EXPECT_EQ(field_error("[2026-12-13 14:38:31.188] [info] link load 30 %"), "");
+  EXPECT_EQ(field_error("[soak] fast Hz"), "");
+}
+
+// What escaped as "stoi": an exit status beyond int.
+TEST(SoakRecord, AnExitStatusBeyondIntNamesTheField) {
+  EXPECT_EQ(parse_exit_line("rig exit 2", "rig"), 2);
+  EXPECT_EQ(parse_exit_line("monitor exit -1", "monitor"), -1);
+  EXPECT_FALSE(parse_exit_line("rig exit 2", "monitor").has_value());
+  try {
+    parse_exit_line("rig exit 99999999999", "rig");
+    FAIL() << "no error";
+  } catch (const SoakFieldError& e) {
+    EXPECT_EQ(e.field(), "rig exit status");
+    EXPECT_NE(std::string(e.what()).find("99999999999"), std::string::npos) << e.what();
+  }
+}
+
+// `tm_year -= 1900` overflowed for the year -2147483648 (and a year beyond int was undefined in
+// sscanf): the year is range-checked before any arithmetic.
+TEST(SoakRecord, AnAbsurdLogYearIsANamedError) {
+  const auto t = parse_log_time_s("[2026-12-13 14:38:31.188] [info] link load 30 %");
+  ASSERT_TRUE(t.has_value());
+  EXPECT_DOUBLE_EQ(*t, 1797172711.188);
+  for (const char* year : {"-2147483648", "2147483647", "99999999999999999999", "1969", "10000"}) {
+    try {
+      parse_log_time_s(std::string("[") + year + "-01-01 00:00:00.000] [info] x");
+      ADD_FAILURE() << year << ": no error";
+    } catch (const SoakFieldError& e) {
+      EXPECT_EQ(e.field(), "log timestamp year") << year;
+    }
+  }
+  EXPECT_THROW(parse_log_time_s("[2026-13-01 00:00:00.000] x"), SoakFieldError);
+  EXPECT_THROW(parse_log_time_s("[2026-12-01 24:00:00.000] x"), SoakFieldError);
+  EXPECT_THROW(parse_log_time_s("[2026-12-01 00:00:61.5] x"), SoakFieldError);
+  EXPECT_FALSE(parse_log_time_s("[1/3] Building CXX object").has_value());
+  EXPECT_FALSE(parse_log_time_s("rig 'soak': 3 samples").has_value());
+}
+
+namespace {
+
+// A copy of the recorded partial run with `file` replaced by / appended with `text`.
+std::string record_with(const std::string& file, const std::string& text, bool append) {
+  namespace fs = std::filesystem;
+  const std::string dir = hil::test::make_temp_dir() + "/run";
+  fs::copy(std::string(HIL_SOAK_TEST_DATA) + "/recorded-partial", dir, fs::copy_options::recursive);
+  std::ofstream(dir + "/" + file, append ? std::ios::app : std::ios::trunc) << text;
+  return dir;
+}
+
+std::string load_error(const std::string& dir, double until_s = -1) {
+  try {
+    load_soak_record(dir, "", until_s);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Through load_soak_record: the errors name the file and the line (and the field).
+TEST(SoakRecord, RecordErrorsNameFileLineAndField) {
+  // The 30 000-character line: read, not a crash, not an error.
+  EXPECT_EQ(load_error(record_with("monitor.txt", "[" + std::string(30000, 'x') + "\n", true)), "");
+  // monitor.txt has 30 lines: the appended one is line 31.
+  const std::string e1 =
+      load_error(record_with("monitor.txt", "[soak] . Hz seq 1 gaps 0 (0 missing)\n", true));
+  EXPECT_NE(e1.find("monitor.txt:31: rate (Hz): not a number: '.'"), std::string::npos) << e1;
+  const std::string e2 = load_error(record_with("rig.txt", "rig exit 99999999999\n", true));
+  EXPECT_NE(e2.find("rig.txt:41: rig exit status"), std::string::npos) << e2;
+  const std::string e3 =
+      load_error(record_with("rig.txt", "[-2147483648-01-01 00:00:00.000] [info] x\n", false), 10);
+  EXPECT_NE(e3.find("rig.txt:1: log timestamp year"), std::string::npos) << e3;
+  const std::string e4 = load_error(
+      record_with("resources.csv", "t_s,rig_rss_kib,rig_fds\n0,128000,11\n5,12abc,11\n", false));
+  EXPECT_NE(e4.find("resources.csv:3: column rig_rss_kib: not a number: '12abc'"),
+            std::string::npos)
+      << e4;
 }

@@ -12,6 +12,10 @@ namespace hil::soak {
 // Bad configuration: the message names the file, the key and the allowed range.
 using SoakConfigError = hil::rt::ConfigError;
 
+// Paths: a relative run.dds_config is relative to the directory of the configuration file (not
+// to hil-soak's working directory), and "{configdir}" in rig_args, monitor_args and dut_cmd
+// expands to that directory; load_soak_config() returns them resolved. "{bindir}" in dut_cmd is
+// the directory of the binaries (expanded by the runner).
 struct SoakRunConfig {
   double duration_s = 300;            // plant time the rig runs
   double sample_interval_s = 5;       // RSS / fd sampling period
