@@ -317,9 +317,10 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   }
   result.rig_exit = *rig_code;
   append_line(out / "rig.txt", fmt::format("rig exit {}", result.rig_exit));
-  if (!early_exit.is_null()) {
-    // Nothing more to record: the monitor gets a moment to finish (it may have seen end_of_run),
-    // then it is stopped; no 45 s wait for samples that will not come.
+  if (!early_exit.is_null() || result.rig_exit != 0) {
+    // Nothing more to record (a child ended early, or the rig failed): the monitor gets a moment
+    // to finish (it may have seen end_of_run), then it is stopped; no 45 s wait for samples that
+    // will not come.
     result.monitor_exit =
         mon_code ? *mon_code : wait_or_stop(mon_child, kAfterEarlyExitWaitS, kStopGraceS);
   } else {
