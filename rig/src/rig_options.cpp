@@ -142,6 +142,14 @@ std::string check_rig_options(const RigOptions& o) {
   if (!o.pty_link.empty()) {
     if (std::string problem = pty_link_problem(o.pty_link); !problem.empty()) return problem;
   }
+  // A run shorter than one sensor period exchanges nothing; --duration 1e-9 used to end in "run
+  // did not finish in time".
+  if (o.duration_s > 0 && o.duration_s * o.sensor_rate_hz < 1.0) {
+    return fmt::format(
+        "--duration {} is shorter than one sensor period (1 / --sensor-rate-hz = {} s); allowed 0 "
+        "(until SIGINT/SIGTERM) or [{}, 1e7]",
+        o.duration_s, 1.0 / o.sensor_rate_hz, 1.0 / o.sensor_rate_hz);
+  }
   // Under SCHED_DEADLINE the loop outranks every FIFO thread; with OTHER there is no order.
   if (o.publisher_priority > 0 && (o.policy == "fifo" || o.policy == "rr") &&
       o.publisher_priority >= o.priority) {

@@ -100,6 +100,16 @@ TEST(Unattended, MonitorWithABadReportPathStopsAtStartUp) {
       << log;
 }
 
+// --duration 1e-9 ran, logged "run did not finish in time" and exited 0 (later 6).
+TEST(Unattended, RigRefusesARunShorterThanOneSensorPeriod) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process rig({HIL_RIG, "--duration", "1e-9", "--link", "pty", "--no-telemetry"}, dir + "/rig.log");
+  EXPECT_EQ(rig.wait(10s), 2);
+  const std::string log = hil::test::read_file(dir + "/rig.log");
+  EXPECT_TRUE(contains(log, "--duration 1e-09 is shorter than one sensor period")) << log;
+  EXPECT_TRUE(contains(log, "allowed 0 (until SIGINT/SIGTERM) or [0.001, 1e7]")) << log;
+}
+
 // CLI11 took `dut-cmd = "hil-fw --device {tty}` (no closing quote) as the rest of the line and
 // ran; the file is now read as TOML first.
 TEST(Unattended, RigConfigWithAnUnterminatedStringIsRefusedNamingLineAndColumn) {
