@@ -363,13 +363,14 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
   hil::link::OpenLink open = hil::link::make_link(opt.link);
   FirmwareLoop loop(opt, open, pc);
   const int rc = loop.run(stop);
-  if (!opt.quiet && loop.superseded_sensor_frames() > 0) {
-    std::fprintf(stderr, "hil-fw: %llu sensor frames superseded by a newer one before use\n",
-                 static_cast<unsigned long long>(loop.superseded_sensor_frames()));
-  }
+  // Superseded frames are the normal case (1 kHz sensor frames, 200 Hz control): said only with
+  // the stalls that made a backlog worth mentioning.
   if (!opt.quiet && loop.stalls() > 0) {
-    std::fprintf(stderr, "hil-fw: controller restarts after a stall of its timer: %llu\n",
-                 static_cast<unsigned long long>(loop.stalls()));
+    std::fprintf(stderr,
+                 "hil-fw: controller restarts after a stall of its timer: %llu (sensor frames "
+                 "superseded by a newer one before use: %llu)\n",
+                 static_cast<unsigned long long>(loop.stalls()),
+                 static_cast<unsigned long long>(loop.superseded_sensor_frames()));
   }
   return rc;
 }
