@@ -24,6 +24,19 @@ elseif(NOT HIL_SANITIZE STREQUAL "")
   message(FATAL_ERROR "HIL_SANITIZE must be '', 'address' or 'thread', got '${HIL_SANITIZE}'")
 endif()
 
+# HIL_FUZZ: the libFuzzer harnesses of tests/fuzz instead of the tests (a separate build dir,
+# configured with clang by scripts/build-fuzz.sh; the normal build's ctest drives it, see
+# docs/testing.md). Every library is instrumented for coverage and built with ASan + UBSan.
+option(HIL_FUZZ "build the libFuzzer harnesses (tests/fuzz); needs clang" OFF)
+if(HIL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR HIL_SANITIZE)
+    message(FATAL_ERROR "HIL_FUZZ needs CXX=clang++ and no HIL_SANITIZE (it sets its own)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(HilWarnings)
 
@@ -46,7 +59,11 @@ add_subdirectory(firmware)
 add_subdirectory(rig)
 add_subdirectory(soak)
 
-enable_testing()
-add_subdirectory(tests)
+if(HIL_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  enable_testing()
+  add_subdirectory(tests)
+endif()
 
 include(HilInstall)

@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   rt-tests strace libsystemd-dev systemd gnuplot-nox
   qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio
+  # the fuzzers (tests/fuzz, scripts/build-fuzz.sh): clang with libFuzzer and the sanitizers
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -11,6 +11,11 @@ add_subdirectory(rig)
 add_subdirectory(e2e)
 add_subdirectory(systemd)
 add_subdirectory(soak)
+# The fuzzers' bounded runs (a clang build of their own, tests/fuzz/CMakeLists.txt); sanitizer
+# builds leave them out (the fuzz build is an ASan + UBSan build already).
+if(HIL_SANITIZE STREQUAL "")
+  add_subdirectory(fuzz)
+endif()
 # The qemu guests run the normal build's binaries (a static, sanitizer-free verdict tool among
 # them); sanitizer builds leave them out.
 # On by default, so the README's test command (and CI) runs them; about 2.5 minutes, plus the

@@ -463,7 +463,9 @@ struct MonitorRun {
   // --report-json; false (printed) if the file could not be written.
   bool write_report_json(const RunFigures& f) {
     std::ofstream& report_file = outputs.report_file;
-    report_file << report_json(f).dump(2) << '\n';
+    // Names in it come over DDS (any bytes): invalid UTF-8 is replaced, never a lost report.
+    report_file << report_json(f).dump(2, ' ', false, nlohmann::json::error_handler_t::replace)
+                << '\n';
     report_file.close();
     if (!report_file) {
       fmt::print(stderr, "hil-monitor: --report-json: cannot write '{}'\n", opt.report_json);

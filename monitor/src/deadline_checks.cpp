@@ -2,9 +2,12 @@
 #include "hil/monitor/deadline_checks.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 
 #include <fmt/format.h>
+
+#include "hil/monitor/untrusted_text.hpp"
 
 namespace hil::monitor {
 
@@ -23,7 +26,13 @@ bool DeadlineChecker::in_grace(RigState& r, int64_t rig_time_ns) const {
     r.started = true;
     r.first_ns = rig_time_ns;
   }
-  return static_cast<double>(rig_time_ns - r.first_ns) < config_.grace_s * 1e9;
+  // Rig times come over DDS: any int64. The difference saturates instead of overflowing.
+  int64_t since_first = 0;
+  if (__builtin_sub_overflow(rig_time_ns, r.first_ns, &since_first)) {
+    since_first = rig_time_ns < r.first_ns ? std::numeric_limits<int64_t>::min()
+                                           : std::numeric_limits<int64_t>::max();
+  }
+  return static_cast<double>(since_first) < config_.grace_s * 1e9;
 }
 
 void DeadlineChecker::judge(RigState& r, std::string_view rig, std::string_view check,
@@ -121,8 +130,11 @@ std::vector<Violation> DeadlineChecker::on_link(const LinkStatisticsSample& s) {
   }
   if (config_.frame_loss) {
     const auto& c = *config_.frame_loss;
-    const uint64_t lost = s.actuator_lost_interval + s.frames_bad_interval;
-    const uint64_t expected = s.actuator_frames_interval + lost;
+    // Counters come over DDS: saturate rather than wrap.
+    constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
+    uint64_t lost = 0, expected = 0;
+    if (__builtin_add_overflow(s.actuator_lost_interval, s.frames_bad_interval, &lost)) lost = kMax;
+    if (__builtin_add_overflow(s.actuator_frames_interval, lost, &expected)) expected = kMax;
     if (expected >= c.min_frames) {
       judged = true;
       const double ratio = static_cast<double>(lost) / static_cast<double>(expected);
@@ -156,7 +168,8 @@ nlohmann::json DeadlineChecker::report_json() const {
                       {"limit", c.limit},
                       {"passed", c.violations == 0}};
     }
-    rigs[rig] = checks;
+    // Rig names come over DDS unchecked: any bytes, and JSON needs UTF-8.
+    rigs[valid_utf8(rig)] = checks;
   }
   return {{"config", config_.file},
           {"intervals_checked", judged_},

@@ -200,6 +200,10 @@ ParsedHistogram read_cyclictest_histogram(std::istream& in, const std::string& s
     if (!(ls >> bin_token) || !parse_u64(bin_token, bin)) {
       fail("expected '<bin in us> <count> ...', got '" + line + "'");
     }
+    if (bin >= kCyclictestMaxBins) {
+      fail("bin " + bin_token + " beyond the largest bin the reader accepts (" +
+           std::to_string(kCyclictestMaxBins - 1) + " us)");
+    }
     // In order and without gaps, as cyclictest writes them: a short line cannot make us allocate.
     if (bin != parsed.bins.size()) {
       fail("bin " + bin_token + " out of order: expected bin " +

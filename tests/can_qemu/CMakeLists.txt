@@ -1,7 +1,7 @@
 # The CAN tests on real SocketCAN inside qemu guests (Debian generic + PREEMPT_RT kernels).
 # hil-can-check: the guest-side verdicts, static (the guest has only busybox and the rig's libs).
 add_executable(hil-can-check hil_can_check.cpp)
-target_link_libraries(hil-can-check PRIVATE hil_codec nlohmann_json::nlohmann_json)
+target_link_libraries(hil-can-check PRIVATE hil_codec hil_link nlohmann_json::nlohmann_json)
 target_link_options(hil-can-check PRIVATE -static)
 hil_warnings(hil-can-check)
 

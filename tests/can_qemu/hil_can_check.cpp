@@ -15,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include <linux/can.h>
+
 #include "hil/link/can_codec.hpp"
+#include "hil/link/can_frame_log.hpp"
 
 namespace {
 
@@ -79,15 +82,14 @@ bool load_log(const std::string& file, uint32_t base, std::map<uint32_t, std::ve
   if (!in) return false;
   std::string line;
   while (std::getline(in, line)) {
-    double t = 0;
-    char iface[32], frame[300];
-    if (std::sscanf(line.c_str(), "(%lf) %31s %299s", &t, iface, frame) != 3) continue;
-    const std::string f = frame;
-    const std::size_t hash = f.find('#');
-    if (hash != 3) continue;  // extended IDs, error frames
-    const auto id = static_cast<uint32_t>(std::stoul(f.substr(0, 3), nullptr, 16));
+    // The rig's own reader of the format (a malformed line, e.g. a non-hex ID, is skipped: it
+    // used to throw std::invalid_argument out of std::stoul).
+    const auto r = hil::link::CanFrameLog::parse_line(line);
+    if (!r || (r->can_id & (CAN_EFF_FLAG | CAN_ERR_FLAG)) != 0) continue;  // extended, errors
+    const uint32_t id = r->can_id & CAN_SFF_MASK;
     if (id < base || id >= base + hil::link::kCanIdBlockSize) continue;
-    out[id].push_back(Entry{t, f.substr(hash + 1)});
+    out[id].push_back(
+        Entry{static_cast<double>(r->realtime_ns) / 1e9, line.substr(line.find('#') + 1)});
     ++total;
   }
   return true;

@@ -74,4 +74,49 @@ TEST(CanFrameLog, LinesAreInCandumpLogFormat) {
             "(1700000000.123456) can0 20000040#0000000000000000");
 }
 
+// The reader of that format (hil-can-check reads the logs with it; fuzzed by fuzz_candump).
+TEST(CanFrameLog, ParseLineReadsWhatFormatLineWrites) {
+  std::string iface;
+  auto r = CanFrameLog::parse_line("(1700000000.123456) can0 123#DEADBEEF", &iface);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(iface, "can0");
+  EXPECT_EQ(r->realtime_ns, 1'700'000'000'123'456'000);
+  EXPECT_EQ(r->can_id, 0x123u);
+  EXPECT_EQ(r->len, 4);
+  EXPECT_EQ(r->data[0], 0xDE);
+  EXPECT_EQ(r->data[3], 0xEF);
+  EXPECT_FALSE(r->fd);
+  r = CanFrameLog::parse_line("(1700000000.123456) vcan0 123##1DEADBEEF");
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->fd);
+  EXPECT_EQ(r->fd_flags, CANFD_BRS);
+  r = CanFrameLog::parse_line("(1700000000.123456) can0 20000040#0000000000000000");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->can_id, CAN_ERR_FLAG | 0x40u);
+  r = CanFrameLog::parse_line("(1700000000.123456) can0 00000123#01");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->can_id, CAN_EFF_FLAG | 0x123u);
+  EXPECT_EQ(CanFrameLog::format_line(*r, "can0"), "(1700000000.123456) can0 00000123#01");
+}
+
+// Issue 15 (fuzzing): hil-can-check read the ID with std::stoul, which threw
+// std::invalid_argument (ending the check) on a line whose ID is not hex. parse_line rejects
+// such lines, and every other malformed one, without throwing.
+TEST(CanFrameLog, MalformedLinesAreRejected) {
+  for (const char* line : {
+           "(1700000000.123456) can0 zzz#00",                  // the stoul finding
+           "(1700000000.123456) can0 800#00",                  // beyond 11 bits
+           "(1700000000.123456) can0 123#0",                   // odd hex digits
+           "(1700000000.123456) can0 123#000000000000000000",  // 9 classic bytes
+           "(1700000000.12345) can0 123#00",                   // 5 usec digits
+           "(99999999999.123456) can0 123#00",                 // seconds past int64 ns
+           "(1700000000.123456)  123#00",                      // no interface
+           "(1700000000.123456) can0 123##G00",                // bad FD flags
+           "(1700000000.123456) can0 40000000#00",             // beyond error flag + 29 bits
+           "",
+       }) {
+    EXPECT_FALSE(CanFrameLog::parse_line(line)) << line;
+  }
+}
+
 }  // namespace

@@ -4,11 +4,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "hil/monitor/deadline_checks.hpp"
+#include "hil/monitor/untrusted_text.hpp"
 
 namespace {
 
@@ -124,6 +126,17 @@ TEST(ChecksConfig, ErrorsNameFileKeyAndAllowedRange) {
   EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
   e = load_error("nan", "[dut_response]\ndeadline_ms = nan\n");
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+}
+
+// Issue 15 (fuzzing): inputs that broke a header-only toml++ 3.3.0 with assertions; with the
+// shipped library they are a syntax error naming the file.
+TEST(ChecksConfig, InputsThatBrokeHeaderOnlyTomlPlusPlusNameTheFile) {
+  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+    const std::string e = load_error("tomlpp", text);
+    EXPECT_NE(e.find("checks-"), std::string::npos) << e;
+    EXPECT_NE(e.find("tomlpp.toml: line 1, column "), std::string::npos) << e;
+    EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+  }
 }
 
 TEST(DeadlineChecker, CleanIntervalsPassAndGraceIsNotJudged) {
@@ -257,3 +270,47 @@ TEST(DeadlineChecker, RigsAreJudgedSeparately) {
 }
 
 }  // namespace
+
+// Issue 15 (fuzzing): everything in a sample comes over DDS unchecked.
+TEST(DeadlineChecker, ANonUtf8RigNameStillGivesAReport) {
+  DeadlineChecker c(all_checks());
+  // The name as a rig (or anything on the domain) may send it: a lone 0xCA, a truncated
+  // sequence and 0xFF.
+  const char name[] = "rig\xCA-\xE2\x82\xFF";
+  for (int i = 0; i < 4; ++i) c.on_link(link_sample(name, i * kSecond));
+  std::string dumped;
+  ASSERT_NO_THROW(dumped = c.report_json().dump());  // was json type_error 316
+  EXPECT_NE(dumped.find("\"rig\xEF\xBF\xBD-\xEF\xBF\xBD\xEF\xBF\xBD\""), std::string::npos)
+      << dumped;
+  EXPECT_EQ(hil::monitor::valid_utf8("ok \xC3\xA9 \xF0\x9F\x98\x80"),
+            "ok \xC3\xA9 \xF0\x9F\x98\x80");
+  EXPECT_EQ(hil::monitor::valid_utf8("\xC0\xAF"), "\xEF\xBF\xBD\xEF\xBF\xBD");  // overlong '/'
+  EXPECT_EQ(hil::monitor::valid_utf8("\xED\xA0\x80"),
+            "\xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD");  // a surrogate
+}
+
+TEST(DeadlineChecker, ExtremeRigTimesDoNotOverflowTheGraceTest) {
+  DeadlineChecker c(all_checks());
+  // INT64_MIN first, then INT64_MAX: the difference overflowed int64 (UB); it saturates now,
+  // so the second sample is far past the grace period and judged.
+  EXPECT_TRUE(c.on_link(link_sample("r", std::numeric_limits<int64_t>::min())).empty());
+  c.on_link(link_sample("r", std::numeric_limits<int64_t>::max()));
+  EXPECT_EQ(c.intervals_checked(), 1u);
+  // And backwards: a time before the first is inside the grace period, not judged.
+  DeadlineChecker back(all_checks());
+  back.on_link(link_sample("r", std::numeric_limits<int64_t>::max()));
+  back.on_link(link_sample("r", std::numeric_limits<int64_t>::min()));
+  EXPECT_EQ(back.intervals_checked(), 0u);
+}
+
+TEST(DeadlineChecker, FrameLossCountersSaturateInsteadOfWrapping) {
+  DeadlineChecker c(all_checks());
+  c.on_link(link_sample("r", 0));
+  LinkStatisticsSample s = link_sample("r", 10 * kSecond);
+  s.actuator_lost_interval = std::numeric_limits<uint64_t>::max();
+  s.frames_bad_interval = 2;  // lost + bad wrapped to 1: a loss of 1 in 201 frames
+  const auto v = c.on_link(s);
+  const auto j = c.report_json();
+  EXPECT_EQ(j["rigs"]["r"]["frame_loss"]["violations"], 1u) << j.dump();
+  EXPECT_DOUBLE_EQ(j["rigs"]["r"]["frame_loss"]["worst"].get<double>(), 1.0);
+}

@@ -219,5 +219,28 @@ TEST(CyclictestFormat, AShortLineWithAHugeBinIsRejectedBeforeAllocating) {
   EXPECT_THROW(read_cyclictest_histogram(gap, "gap.hist"), std::runtime_error);
 }
 
+TEST(CyclictestFormat, BinsBeyondTheDocumentedMaximumAreRejectedNamingTheLine) {
+  // In order and without gaps, but one bin past kCyclictestMaxBins: the reader stops there
+  // instead of growing with a file of any length.
+  std::string text = "# Histogram\n";
+  text.reserve(kCyclictestMaxBins * 9 + 64);
+  for (std::size_t i = 0; i <= kCyclictestMaxBins; ++i) text += std::to_string(i) + " 0\n";
+  std::istringstream in(text);
+  try {
+    read_cyclictest_histogram(in, "long.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("long.hist:" + std::to_string(kCyclictestMaxBins + 2) +
+                                         ": bin " + std::to_string(kCyclictestMaxBins) +
+                                         " beyond the largest bin"),
+              std::string::npos)
+        << e.what();
+  }
+  // The last bin allowed still reads.
+  text.resize(text.rfind(std::to_string(kCyclictestMaxBins) + " 0\n"));
+  std::istringstream ok(text);
+  EXPECT_EQ(read_cyclictest_histogram(ok, "max.hist").bins.size(), kCyclictestMaxBins);
+}
+
 }  // namespace
 }  // namespace hil::rt

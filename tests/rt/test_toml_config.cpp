@@ -197,3 +197,16 @@ TEST(CliConfigText, MissingFileAndUnknownMessages) {
 }
 
 }  // namespace
+
+// Issue 15 (fuzzing): two inputs on which Debian's toml++ 3.3.0 misbehaves in a header-only build
+// with assertions (TOML_UNREACHABLE on "\xCA\xA4", U+02A4 as a bare key start; a debug assertion
+// on "[\n"). The shipped shared library gives a clean parse error; through parse_file, which every
+// TOML reader of the rig uses, both are a ConfigError naming the file and the position.
+TEST(TomlConfig, InputsThatBrokeHeaderOnlyTomlPlusPlusAreSyntaxErrors) {
+  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+    const std::string path = write("fuzz.toml", text);
+    const auto e = error_of([&] { hil::rt::config::parse_file(path); });
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": line 1, column ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("TOML syntax error: "), std::string::npos) << e.what();
+  }
+}

@@ -55,3 +55,13 @@ TEST(SoakConfig, UnknownKeyAndWrongTypeAreErrors) {
   EXPECT_NE(error_of("[run]\nrig_args = [1, 2]\n").find("array of strings"), std::string::npos);
   EXPECT_NE(error_of("[run\n").find("line 1"), std::string::npos);
 }
+
+// Issue 15 (fuzzing): inputs that broke a header-only toml++ 3.3.0 with assertions; with the
+// shipped library they are a syntax error naming the file (tests/rt has the details).
+TEST(SoakConfig, InputsThatBrokeHeaderOnlyTomlPlusPlusNameTheFile) {
+  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("soak.toml: line 1, column "), std::string::npos) << e;
+    EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+  }
+}

@@ -28,6 +28,10 @@ namespace hil::rt {
 // The range of the files the rig writes (--histogram-file, bench-timing) and asks cyclictest for
 // (-h 9999): 10000 bins of 1 µs, 0..10 ms; later samples count as overflows.
 inline constexpr std::size_t kCyclictestBins = 10000;
+// The most bins the reader accepts: 1 s of 1 µs bins (cyclictest -h takes at most what memory
+// allows; nobody histograms a latency past a second). Beyond it a file is rejected naming the line,
+// so a file's size, not a bin number in it, bounds what reading it allocates (8 MB at most).
+inline constexpr std::size_t kCyclictestMaxBins = 1'000'000;
 
 // One column of the file (cyclictest: one thread) in 1 µs bins.
 struct HistogramColumn {
@@ -62,7 +66,8 @@ struct ParsedHistogram {
 // Reads column `column` (0 = the first thread). Throws std::runtime_error naming `source`, the
 // line number and what was expected when the text is not a cyclictest histogram: bins must come
 // in order from 0 without gaps (as cyclictest writes them, so memory stays proportional to the
-// input), counts and overflows are unsigned 64-bit decimals, min/max within +-INT64_MAX ns.
+// input) and there are at most kCyclictestMaxBins of them, counts and overflows are unsigned 64-bit
+// decimals, min/max within +-INT64_MAX ns.
 ParsedHistogram read_cyclictest_histogram(std::istream& in, const std::string& source,
                                           std::size_t column = 0);
 

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -48,6 +49,13 @@ class CanFrameLog {
 
   // One candump -l line without the newline, e.g. "(1700000000.123456) can0 123#DEADBEEF".
   static std::string format_line(const CanLogRecord& r, std::string_view iface);
+  // The inverse, for the files this writes (and candump -l's): nullopt for anything else
+  // (malformed timestamp, ID or data, odd hex digits, more than 8 / 64 data bytes, an interface
+  // name outside 1..15 characters). realtime_ns to the microsecond; tx is false (not in the file);
+  // 8-digit IDs come back with CAN_EFF_FLAG, or as error frames when they carry CAN_ERR_FLAG.
+  // `iface`, if given, receives the interface name.
+  static std::optional<CanLogRecord> parse_line(std::string_view line,
+                                                std::string* iface = nullptr);
 
  private:
   void run();
