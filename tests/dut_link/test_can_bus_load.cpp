@@ -97,6 +97,10 @@ TEST(CanFrameLog, ParseLineReadsWhatFormatLineWrites) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->can_id, CAN_EFF_FLAG | 0x123u);
   EXPECT_EQ(CanFrameLog::format_line(*r, "can0"), "(1700000000.123456) can0 00000123#01");
+  // The last second int64 ns can hold.
+  r = CanFrameLog::parse_line("(9223372035.999999) can0 123#");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->realtime_ns, 9'223'372'035'999'999'000);
 }
 
 // Issue 15 (fuzzing): hil-can-check read the ID with std::stoul, which threw

@@ -16,6 +16,7 @@ set(HIL_FUZZ_HARNESSES
   fuzz_toml_cart
   fuzz_toml_robot
   fuzz_toml_deadline_checks
+  fuzz_dds_deadline_checks
   fuzz_toml_soak
   fuzz_toml_rig
   fuzz_cyclictest
@@ -38,6 +39,7 @@ if(HIL_FUZZ)
     target_link_libraries(${h} PRIVATE hil_plant)
   endforeach()
   target_link_libraries(fuzz_toml_deadline_checks PRIVATE hil_monitor)
+  target_link_libraries(fuzz_dds_deadline_checks PRIVATE hil_monitor)
   target_link_libraries(fuzz_toml_soak PRIVATE hil_soak_core)
   target_link_libraries(fuzz_toml_rig PRIVATE hil_rig_core hil_rt_config CLI11::CLI11)
   target_link_libraries(fuzz_cyclictest PRIVATE hil_rt)
@@ -55,7 +57,7 @@ set(HIL_FUZZ_EXCLUDED fuzz_soak_record fuzz_monitor_log_line)
 
 set(fuzz_dir ${CMAKE_BINARY_DIR}-fuzz)  # build/ -> build-fuzz/
 add_test(NAME Fuzz.build COMMAND ${CMAKE_SOURCE_DIR}/scripts/build-fuzz.sh ${fuzz_dir})
-set_tests_properties(Fuzz.build PROPERTIES FIXTURES_SETUP fuzz_build TIMEOUT 1800 RUN_SERIAL ON)
+set_tests_properties(Fuzz.build PROPERTIES FIXTURES_SETUP fuzz_build TIMEOUT 3600 RUN_SERIAL ON)
 foreach(h IN LISTS HIL_FUZZ_HARNESSES)
   if(h IN_LIST HIL_FUZZ_EXCLUDED)
     continue()

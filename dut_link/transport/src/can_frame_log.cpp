@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace hil::link {
@@ -110,11 +111,13 @@ bool take_decimal(std::string_view& s, std::size_t max_digits, int64_t& out) {
 
 std::optional<CanLogRecord> CanFrameLog::parse_line(std::string_view s, std::string* iface) {
   CanLogRecord r;
-  // "(sec.usec) ": seconds up to 18 digits would overflow int64 ns; 10 cover the year 2286.
+  // "(sec.usec) ": seconds as far as int64 ns reach (the year 2262).
   int64_t sec = 0, usec = 0;
   if (s.empty() || s[0] != '(') return std::nullopt;
   s.remove_prefix(1);
-  if (!take_decimal(s, 10, sec) || s.empty() || s[0] != '.') return std::nullopt;
+  // (found by fuzz_candump: 10 digits alone overflowed int64 ns past 9223372035 s)
+  constexpr int64_t kMaxSec = std::numeric_limits<int64_t>::max() / 1'000'000'000 - 1;
+  if (!take_decimal(s, 10, sec) || sec > kMaxSec || s.empty() || s[0] != '.') return std::nullopt;
   s.remove_prefix(1);
   const std::size_t usec_digits = s.size();
   if (!take_decimal(s, 6, usec) || usec_digits - s.size() != 6) return std::nullopt;
