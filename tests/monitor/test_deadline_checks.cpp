@@ -131,7 +131,7 @@ TEST(ChecksConfig, ErrorsNameFileKeyAndAllowedRange) {
 // Issue 15 (fuzzing): inputs that broke a header-only toml++ 3.3.0 with assertions; with the
 // shipped library they are a syntax error naming the file.
 TEST(ChecksConfig, InputsThatBrokeHeaderOnlyTomlPlusPlusNameTheFile) {
-  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+  for (const std::string& text : {std::string("\xCA\xA4"), std::string("[\n")}) {
     const std::string e = load_error("tomlpp", text);
     EXPECT_NE(e.find("checks-"), std::string::npos) << e;
     EXPECT_NE(e.find("tomlpp.toml: line 1, column "), std::string::npos) << e;
@@ -280,7 +280,9 @@ TEST(DeadlineChecker, ANonUtf8RigNameStillGivesAReport) {
   for (int i = 0; i < 4; ++i) c.on_link(link_sample(name, i * kSecond));
   std::string dumped;
   ASSERT_NO_THROW(dumped = c.report_json().dump());  // was json type_error 316
-  EXPECT_NE(dumped.find("\"rig\xEF\xBF\xBD-\xEF\xBF\xBD\xEF\xBF\xBD\""), std::string::npos)
+  // Byte by byte: each of E2 82 FF is replaced (E2 82 starts a sequence that FF breaks).
+  EXPECT_NE(dumped.find("\"rig\xEF\xBF\xBD-\xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD\""),
+            std::string::npos)
       << dumped;
   EXPECT_EQ(hil::monitor::valid_utf8("ok \xC3\xA9 \xF0\x9F\x98\x80"),
             "ok \xC3\xA9 \xF0\x9F\x98\x80");

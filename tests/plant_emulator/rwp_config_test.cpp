@@ -332,7 +332,7 @@ TEST(RwpConfigDocs, EveryKeyIsDocumentedWithRangeAndDefault) {
 // Issue 15 (fuzzing): inputs that broke a header-only toml++ 3.3.0 with assertions; with the
 // shipped library they are a syntax error naming the preset file.
 TEST_F(RwpConfigFile, InputsThatBrokeHeaderOnlyTomlPlusPlusNameTheFile) {
-  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+  for (const std::string& text : {std::string("\xCA\xA4"), std::string("[\n")}) {
     const auto path = write(text);
     const std::string e = load_error(path);
     EXPECT_EQ(e.rfind(path.string() + ": line 1, column ", 0), 0u) << e;

@@ -211,7 +211,18 @@ TEST(CyclictestFormat, AShortLineWithAHugeBinIsRejectedBeforeAllocating) {
     read_cyclictest_histogram(in, "short.hist");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("short.hist:1: bin 9999999 out of order: expected bin 0"),
+    // Issue 15: past the documented maximum (kCyclictestMaxBins) before any order check.
+    EXPECT_NE(std::string(e.what()).find("short.hist:1: bin 9999999 beyond the largest bin the "
+                                         "reader accepts (999999 us)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::istringstream late("42 1\n");
+  try {
+    read_cyclictest_histogram(late, "late.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("late.hist:1: bin 42 out of order: expected bin 0"),
               std::string::npos)
         << e.what();
   }

@@ -203,7 +203,7 @@ TEST(CliConfigText, MissingFileAndUnknownMessages) {
 // on "[\n"). The shipped shared library gives a clean parse error; through parse_file, which every
 // TOML reader of the rig uses, both are a ConfigError naming the file and the position.
 TEST(TomlConfig, InputsThatBrokeHeaderOnlyTomlPlusPlusAreSyntaxErrors) {
-  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+  for (const std::string& text : {std::string("\xCA\xA4"), std::string("[\n")}) {
     const std::string path = write("fuzz.toml", text);
     const auto e = error_of([&] { hil::rt::config::parse_file(path); });
     EXPECT_EQ(std::string(e.what()).rfind(path + ": line 1, column ", 0), 0u) << e.what();

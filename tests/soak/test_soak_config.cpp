@@ -59,7 +59,7 @@ TEST(SoakConfig, UnknownKeyAndWrongTypeAreErrors) {
 // Issue 15 (fuzzing): inputs that broke a header-only toml++ 3.3.0 with assertions; with the
 // shipped library they are a syntax error naming the file (tests/rt has the details).
 TEST(SoakConfig, InputsThatBrokeHeaderOnlyTomlPlusPlusNameTheFile) {
-  for (const std::string text : {std::string("\xCA\xA4"), std::string("[\n")}) {
+  for (const std::string& text : {std::string("\xCA\xA4"), std::string("[\n")}) {
     const std::string e = error_of(text);
     EXPECT_NE(e.find("soak.toml: line 1, column "), std::string::npos) << e;
     EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;

@@ -9,8 +9,8 @@
 
 namespace hil::monitor {
 
-// `text` with every byte that does not start or continue a well-formed UTF-8 sequence (overlong
-// forms, surrogates and code points above U+10FFFF included) replaced by U+FFFD.
+// `text` with every byte that is not part of a well-formed UTF-8 sequence (overlong forms,
+// surrogates and code points above U+10FFFF are not) replaced by U+FFFD, one per byte.
 inline std::string valid_utf8(std::string_view text) {
   std::string out;
   out.reserve(text.size());
