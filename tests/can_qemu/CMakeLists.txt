@@ -1,7 +1,12 @@
 # The CAN tests on real SocketCAN inside qemu guests (Debian generic + PREEMPT_RT kernels).
 # hil-can-check: the guest-side verdicts, static (the guest has only busybox and the rig's libs).
 add_executable(hil-can-check hil_can_check.cpp)
-target_link_libraries(hil-can-check PRIVATE hil_codec hil_link nlohmann_json::nlohmann_json)
+target_link_libraries(hil-can-check PRIVATE hil_codec nlohmann_json::nlohmann_json Threads::Threads)
+# The candump reader (CanFrameLog::parse_line) without the rest of hil_link, whose spdlog has no
+# static library.
+target_sources(hil-can-check PRIVATE ${CMAKE_SOURCE_DIR}/dut_link/transport/src/can_frame_log.cpp)
+target_include_directories(hil-can-check PRIVATE ${CMAKE_SOURCE_DIR}/dut_link/transport/include
+  ${CMAKE_SOURCE_DIR}/rt/include)
 target_link_options(hil-can-check PRIVATE -static)
 hil_warnings(hil-can-check)
 
