@@ -29,4 +29,10 @@ if [ "$rc" -ne 0 ]; then
   echo "run-fuzzer: $name FAILED (exit $rc) after ${execs:-?} execs; input in $artifacts/" >&2
   exit 1
 fi
-echo "run-fuzzer: $name: ${execs:-?} execs in $seconds s; last: $last"
+summary="run-fuzzer: $name: ${execs:-?} execs in $seconds s; last: $last"
+echo "$summary"
+# One line per harness for scripts/run-tests.sh to print (ctest shows a passing test's output only
+# with -V).
+summary_file=$(dirname "$(dirname "$bin")")/fuzz-summary.txt
+{ grep -v "^run-fuzzer: $name: " "$summary_file" 2>/dev/null || true; echo "$summary"; } >"$summary_file.new"
+mv "$summary_file.new" "$summary_file"

@@ -5,3 +5,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 "$@"
+# The fuzzers' bounded runs (ctest Fuzz.*): exec count and coverage of each.
+if [ -f build-fuzz/fuzz-summary.txt ]; then cat build-fuzz/fuzz-summary.txt; fi
