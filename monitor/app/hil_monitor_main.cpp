@@ -507,7 +507,9 @@ struct MonitorRun {
   // --report-json; false (printed) if the file could not be written.
   bool write_report_json(const RunFigures& f) {
     try {
-      outputs.report_file.stream() << report_json(f).dump(2) << '\n';
+      // Names in it come over DDS (any bytes): invalid UTF-8 is replaced, never a lost report.
+      outputs.report_file.stream()
+          << report_json(f).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
       outputs.report_file.close();
     } catch (const std::exception& e) {
       fmt::print(stderr, "hil-monitor: {}\n", e.what());

@@ -211,12 +211,46 @@ TEST(CyclictestFormat, AShortLineWithAHugeBinIsRejectedBeforeAllocating) {
     read_cyclictest_histogram(in, "short.hist");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("short.hist:1: bin 9999999 out of order: expected bin 0"),
+    // Issue 15: past the documented maximum (kCyclictestMaxBins) before any order check.
+    EXPECT_NE(std::string(e.what()).find("short.hist:1: bin 9999999 beyond the largest bin the "
+                                         "reader accepts (999999 us)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::istringstream late("42 1\n");
+  try {
+    read_cyclictest_histogram(late, "late.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("late.hist:1: bin 42 out of order: expected bin 0"),
               std::string::npos)
         << e.what();
   }
   std::istringstream gap("# Histogram\n000000 000001\n000002 000001\n");
   EXPECT_THROW(read_cyclictest_histogram(gap, "gap.hist"), std::runtime_error);
+}
+
+TEST(CyclictestFormat, BinsBeyondTheDocumentedMaximumAreRejectedNamingTheLine) {
+  // In order and without gaps, but one bin past kCyclictestMaxBins: the reader stops there
+  // instead of growing with a file of any length.
+  std::string text = "# Histogram\n";
+  text.reserve(kCyclictestMaxBins * 9 + 64);
+  for (std::size_t i = 0; i <= kCyclictestMaxBins; ++i) text += std::to_string(i) + " 0\n";
+  std::istringstream in(text);
+  try {
+    read_cyclictest_histogram(in, "long.hist");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("long.hist:" + std::to_string(kCyclictestMaxBins + 2) +
+                                         ": bin " + std::to_string(kCyclictestMaxBins) +
+                                         " beyond the largest bin"),
+              std::string::npos)
+        << e.what();
+  }
+  // The last bin allowed still reads.
+  text.resize(text.rfind(std::to_string(kCyclictestMaxBins) + " 0\n"));
+  std::istringstream ok(text);
+  EXPECT_EQ(read_cyclictest_histogram(ok, "max.hist").bins.size(), kCyclictestMaxBins);
 }
 
 }  // namespace
