@@ -671,7 +671,10 @@ std::string report_markdown(const nlohmann::json& j, const std::string& plot_fil
     s += "\nHeap at exit (glibc figures reported by the process; RSS stays flat while the heap "
          "stays within its pre-touched reserve):\n\n| process | reserve | heap | in use at exit |\n"
          "|---|---|---|---|\n";
-    for (const auto& [name, h] : j["heap"].items()) {
+    for (const auto& item : j["heap"].items()) {
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+      const std::string& name = item.key();
+      const nlohmann::json& h = item.value();
       const auto kib = [&](const char* k) {
         return h[k].is_number() ? f(nlohmann::json(std::floor(h[k].get<double>() / 1024))) + " KiB"
                                 : std::string("–");

@@ -40,6 +40,11 @@ double number_field(std::string_view text, const std::string& field) {
   throw SoakFieldError(field, "not a number: '" + excerpt(text) + "'");
 }
 
+// s.substr(pos, n) that is empty instead of throwing when pos is past the end.
+std::string_view slice(std::string_view s, std::size_t pos, std::size_t n) {
+  return pos > s.size() ? std::string_view() : s.substr(pos, n);
+}
+
 // The text from `pos` up to the next space or the end.
 std::string_view token_at(std::string_view s, std::size_t pos) {
   if (pos >= s.size()) return {};
@@ -164,7 +169,7 @@ bool parse_monitor_line(const std::string& line_text, std::string& rig, MonitorS
     const std::string_view rest = line.substr(at);
     const std::string_view missing =
         rest.substr(0, 2) == " (" ? token_at(rest, 2) : std::string_view();
-    if (rest.substr(2 + missing.size(), 9) != " missing)" || missing.empty()) {
+    if (slice(rest, 2 + missing.size(), 9) != " missing)" || missing.empty()) {
       throw SoakFieldError("missing", "expected 'gaps N (M missing)', found '" +
                                           excerpt(line.substr(at - gaps->size())) + "'");
     }

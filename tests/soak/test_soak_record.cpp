@@ -85,6 +85,22 @@ TEST(SoakRecord, AnUnclosedBracketOf30000CharactersIsNotAMonitorLine) {
   EXPECT_DOUBLE_EQ(s.overruns_total, 2);
 }
 
+// Found by fuzz_monitor_log_line: " gaps N" at the very end of the line made the check for
+// " (M missing)" call substr past the end (std::out_of_range, not a named error).
+TEST(SoakRecord, GapsAtTheEndOfTheLineIsANamedFieldError) {
+  std::string rig;
+  MonitorSecond s;
+  for (const char* line : {"[soak] 100 Hz seq 546 gaps 0",
+                           "[soak] 1004.0 Hz seq 773 oa[soak] 1403.0 Hz seq 773 gaps 0"}) {
+    try {
+      parse_monitor_line(line, rig, s);
+      ADD_FAILURE() << "accepted: " << line;
+    } catch (const SoakFieldError& e) {
+      EXPECT_EQ(e.field(), "missing") << line;
+    }
+  }
+}
+
 namespace {
 
 std::string field_error(const std::string& line) {
