@@ -32,10 +32,9 @@ inline CLI::Validator finite_range(double lo, double hi, std::string unit = "",
                                    bool lower_open = false) {
   const std::string of = unit.empty() ? std::string() : " of " + unit;
   // No upper bound (DBL_MAX) reads as "(0, inf)": the 309 digits of DBL_MAX say nothing.
-  const std::string range =
-      hi == std::numeric_limits<double>::max()
-          ? fmt::format("{}{}, inf) (finite)", lower_open ? "(" : "[", lo)
-          : fmt::format("{}{}, {}]", lower_open ? "(" : "[", lo, hi);
+  const std::string range = hi == std::numeric_limits<double>::max()
+                                ? fmt::format("{}{}, inf) (finite)", lower_open ? "(" : "[", lo)
+                                : fmt::format("{}{}, {}]", lower_open ? "(" : "[", lo, hi);
   return CLI::Validator(
       [lo, hi, lower_open, of, range](const std::string& text) -> std::string {
         double v = 0;
