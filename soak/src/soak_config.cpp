@@ -45,9 +45,16 @@ void resolve_paths(const std::string& path, SoakRunConfig& run) {
     fs::path p(expand_configdir(run.dds_config, dir));
     if (p.is_relative()) p = fs::path(dir) / p;
     run.dds_config = p.lexically_normal().string();
-    if (!fs::is_regular_file(run.dds_config)) {
+    // The error_code overload: a name too long for the file system (ENAMETOOLONG) or an
+    // unreadable directory is a bad value of this key, not a std::filesystem_error.
+    std::error_code ec;
+    const fs::file_status st = fs::status(run.dds_config, ec);
+    if (!fs::is_regular_file(st)) {
+      const std::string why = ec && ec != std::errc::no_such_file_or_directory
+                                  ? ec.message()
+                                  : (fs::exists(st) ? "not a regular file" : "no such file");
       throw SoakConfigError(path, "run.dds_config",
-                            path + ": run.dds_config: no such file: " + run.dds_config +
+                            path + ": run.dds_config: " + why + ": " + run.dds_config +
                                 " (a relative path is relative to the directory of " + path + ")");
     }
   }

@@ -86,6 +86,16 @@ TEST(SoakConfig, AMissingDdsConfigNamesTheFileKeyAndTheRule) {
   EXPECT_NE(e.find("relative to the directory of"), std::string::npos) << e;
 }
 
+// Found by fuzz_toml_soak in CI: a file name longer than NAME_MAX made std::filesystem throw
+// filesystem_error (ENAMETOOLONG) out of the loader instead of a SoakConfigError naming the key.
+TEST(SoakConfig, AFileNameTooLongIsAnErrorOfTheKey) {
+  const std::string e = error_of("[run]\ndds_config = \"/tmp/" + std::string(300, 'x') + "\"\n");
+  EXPECT_NE(e.find("run.dds_config"), std::string::npos) << e;
+  EXPECT_NE(e.find("too long"), std::string::npos) << e;
+  EXPECT_NE(error_of("[run]\ndds_config = \"/tmp\"\n").find("not a regular file"),
+            std::string::npos);
+}
+
 // The shipped soak configurations refer only to files in the repository (issue 15: soak-ci.toml
 // pointed at ../shared/docs/platform-notes.md, soak-2h-vm.toml at /work/soak-2h-c/...). Every
 // path-like word of the file (comments included) that is relative must name an existing file
