@@ -19,7 +19,12 @@ namespace fs = std::filesystem;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("hil-fuzz-soak-" + std::to_string(getpid()));
+    // tmpfs when there is one: six files are written per input, and a disk-backed /tmp halves
+    // the rate.
+    std::error_code ec;
+    const fs::path base =
+        fs::is_directory("/dev/shm", ec) ? fs::path("/dev/shm") : fs::temp_directory_path();
+    fs::path d = base / ("hil-fuzz-soak-" + std::to_string(getpid()));
     fs::create_directories(d);
     return d;
   }();
