@@ -37,28 +37,28 @@ std::string describe(const RigEvent& ev) {
   if (ev.kind == RigEventKind::kDutSilent || ev.kind == RigEventKind::kDutBack) {
     s += fmt::format(" (silent for {:.1f} ms)", static_cast<double>(ev.value) / 1e6);
   } else if (ev.kind == RigEventKind::kDutWrongPlant) {
-    const auto v = static_cast<uint64_t>(ev.value);
+    const ValueHalves v = unpack_value(ev.value);
     s += fmt::format(
         ": the DUT declares plant id {} with port table {:#010x}, not this rig's plant; its "
         "actuator frames are refused (docs/protocol.md, heartbeat)",
-        v >> 32, static_cast<uint32_t>(v));
+        v.hi, v.lo);
   } else if (ev.kind == RigEventKind::kLinkLoopedBack) {
     s += fmt::format(
         ": a heartbeat with the rig's own role (uptime {:.3f} s): the link is looped back (the rig "
         "hears itself) or wired to another rig; the run fails (docs/protocol.md, heartbeat)",
         static_cast<double>(ev.value) / 1e9);
   } else if (ev.kind == RigEventKind::kDutRestarted) {
-    const auto v = static_cast<uint64_t>(ev.value);
+    const ValueHalves ms = unpack_value(ev.value);
     s += fmt::format(
         ": the DUT's uptime went from {:.3f} s (expected) to {:.3f} s and the old uptime sequence "
         "did not go on: the DUT restarted or was replaced",
-        static_cast<double>(v >> 32) / 1e3, static_cast<double>(static_cast<uint32_t>(v)) / 1e3);
+        ms.hi / 1e3, ms.lo / 1e3);
   } else if (ev.kind == RigEventKind::kDutSecondPeer) {
-    const auto v = static_cast<uint64_t>(ev.value);
+    const ValueHalves ms = unpack_value(ev.value);
     s += fmt::format(
         ": two interleaved DUT uptime sequences (at {:.3f} s and {:.3f} s): two DUTs on one link; "
         "the run fails (docs/protocol.md, heartbeat)",
-        static_cast<double>(v >> 32) / 1e3, static_cast<double>(static_cast<uint32_t>(v)) / 1e3);
+        ms.hi / 1e3, ms.lo / 1e3);
   }
   return s;
 }

@@ -187,12 +187,11 @@ void RigLoop::on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) no
   }
   ++results_.heartbeats_received;
   const PeerUptimeTracker::Verdict v = peers_.on_heartbeat(hb.uptime_ms, rx_time_ns);
-  const auto pack = [](uint32_t hi, uint32_t lo) {
-    return static_cast<int64_t>((uint64_t{hi} << 32) | lo);
-  };
-  if (v.restarted) emit(RigEventKind::kDutRestarted, rx_time_ns, pack(v.expected_ms, v.uptime_ms));
+  if (v.restarted) {
+    emit(RigEventKind::kDutRestarted, rx_time_ns, pack_value(v.expected_ms, v.uptime_ms));
+  }
   if (v.second_peer) {
-    emit(RigEventKind::kDutSecondPeer, rx_time_ns, pack(v.expected_ms, v.uptime_ms));
+    emit(RigEventKind::kDutSecondPeer, rx_time_ns, pack_value(v.expected_ms, v.uptime_ms));
   }
   results_.dut_uptime_sequences = peers_.sequences();
   results_.dut_plant_id = static_cast<uint8_t>(hb.plant_id);
@@ -201,8 +200,7 @@ void RigLoop::on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) no
                      (hb.plant_id != cfg_.plant_id || hb.port_table_hash != cfg_.port_table_hash);
   if (wrong && !dut_refused_) {
     emit(RigEventKind::kDutWrongPlant, rx_time_ns,
-         static_cast<int64_t>((uint64_t{static_cast<uint8_t>(hb.plant_id)} << 32) |
-                              hb.port_table_hash));
+         pack_value(static_cast<uint8_t>(hb.plant_id), hb.port_table_hash));
   }
   dut_refused_ = wrong;
 }

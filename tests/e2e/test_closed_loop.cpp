@@ -6,26 +6,18 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "e2e_support.hpp"
 #include "process.hpp"
 
 namespace {
 
+using hil::test::load_json;
 using hil::test::Process;
+using hil::test::unique_rig_name;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
 const std::string kDdsConfig = HIL_SOURCE_DIR "/config/dds-loopback.xml";
-
-// Unique on the shared DDS domain (another test run, a soak, a developer's rig).
-std::string unique_rig_name(const std::string& what) {
-  return "e2e-" + what + "-" + std::to_string(getpid());
-}
-
-json load_json(const std::string& path) {
-  const std::string text = hil::test::read_file(path);
-  if (text.empty()) throw std::runtime_error("missing or empty JSON report " + path);
-  return json::parse(text);
-}
 
 std::vector<json> events_of(const json& report, const std::string& kind) {
   std::vector<json> out;

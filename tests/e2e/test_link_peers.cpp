@@ -7,23 +7,16 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "e2e_support.hpp"
 #include "process.hpp"
 
 namespace {
 
+using hil::test::load_json;
 using hil::test::Process;
+using hil::test::unique_rig_name;
 using nlohmann::json;
 using namespace std::chrono_literals;
-
-std::string rig_name(const std::string& what) {
-  return "e2e-" + what + "-" + std::to_string(getpid());
-}
-
-json load_json(const std::string& path) {
-  const std::string text = hil::test::read_file(path);
-  if (text.empty()) throw std::runtime_error("missing or empty JSON report " + path);
-  return json::parse(text);
-}
 
 std::size_t count_events(const json& report, const std::string& kind) {
   return report["event_counts"].value(kind, std::size_t{0});
@@ -41,7 +34,7 @@ void wait_for_path(const std::string& path, const std::string& log) {
 // sensor frames. It says so (link_looped_back, once) and the run fails.
 TEST(LinkPeers, LoopedBackLinkIsReportedAndTheRunFails) {
   const std::string dir = hil::test::make_temp_dir();
-  Process rig({HIL_RIG, "--rig-name", rig_name("loopback"), "--link", "pty", "--dut-cmd",
+  Process rig({HIL_RIG, "--rig-name", unique_rig_name("loopback"), "--link", "pty", "--dut-cmd",
                "exec cat <{tty} >{tty}", "--duration", "1", "--wait-for-dut", "0.2",
                "--no-telemetry", "--report-json", dir + "/rig.json"},
               dir + "/rig.log");
@@ -62,10 +55,10 @@ TEST(LinkPeers, LoopedBackLinkIsReportedAndTheRunFails) {
 TEST(LinkPeers, TwoFirmwaresOnOneLinkAreReportedAsASecondPeerAndTheRunFails) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string tty = dir + "/dut.tty";
-  Process rig(
-      {HIL_RIG, "--rig-name", rig_name("twofw"), "--link", "pty", "--pty-link", tty, "--duration",
-       "3", "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
-      dir + "/rig.log");
+  Process rig({HIL_RIG, "--rig-name", unique_rig_name("twofw"), "--link", "pty", "--pty-link", tty,
+               "--duration", "3", "--wait-for-dut", "10", "--no-telemetry", "--report-json",
+               dir + "/rig.json"},
+              dir + "/rig.log");
   wait_for_path(tty, dir + "/rig.log");
   Process fw1({HIL_FW, "--device", tty, "--priority", "0"}, dir + "/fw1.log");
   std::this_thread::sleep_for(700ms);  // a distinct uptime: fw1 is ~0.7 s ahead of fw2
@@ -85,10 +78,10 @@ TEST(LinkPeers, TwoFirmwaresOnOneLinkAreReportedAsASecondPeerAndTheRunFails) {
 TEST(LinkPeers, KilledAndRestartedFirmwareIsReportedAsRestarted) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string tty = dir + "/dut.tty";
-  Process rig(
-      {HIL_RIG, "--rig-name", rig_name("restart"), "--link", "pty", "--pty-link", tty, "--duration",
-       "3", "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
-      dir + "/rig.log");
+  Process rig({HIL_RIG, "--rig-name", unique_rig_name("restart"), "--link", "pty", "--pty-link",
+               tty, "--duration", "3", "--wait-for-dut", "10", "--no-telemetry", "--report-json",
+               dir + "/rig.json"},
+              dir + "/rig.log");
   wait_for_path(tty, dir + "/rig.log");
   {
     Process fw1({HIL_FW, "--device", tty, "--priority", "0"}, dir + "/fw1.log");
@@ -122,8 +115,8 @@ TEST(LinkPeers, KilledAndRestartedFirmwareIsReportedAsRestarted) {
 TEST(LinkPeers, StoppedFirmwareAnswersTheNewestSensorFrameSoonAfterItContinues) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string tty = dir + "/dut.tty";
-  Process rig({HIL_RIG, "--rig-name", rig_name("sigstop"), "--link", "pty", "--pty-link", tty,
-               "--duration", "7", "--initial-angle-deg", "0.5", "--wait-for-dut", "10",
+  Process rig({HIL_RIG, "--rig-name", unique_rig_name("sigstop"), "--link", "pty", "--pty-link",
+               tty, "--duration", "7", "--initial-angle-deg", "0.5", "--wait-for-dut", "10",
                // A halted MCU's PWM timer keeps its last duty; zeroing it would brake the wheel
                // and tip the pendulum over during the stop, whatever the firmware does after.
                "--on-dut-silent", "hold", "--no-telemetry", "--report-json", dir + "/rig.json"},

@@ -24,27 +24,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "e2e_support.hpp"
 #include "hil/rt/clock.hpp"
 #include "process.hpp"
 
 namespace {
 
+using hil::test::load_json;
 using hil::test::Process;
 using hil::test::read_file;
+using hil::test::unique_rig_name;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
 const std::string kDdsConfig = HIL_SOURCE_DIR "/config/dds-loopback.xml";
-
-std::string unique(const std::string& tag) {
-  return tag + "-" + std::to_string(::getpid());
-}
-
-json load_json(const std::string& path) {
-  const std::string text = read_file(path);
-  if (text.empty()) throw std::runtime_error("missing or empty JSON report " + path);
-  return json::parse(text);
-}
 
 using hil::rt::monotonic_ns;
 
@@ -168,7 +161,7 @@ void print_figures(const char* tag, const json& m, const std::string& rig) {
 // sample in the CSV recording, and --check passes (exit 0) after judging every interval.
 TEST(MonitorE2E, Telemetry1kHzFor30sNoGapsRecordedAndCleanFirmwarePassesCheck) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("m1k");
+  const std::string rig = unique_rig_name("m1k");
   const std::string csv = dir + "/t.csv";
   const RunResult r = run_rig_and_monitor(
       dir, rig, 30, 1000, "", {"--checks", write_checks(dir), "--check", "--record", csv});
@@ -231,7 +224,7 @@ TEST(MonitorE2E, Telemetry1kHzFor30sNoGapsRecordedAndCleanFirmwarePassesCheck) {
 // (docs/monitor.md, "Known limits").
 TEST(MonitorE2E, Telemetry10kHzFor30sNoGapsRecordedWithRotation) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("m10k");
+  const std::string rig = unique_rig_name("m10k");
   const RunResult r = run_rig_and_monitor(
       dir, rig, 30, 10000, "",
       {"--record", dir + "/t.csv", "--record-max-bytes", std::to_string(16 << 20)},
@@ -253,7 +246,7 @@ TEST(MonitorE2E, Telemetry10kHzFor30sNoGapsRecordedWithRotation) {
 // topic).
 TEST(MonitorE2E, LateFirmwareFailsCheckWithDeadlineMissOnDutResponse) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("mlate");
+  const std::string rig = unique_rig_name("mlate");
   const RunResult r = run_rig_and_monitor(dir, rig, 7, 1000, "--inject-delay-us 4500",
                                           {"--checks", write_checks(dir), "--check"});
   SCOPED_TRACE(read_file(dir + "/monitor.log"));
@@ -279,7 +272,7 @@ TEST(MonitorE2E, LateFirmwareFailsCheckWithDeadlineMissOnDutResponse) {
 // second: a mean period of 6.7 ms against 5 +- 1 ms), published as a deadline_miss event.
 TEST(MonitorE2E, SkippingFirmwareFailsCheckWithDeadlineMissOnDutPeriod) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("mskip");
+  const std::string rig = unique_rig_name("mskip");
   const RunResult r = run_rig_and_monitor(dir, rig, 7, 1000, "--skip-every 4",
                                           {"--checks", write_checks(dir), "--check"});
   SCOPED_TRACE(read_file(dir + "/monitor.log"));
@@ -337,7 +330,7 @@ uint64_t overruns_between(const std::string& csv, int64_t from_ns, int64_t to_ns
 // this VM has multi-ms wake-up outliers (docs/timing.md), so a threshold would test the host.
 TEST(MonitorE2E, SigkillMonitorMidRunAndRestartDoNotDisturbTheRigEarlyAndLateMonitorsSeeIt) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("mkill");
+  const std::string rig = unique_rig_name("mkill");
   const auto monitor_argv = [&](const std::string& tag) {
     return std::vector<std::string>{HIL_MONITOR,
                                     "--dds-config",
@@ -478,7 +471,7 @@ bool failed_rig_check(const json& m, const std::string& rig, const std::string& 
 // few seconds and long before its idle timeout (30 s).
 TEST(MonitorE2E, SigkilledRigIsReportedLostAndFailsCheckWithinTheLease) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("mlost");
+  const std::string rig = unique_rig_name("mlost");
   Process monitor(checking_monitor_argv(dir, rig), dir + "/monitor.log");
   Process r(rig_argv(dir, rig, "rig", 30), dir + "/rig.log");
   // Under way: the monitor has judged a few intervals (1 s grace, 1 Hz statistics).
@@ -510,7 +503,7 @@ TEST(MonitorE2E, SigkilledRigIsReportedLostAndFailsCheckWithinTheLease) {
 // warns and --check fails on unique_rig_name.
 TEST(MonitorE2E, TwoRigsWithOneNameBothWarnAndTheMonitorRefusesTheRun) {
   const std::string dir = hil::test::make_temp_dir();
-  const std::string rig = unique("mdup");
+  const std::string rig = unique_rig_name("mdup");
   Process monitor(checking_monitor_argv(dir, rig), dir + "/monitor.log");
   Process a(rig_argv(dir, rig, "rig-a", 5), dir + "/rig-a.log");
   Process b(rig_argv(dir, rig, "rig-b", 5), dir + "/rig-b.log");
@@ -651,7 +644,7 @@ TEST(MonitorE2E, TwoRigsInTwoNetworkNamespacesAreBothSeenByOneMonitor) {
   NetnsLab lab;
   const std::string error = lab.build();
   ASSERT_TRUE(error.empty()) << error;
-  const std::string rig_a = unique("netA"), rig_b = unique("netB");
+  const std::string rig_a = unique_rig_name("netA"), rig_b = unique_rig_name("netB");
   Process monitor({ip_exe, "netns", "exec", lab.ns('M'), HIL_MONITOR, "--dds-config",
                    lab.write_dds_config(dir, 'M'), "--exit-on-end-of-run", "--idle-timeout", "10",
                    "--duration", "120", "--quiet", "--report-json", dir + "/monitor.json"},

@@ -61,3 +61,20 @@ TEST(RigEventLog, PartlyFilledRingKeepsOrder) {
   for (uint64_t n = 0; n < kTotal; ++n) EXPECT_EQ(kept[n].time_ns, static_cast<int64_t>(n));
   EXPECT_EQ(log.dropped(), 0u);
 }
+
+// The two 32-bit halves of an event value survive the round trip, and describe() prints them
+// where the wording says (uptimes in s from ms; the port-table hash in hex).
+TEST(RigEventDescribe, PrintsBothHalvesOfAPackedValue) {
+  using hil::rig::describe;
+  using hil::rig::pack_value;
+  EXPECT_EQ(hil::rig::unpack_value(pack_value(0xffffffffu, 7)).hi, 0xffffffffu);
+  EXPECT_EQ(hil::rig::unpack_value(pack_value(0xffffffffu, 7)).lo, 7u);
+  const std::string restarted =
+      describe({RigEventKind::kDutRestarted, 0, 1.0, pack_value(5000, 40)});
+  EXPECT_NE(restarted.find("from 5.000 s (expected) to 0.040 s"), std::string::npos) << restarted;
+  const std::string second = describe({RigEventKind::kDutSecondPeer, 0, 1.0, pack_value(900, 83)});
+  EXPECT_NE(second.find("at 0.900 s and 0.083 s"), std::string::npos) << second;
+  const std::string wrong =
+      describe({RigEventKind::kDutWrongPlant, 0, 1.0, pack_value(2, 0xdeadbeefu)});
+  EXPECT_NE(wrong.find("plant id 2 with port table 0xdeadbeef"), std::string::npos) << wrong;
+}

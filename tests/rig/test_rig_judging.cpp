@@ -105,8 +105,8 @@ TEST(RigReport, LinkPeerEventsAreCountedAndDescribed) {
   hil::rig::RigEventLog events;
   using Kind = hil::rig::RigEventKind;
   events.add({Kind::kLinkLoopedBack, 1, 0.1, 2'000'000});
-  events.add({Kind::kDutRestarted, 2, 0.2, static_cast<int64_t>((uint64_t{5000} << 32) | 40)});
-  events.add({Kind::kDutSecondPeer, 3, 0.3, static_cast<int64_t>((uint64_t{900} << 32) | 83)});
+  events.add({Kind::kDutRestarted, 2, 0.2, hil::rig::pack_value(5000, 40)});
+  events.add({Kind::kDutSecondPeer, 3, 0.3, hil::rig::pack_value(900, 83)});
   hil::rig::RigLoopResults loop;
   loop.own_role_heartbeats = 7;
   loop.sensor_frames_received = 70;

@@ -37,6 +37,20 @@ struct RigEvent {
   int64_t value = 0;      // kind-specific: silence in ns (kDutSilent/kDutBack), the others above
 };
 
+// Two 32-bit numbers in one event value (kDutWrongPlant, kDutRestarted, kDutSecondPeer): the
+// queue's record stays one fixed size.
+struct ValueHalves {
+  uint32_t hi = 0;
+  uint32_t lo = 0;
+};
+constexpr int64_t pack_value(uint32_t hi, uint32_t lo) noexcept {
+  return static_cast<int64_t>((uint64_t{hi} << 32) | lo);
+}
+constexpr ValueHalves unpack_value(int64_t value) noexcept {
+  const auto v = static_cast<uint64_t>(value);
+  return {static_cast<uint32_t>(v >> 32), static_cast<uint32_t>(v)};
+}
+
 const char* to_string(RigEventKind kind);
 // One line for logs and the hil_events topic, e.g. "dut_silent at t_sim=1.000 s (silent for
 // 52.0 ms)".
