@@ -37,8 +37,11 @@ else
   bound=(-max_total_time="$seconds")
   what="$seconds s"
 fi
+# -timeout: one input running 60 s is a finding. It is wall time; 10 s was too short on a virtual
+# machine, where a host-side stall of 12-15 s stopped two long runs at once on inputs that take
+# milliseconds.
 args=("${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -rss_limit_mb=2048
-  -timeout=10 -seed="$seed")
+  -timeout=60 -seed="$seed")
 [ -f "$src/$name.dict" ] && args+=(-dict="$src/$name.dict")
 rc=0
 start=$(date +%s)
