@@ -28,6 +28,7 @@
 #include "hil/plant/registry.hpp"
 #include "hil/rt/cli_parse.hpp"
 #include "hil/rt/clock.hpp"
+#include "hil/rt/config_error.hpp"
 #include "hil/rt/exit_codes.hpp"
 #include "hil/rt/stop_signals.hpp"
 #include "hil/rt/thread_config.hpp"
@@ -118,7 +119,7 @@ PlantController make_plant_controller(const Options& opt) {
   const std::filesystem::path preset = opt.plant_config.empty()
                                            ? hil::plant::find_default_preset(entry)
                                            : std::filesystem::path(opt.plant_config);
-  auto plant = entry.make(preset);
+  auto plant = hil::plant::make_plant(entry.name, preset);
   auto controller = entry.make_controller(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
   const uint32_t hash = hil::plant::port_table_hash(entry, *plant);
   return {entry, std::move(plant), std::move(controller), hash};
@@ -463,6 +464,9 @@ int main(int argc, char** argv) {
   hil::rt::StopSignals stop;
   try {
     return run(opt, stop);
+  } catch (const hil::rt::ConfigError& e) {
+    std::fprintf(stderr, "hil-fw: %s\n", e.what());
+    return hil::rt::kExitUsage;  // a bad preset, as docs/exit-codes.md says: nothing was run
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-fw: %s\n", e.what());
     return hil::rt::kExitRuntimeError;

@@ -10,6 +10,7 @@
 #include "hil/rig/rig_app.hpp"
 #include "hil/rig/rig_options.hpp"
 #include "hil/rt/cli_parse.hpp"
+#include "hil/rt/config_error.hpp"
 #include "hil/rt/exit_codes.hpp"
 #include "hil/rt/output_file.hpp"
 
@@ -70,6 +71,9 @@ int bench_timing_main(BenchTimingOptions bench, const std::string& plant,
     return rt::kExitOk;
   } catch (const rt::OutputOpenError& e) {
     spdlog::error("bench-timing: {}", e.what());
+    return rt::kExitUsage;
+  } catch (const rt::ConfigError& e) {
+    spdlog::error("bench-timing: {}", e.what());  // a bad preset, before anything is measured
     return rt::kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("bench-timing: {}", e.what());

@@ -137,6 +137,9 @@ int main(int argc, char** argv) {
   } catch (const hil::rig::InterruptedDuringSetUp& e) {
     spdlog::warn("{}", e.what());
     return hil::rt::kExitInterrupted;
+  } catch (const hil::rt::ConfigError& e) {
+    spdlog::error("{}", e.what());  // a bad preset: nothing was run (docs/exit-codes.md)
+    return hil::rt::kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return hil::rt::kExitRuntimeError;

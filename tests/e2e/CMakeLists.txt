@@ -34,6 +34,7 @@ add_executable(test_e2e_unattended test_float_options.cpp test_unattended.cpp)
 target_link_libraries(test_e2e_unattended PRIVATE hil_test_process GTest::gtest_main)
 target_compile_definitions(test_e2e_unattended PRIVATE
   HIL_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   HIL_RIG="$<TARGET_FILE:hil-rig>"
   HIL_FW="$<TARGET_FILE:hil-fw>"
   HIL_MONITOR="$<TARGET_FILE:hil-monitor>"

@@ -110,6 +110,35 @@ TEST(Unattended, RigRefusesARunShorterThanOneSensorPeriod) {
   EXPECT_TRUE(contains(log, "allowed 0 (until SIGINT/SIGTERM) or [0.001, 1e7]")) << log;
 }
 
+// Issue 13: a preset of one plant given to another is exit 2 from hil-rig, its bench-timing and
+// hil-fw, naming the key, the plant it was loaded as and the plant it is for. All three exited 6
+// (a runtime error) here.
+TEST(Unattended, APresetOfAnotherPlantIsRefusedNamingBothPlants) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string cart = HIL_SOURCE_DIR "/config/plants/cart_pendulum.toml";
+  Process rig({HIL_RIG, "--plant", "rwp", "--plant-config", cart, "--link", "pty", "--no-telemetry",
+               "--duration", "1"},
+              dir + "/rig.log");
+  EXPECT_EQ(rig.wait(10s), 2);
+  const std::string rig_log = hil::test::read_file(dir + "/rig.log");
+  EXPECT_TRUE(contains(rig_log, cart + ": angle_sensor: unknown section")) << rig_log;
+  EXPECT_TRUE(contains(rig_log, "as a preset of plant \"rwp\"")) << rig_log;
+  EXPECT_TRUE(contains(rig_log, "give --plant cart_pendulum")) << rig_log;
+  EXPECT_FALSE(contains(rig_log, "DUT started")) << rig_log;
+
+  Process bench({HIL_RIG, "--plant", "rwp", "--plant-config", cart, "bench-timing", "--seconds",
+                 "1", "--rounds", "1"},
+                dir + "/bench.log");
+  EXPECT_EQ(bench.wait(30s), 2) << hil::test::read_file(dir + "/bench.log");
+
+  const std::string robot = HIL_SOURCE_DIR "/config/plants/two_wheeled_robot.toml";
+  Process fw({HIL_FW, "--plant", "rwp", "--plant-config", robot, "--device", "/dev/null"},
+             dir + "/fw.log");
+  EXPECT_EQ(fw.wait(10s), 2);
+  const std::string fw_log = hil::test::read_file(dir + "/fw.log");
+  EXPECT_TRUE(contains(fw_log, "it is a preset of plant \"two_wheeled_robot\"")) << fw_log;
+}
+
 // CLI11 took `dut-cmd = "hil-fw --device {tty}` (no closing quote) as the rest of the line and
 // ran; the file is now read as TOML first.
 TEST(Unattended, RigConfigWithAnUnterminatedStringIsRefusedNamingLineAndColumn) {

@@ -77,6 +77,40 @@ TEST(PlantRegistry, MakePlantRejectsABadPresetNamingFileAndKey) {
   }
 }
 
+// Issue 13: every shipped preset given to another plant is refused naming the file, the key the
+// loader stopped at, the plant it was loaded as, and the plant it belongs to.
+TEST(PlantRegistry, APresetOfAnotherPlantNamesBothPlantsAndTheKey) {
+  std::size_t checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kPresets)) {
+    const std::string preset = entry.path().filename().string();
+    const PlantEntry* owner = nullptr;
+    for (const auto& e : plant_registry()) {
+      if (preset.starts_with(std::string(e.name))) owner = &e;
+    }
+    ASSERT_NE(owner, nullptr) << preset << " is named after no plant";
+    for (const auto& e : plant_registry()) {
+      if (&e == owner) continue;
+      try {
+        (void)make_plant(e.name, entry.path());
+        ADD_FAILURE() << preset << " was accepted as a preset of " << e.name;
+      } catch (const ConfigError& err) {
+        const std::string what = err.what();
+        EXPECT_NE(what.find(entry.path().string()), std::string::npos) << what;
+        EXPECT_FALSE(err.key().empty()) << what;
+        EXPECT_NE(what.find("as a preset of plant \"" + std::string(e.name) + "\""),
+                  std::string::npos)
+            << what;
+        EXPECT_NE(what.find("it is a preset of plant \"" + std::string(owner->name) +
+                            "\": give --plant " + std::string(owner->name)),
+                  std::string::npos)
+            << what;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 2 * 9U);
+}
+
 TEST(PlantRegistry, JudgedQuantitiesAreTheAngleFromUprightAndThePitch) {
   const auto rwp = make_plant("rwp", kPresets / "rwp.toml");
   rwp->reset(std::array<double, 4>{0.2 + 2 * 3.141592653589793, 0, 0, 0});

@@ -182,9 +182,30 @@ std::unique_ptr<fw::Controller> make_reference_controller(const Plant& plant,
   return entry_of(plant).make_controller(plant, control_period_s);
 }
 
+// A preset that another plant's loader accepts was given to the wrong plant (issue 13): the error
+// says which plant it is for, on top of the key the loader named.
 std::unique_ptr<Plant> make_plant(std::string_view name, const std::filesystem::path& toml_file) {
-  if (const auto* e = lookup(name)) return e->make(toml_file);
   const std::string file = toml_file.string();
+  if (const auto* e = lookup(name)) {
+    try {
+      return e->make(toml_file);
+    } catch (const ConfigError& err) {
+      std::string text = std::string(err.what()) + " (loading it as a preset of plant \"" +
+                         std::string(name) + "\")";
+      for (const auto& other : kEntries) {
+        if (&other == e) continue;
+        try {
+          (void)other.make(toml_file);
+          text += "; it is a preset of plant \"" + std::string(other.name) + "\": give --plant " +
+                  std::string(other.name);
+          break;
+        } catch (const std::exception&) {
+          // not this one either
+        }
+      }
+      throw ConfigError(err.file(), err.key(), text);
+    }
+  }
   throw ConfigError(file, "plant",
                     file + ": plant = \"" + std::string(name) + "\": unknown plant name; allowed " +
                         allowed_names());
