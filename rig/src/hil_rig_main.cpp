@@ -75,6 +75,12 @@ int run(const hil::rig::RigOptions& opt) {
     report_json.stream() << report.dump(2) << "\n";
     report_json.close();
   }
+  if (const auto n = report["dut_plant"]["short_actuator_frames"].get<uint64_t>(); n > 0) {
+    spdlog::warn(
+        "{} actuator frames carried fewer than the plant's {} channels (the missing ones "
+        "were driven at 0)",
+        n, report["dut_plant"]["actuator_channels"].get<std::size_t>());
+  }
   if (report["dut_plant"]["refused"].get<bool>()) {
     spdlog::error(
         "the DUT was built for another plant or port table (dut_wrong_plant): run failed");

@@ -301,6 +301,8 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
                          {"dut_plant_id", r.dut_plant_id},
                          {"dut_port_table_hash", r.dut_port_table_hash},
                          {"refused_actuator_frames", r.refused_actuator_frames},
+                         {"actuator_channels", plant_->actuator_count()},
+                         {"short_actuator_frames", r.short_actuator_frames},
                          {"refused", pump_->events().count(RigEventKind::kDutWrongPlant) > 0}};
   // Who is on the link (docs/protocol.md, heartbeat): the rig itself (looped back), a restarted
   // DUT, two DUTs. A looped-back link or a second DUT fails the run.

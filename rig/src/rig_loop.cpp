@@ -72,6 +72,10 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
   ++results_.actuator_frames;
   const std::size_t n = std::min<std::size_t>(a->channel_count, plant_.actuator_count());
   for (std::size_t i = 0; i < n; ++i) duty_[i] = link::duty_from_q15(a->duty_q15[i]);
+  if (n < plant_.actuator_count()) {
+    ++results_.short_actuator_frames;
+    for (std::size_t i = n; i < plant_.actuator_count(); ++i) duty_[i] = 0.0;
+  }
   // Lost actuator frames: forward jumps of dut_seq (a jump backwards is a restarted DUT).
   if (have_dut_seq_) {
     const uint32_t d = a->dut_seq - last_dut_seq_;

@@ -1,7 +1,7 @@
 #pragma once
-// A plant with no physics, for rig loop tests: one actuator, one encoder, and a state that only
-// counts steps, so a test can tell from the plant alone how often and with which duty it ran.
-// Optionally each step takes fake time (advances a FakeClock), so execution times are not 0.
+// A plant with no physics, for rig loop tests: one actuator (or two), one encoder, and a state
+// that only counts steps, so a test can tell from the plant alone how often and with which duty it
+// ran. Optionally each step takes fake time (advances a FakeClock), so execution times are not 0.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -15,12 +15,14 @@ namespace hil::test {
 
 class FakePlant final : public plant::Plant {
  public:
+  explicit FakePlant(std::size_t actuators = 1) : actuators_(actuators < 2 ? 1 : 2) {}
   std::string_view name() const noexcept override { return "fake"; }
   std::span<const std::string_view> state_names() const noexcept override { return names_; }
-  std::size_t actuator_count() const noexcept override { return 1; }
+  std::size_t actuator_count() const noexcept override { return actuators_; }
   std::size_t sensor_count() const noexcept override { return 1; }
   void set_actuators(std::span<const double> duty) noexcept override {
     if (!duty.empty()) duty_ = duty[0];
+    if (duty.size() > 1) duty2_ = duty[1];
   }
   // x = {steps, angle_rad}: the angle is whatever the test sets (balance judging sees it as is).
   void step(double dt_s) noexcept override {
@@ -40,7 +42,7 @@ class FakePlant final : public plant::Plant {
     return sensor_ports_;
   }
   std::span<const link::PortDescriptor> actuator_ports() const noexcept override {
-    return actuator_ports_;
+    return std::span<const link::PortDescriptor>(actuator_ports_).first(actuators_);
   }
   // The judged quantity (RigLoopConfig::judged) a test may use.
   static double angle_rad(const plant::Plant& p) noexcept { return p.state()[1]; }
@@ -53,6 +55,7 @@ class FakePlant final : public plant::Plant {
 
   uint64_t steps() const noexcept { return static_cast<uint64_t>(x_[0]); }
   double duty() const noexcept { return duty_; }                      // as last set
+  double second_duty() const noexcept { return duty2_; }              // channel 1, as last set
   double last_step_duty() const noexcept { return last_step_duty_; }  // held during the last step
   void set_angle_rad(double angle_rad) noexcept { x_[1] = angle_rad; }
   void charge_steps_to(FakeClock* clock, int64_t step_cost_ns) noexcept {
@@ -64,11 +67,13 @@ class FakePlant final : public plant::Plant {
   static constexpr std::array<std::string_view, 2> names_{"steps", "angle_rad"};
   static constexpr std::array<link::PortDescriptor, 1> sensor_ports_{
       {{"steps", link::PortKind::kQuadratureCounts, 32, "1", 1.0, 0, 1, "plant steps so far"}}};
-  static constexpr std::array<link::PortDescriptor, 1> actuator_ports_{
-      {{"duty", link::PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, "recorded only"}}};
+  static constexpr std::array<link::PortDescriptor, 2> actuator_ports_{
+      {{"duty", link::PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, "recorded only"},
+       {"duty2", link::PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, "recorded only"}}};
+  std::size_t actuators_;
   std::array<double, 2> x_{};
   double time_s_ = 0;
-  double duty_ = 0, last_step_duty_ = 0;
+  double duty_ = 0, duty2_ = 0, last_step_duty_ = 0;
   FakeClock* clock_ = nullptr;
   int64_t step_cost_ns_ = 0;
 };

@@ -40,8 +40,8 @@ void PrintTo(const Event& e, std::ostream* os) {
 
 // The loop with its fakes. Members are built in order: the loop last.
 struct LoopRig {
-  explicit LoopRig(const RigLoopConfig& cfg)
-      : loop(cfg, plant, link, *telemetry, *events, clock.clock()) {
+  explicit LoopRig(const RigLoopConfig& cfg, std::size_t actuators = 1)
+      : plant(actuators), loop(cfg, plant, link, *telemetry, *events, clock.clock()) {
     loop.attach_link_queue(link_stats.get());
   }
 
@@ -91,8 +91,8 @@ struct LoopRig {
   uint64_t next_cycle = 0;
 };
 
-std::unique_ptr<LoopRig> make_rig(const RigLoopConfig& cfg) {
-  auto rig = std::make_unique<LoopRig>(cfg);
+std::unique_ptr<LoopRig> make_rig(const RigLoopConfig& cfg, std::size_t actuators = 1) {
+  auto rig = std::make_unique<LoopRig>(cfg, actuators);
   rig->start();
   return rig;
 }
@@ -162,6 +162,27 @@ TEST(RigLoop, SilentDutKeepsItsLastDutyWithoutZeroDutyWhenSilent) {
   rig->run_to(200);
   EXPECT_EQ(rig->plant.last_step_duty(), wire(0.5));
   EXPECT_EQ(rig->plant.steps(), 201u);
+}
+
+// Issue 13: a DUT that sends fewer channels than the plant has actuators is counted, and the
+// channels it left out are driven at 0 (as the protocol decodes them), not at an old duty.
+TEST(RigLoop, ActuatorFramesWithFewerChannelsThanThePlantAreCountedAndTheRestIsZero) {
+  auto rig = make_rig(no_wait(), 2);
+  ActuatorFrame both = answer(0, 0, 0.5);
+  both.channel_count = 2;
+  both.duty_q15[1] = hil::link::duty_to_q15(-0.25);
+  rig->link.deliver_at(LoopRig::time_of(3), both);
+  rig->run_to(5);
+  EXPECT_EQ(rig->plant.duty(), wire(0.5));
+  EXPECT_EQ(rig->plant.second_duty(), wire(-0.25));
+  EXPECT_EQ(rig->loop.results().short_actuator_frames, 0u);
+  rig->link.deliver_at(LoopRig::time_of(6), answer(1, 0, 0.75));  // one channel only
+  rig->link.deliver_at(LoopRig::time_of(8), answer(2, 0, 0.75));
+  rig->run_to(10);
+  EXPECT_EQ(rig->plant.duty(), wire(0.75));
+  EXPECT_EQ(rig->plant.second_duty(), 0.0);
+  EXPECT_EQ(rig->loop.results().short_actuator_frames, 2u);
+  EXPECT_EQ(rig->loop.results().actuator_frames, 3u);
 }
 
 TEST(RigLoop, PlantHoldsUntilTheFirstActuatorFrameWhileSensorFramesGoOut) {

@@ -60,6 +60,9 @@ struct RigLoopResults {
   rt::LatencyHistogram dut_latency;  // sensor frame sent -> actuator frame answering it
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t refused_actuator_frames = 0;  // from a DUT that declared another plant
+  // Actuator frames with fewer channels than the plant has actuators: the missing ones are 0, as
+  // the protocol decodes them (docs/protocol.md 5.2).
+  uint64_t short_actuator_frames = 0;
   // Actuator frames answering a sensor frame sent longer ago than dut_timeout_ns (a DUT working
   // through stale sensor frames, e.g. after it was stopped; docs/protocol.md, timing).
   uint64_t stale_answers = 0;
