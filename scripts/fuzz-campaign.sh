@@ -5,10 +5,11 @@
 #   scripts/fuzz-campaign.sh [BUILD-FUZZ] [CORPUS-DIR] [HARNESS...]
 # Build first with scripts/build-fuzz.sh. Exit status: 0 when every run ended without a finding.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build-fuzz}
-out=${2:-$build/campaign}
+build=$(realpath -m "${1:-$(dirname "$0")/../build-fuzz}")
+out=$(realpath -m "${2:-$build/campaign}")
 shift $(($# < 2 ? $# : 2))
+# Relative paths above are the caller's; the seeds (tests/fuzz) are found from the repository root.
+cd "$(dirname "$0")/.."
 if [ $# -gt 0 ]; then
   harnesses=("$@")
 else

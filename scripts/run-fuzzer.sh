@@ -3,7 +3,8 @@
 #   scripts/run-fuzzer.sh BUILD-FUZZ/bin/fuzz_x tests/fuzz [SECONDS]
 # SECONDS: the argument, else $HIL_FUZZ_SECONDS, else 20. HIL_FUZZ_RUNS=N runs N executions
 # instead (the long once-only runs, scripts/fuzz-campaign.sh). New inputs go to a scratch corpus,
-# or to $HIL_FUZZ_CORPUS/fuzz_x when that is set (kept, with the run's log); the committed seeds
+# or to $HIL_FUZZ_CORPUS/fuzz_x when that is set (kept, with the run's log: an earlier log there
+# is renamed fuzz_x.N.log, never overwritten); the committed seeds
 # stay as they are. A crash, sanitizer report, leak or finding fails the run and leaves the input
 # in BUILD-FUZZ/artifacts/fuzz_x/. Prints the exec count and coverage.
 # The mutation seed is $HIL_FUZZ_SEED, else 1: a CI run then repeats the local run of the same
@@ -25,6 +26,13 @@ if [ -n "${HIL_FUZZ_CORPUS:-}" ]; then
   corpus=$HIL_FUZZ_CORPUS/$name
   log=$HIL_FUZZ_CORPUS/$name.log
   mkdir -p "$corpus"
+  # A rerun keeps the earlier runs' logs (name.1.log, name.2.log, ...): their exec counts add up
+  # when runs are joined by their corpus.
+  if [ -e "$log" ]; then
+    n=1
+    while [ -e "$HIL_FUZZ_CORPUS/$name.$n.log" ]; do n=$((n + 1)); done
+    mv "$log" "$HIL_FUZZ_CORPUS/$name.$n.log"
+  fi
 else
   corpus=$(mktemp -d)
   log=$(mktemp)

@@ -30,6 +30,7 @@
 #include "hil/rt/clock.hpp"
 #include "hil/rt/config_error.hpp"
 #include "hil/rt/exit_codes.hpp"
+#include "hil/rt/exit_for_exception.hpp"
 #include "hil/rt/stop_signals.hpp"
 #include "hil/rt/thread_config.hpp"
 
@@ -464,11 +465,8 @@ int main(int argc, char** argv) {
   hil::rt::StopSignals stop;
   try {
     return run(opt, stop);
-  } catch (const hil::rt::ConfigError& e) {
-    std::fprintf(stderr, "hil-fw: %s\n", e.what());
-    return hil::rt::kExitUsage;  // a bad preset, as docs/exit-codes.md says: nothing was run
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-fw: %s\n", e.what());
-    return hil::rt::kExitRuntimeError;
+    return hil::rt::exit_code_for(e);  // a bad preset: nothing was run
   }
 }

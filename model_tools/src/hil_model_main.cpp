@@ -23,6 +23,7 @@
 #include "hil/plant/registry.hpp"
 #include "hil/rt/cli_parse.hpp"
 #include "hil/rt/config_error.hpp"
+#include "hil/rt/exit_for_exception.hpp"
 
 namespace {
 
@@ -542,12 +543,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {  // a bad option or value
     std::cerr << "hil-model: " << e.what() << "\n";
     return hil::rt::kExitUsage;
-  } catch (const hil::rt::ConfigError& e) {  // a bad preset file
+  } catch (const std::exception& e) {  // a bad preset file, or the work itself failed
     std::cerr << "hil-model: " << e.what() << "\n";
-    return hil::rt::kExitUsage;
-  } catch (const std::exception& e) {  // the work itself failed (a solver, an output file)
-    std::cerr << "hil-model: " << e.what() << "\n";
-    return hil::rt::kExitRuntimeError;
+    return hil::rt::exit_code_for(e);
   }
   return hil::rt::kExitOk;
 }

@@ -12,6 +12,7 @@
 #include "hil/rt/cli_parse.hpp"
 #include "hil/rt/config_error.hpp"
 #include "hil/rt/exit_codes.hpp"
+#include "hil/rt/exit_for_exception.hpp"
 #include "hil/rt/output_file.hpp"
 
 namespace hil::rig {
@@ -69,15 +70,9 @@ int bench_timing_main(BenchTimingOptions bench, const std::string& plant,
       report_out.close();
     }
     return rt::kExitOk;
-  } catch (const rt::OutputOpenError& e) {
-    spdlog::error("bench-timing: {}", e.what());
-    return rt::kExitUsage;
-  } catch (const rt::ConfigError& e) {
-    spdlog::error("bench-timing: {}", e.what());  // a bad preset, before anything is measured
-    return rt::kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("bench-timing: {}", e.what());
-    return rt::kExitRuntimeError;
+    return rt::exit_code_for(e);  // a bad preset or output: nothing was measured
   }
 }
 

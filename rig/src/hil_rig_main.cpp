@@ -13,6 +13,7 @@
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
 #include "hil/rt/exit_codes.hpp"
+#include "hil/rt/exit_for_exception.hpp"
 #include "hil/rt/output_file.hpp"
 #include "hil/rt/toml_config.hpp"
 
@@ -137,17 +138,11 @@ int main(int argc, char** argv) {
   }
   try {
     return run(opt);
-  } catch (const hil::rt::OutputOpenError& e) {
-    std::cerr << "hil-rig: " << e.what() << "\n";
-    return hil::rt::kExitUsage;
   } catch (const hil::rig::InterruptedDuringSetUp& e) {
     spdlog::warn("{}", e.what());
     return hil::rt::kExitInterrupted;
-  } catch (const hil::rt::ConfigError& e) {
-    spdlog::error("{}", e.what());  // a bad preset: nothing was run (docs/exit-codes.md)
-    return hil::rt::kExitUsage;
   } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return hil::rt::kExitRuntimeError;
+    std::cerr << "hil-rig: " << e.what() << "\n";
+    return hil::rt::exit_code_for(e);  // a bad preset or output: nothing was run
   }
 }

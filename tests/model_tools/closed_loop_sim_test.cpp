@@ -1,13 +1,23 @@
 // Closed loop with the firmware controllers, offline.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "hil/fw/complementary_filter.hpp"
+#include "hil/fw/tustin_pid.hpp"
 #include "hil/model/closed_loop_sim.hpp"
 #include "hil/plant/registry.hpp"
 
@@ -97,9 +107,9 @@ class OnePeriodLate final : public fw::Controller {
 TEST(ClosedLoopSim, RobotMotor2FallsAlsoWhenThePidOutputIsLate) {
   // The linear analysis (robot_discrete_pid_test.cpp) finds the sampled motor-2 loop stable when
   // the PID output is applied one period late (largest |z| 0.961). The emulated loop does not
-  // follow it: with the filter, the IMU registers, the 6 V clamp (2 deg asks for 7.7 V at once)
-  // and the battery ADC the robot falls from 2 deg either way, with both motors. Pinned so that a
-  // change of this behaviour is seen; docs/models.md.
+  // follow it from 2 deg: the 6 V clamp (2 deg asks for 7.7 V at once) with the unprotected
+  // integrator topples it either way, with both motors (RobotMotor2Cause below separates the
+  // causes). Pinned so that a change of this behaviour is seen; docs/models.md.
   SimOptions o;
   o.duration_s = 5.0;
   const auto run_preset = [&](const char* preset, bool late) {
@@ -116,6 +126,175 @@ TEST(ClosedLoopSim, RobotMotor2FallsAlsoWhenThePidOutputIsLate) {
                 preset, at_once.max_abs_balance_angle_rad, late.max_abs_balance_angle_rad);
     EXPECT_GT(at_once.max_abs_balance_angle_rad, 1.0) << preset;
     EXPECT_GT(late.max_abs_balance_angle_rad, 1.0) << preset;
+  }
+}
+
+// --- Why the motor-2 robot falls (issue 13): the angle the PID is fed, and when its output acts.
+//
+// The PID of eq. 71 exactly as the reference firmware runs it (6 V clamp, duty = U / battery
+// voltage), with its angle from one of two sources: the plant's true psi (which no DUT can read:
+// test-only), or the firmware's complementary filter of eq. 60 on the IMU registers.
+enum class AngleSource { kTruePsi, kFilter };
+
+class RobotPidOnAngle final : public fw::SingleDutyController {
+ public:
+  RobotPidOnAngle(const plant::Plant& plant, AngleSource source, double supply_V)
+      : plant_(plant),
+        source_(source),
+        supply_V_(supply_V),
+        filter_(fw::ComplementaryFilterConfig{}),
+        pid_(fw::TustinPidConfig{}) {}
+  std::string_view name() const noexcept override { return "PID on a chosen angle"; }
+  double control_period_s() const noexcept override { return 0.01; }
+  void on_sensor(std::uint32_t seq, std::span<const std::int32_t> c) noexcept override {
+    seq_ = seq;
+    ax_ = static_cast<std::int16_t>(c[2]);
+    az_ = static_cast<std::int16_t>(c[4]);
+    gy_ = static_cast<std::int16_t>(c[6]);
+    has_sensor_ = true;
+  }
+  double update() noexcept override {
+    if (!has_sensor_) return 0.0;
+    const double psi_filter = filter_.update(ax_, az_, gy_);
+    const double psi = source_ == AngleSource::kTruePsi ? plant_.state()[1] : psi_filter;
+    // The motors' 6 V, unless the supply is raised to take the clamp away.
+    const double limit_V = supply_V_ > 8.4 ? supply_V_ : 6.0;
+    const double u_V = std::clamp(pid_.update(-psi), -limit_V, limit_V);
+    return std::clamp(u_V / supply_V_, -1.0, 1.0);
+  }
+  void reset() noexcept override {
+    filter_.reset();
+    pid_.reset();
+    has_sensor_ = false;
+  }
+
+ private:
+  const plant::Plant& plant_;
+  AngleSource source_;
+  double supply_V_;
+  fw::ComplementaryFilter filter_;
+  fw::TustinPid pid_;
+  std::int16_t ax_ = 0, az_ = 0, gy_ = 0;
+};
+
+// A robot preset with some of its lines replaced, written to a scratch file and loaded.
+std::unique_ptr<plant::Plant> robot_preset_with(
+    const char* preset, const std::vector<std::pair<std::string, std::string>>& replacements) {
+  std::ifstream in(kPresets / preset);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  for (const auto& [from, to] : replacements) {
+    const auto at = s.find(from);
+    if (at == std::string::npos) throw std::runtime_error(std::string(preset) + ": no " + from);
+    s.replace(at, from.size(), to);
+  }
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("robot-" + std::to_string(::getpid()) + "-" + preset);
+  std::ofstream(path) << s;
+  auto plant = plant::make_plant("two_wheeled_robot", path);
+  std::filesystem::remove(path);
+  return plant;
+}
+
+struct RobotCase {
+  const char* preset;
+  double imu_distance_m = 0.08;  // the presets' sensor height
+  AngleSource source = AngleSource::kFilter;
+  bool late = false;
+  double supply_V = 8.4;  // the presets' battery; the PID is clamped to 6 V below 8.4 V
+};
+
+double robot_max_abs_psi_rad(const RobotCase& c, double psi0_rad, double duration_s) {
+  auto plant = robot_preset_with(
+      c.preset, {{"distance_m = 0.08", "distance_m = " + std::to_string(c.imu_distance_m)},
+                 {"voltage_V = 8.4", "voltage_V = " + std::to_string(c.supply_V)}});
+  std::vector<double> x0(plant->state().size(), 0.0);
+  x0[1] = psi0_rad;
+  plant->reset(x0);
+  std::unique_ptr<fw::Controller> controller =
+      std::make_unique<RobotPidOnAngle>(*plant, c.source, c.supply_V);
+  if (c.late) controller = std::make_unique<OnePeriodLate>(std::move(controller));
+  SimOptions o;
+  o.duration_s = duration_s;
+  return run_closed_loop(*plant, *controller, o, nullptr).max_abs_balance_angle_rad;
+}
+
+// Settles docs/models.md "Why the motor-2 robot falls" on both model structures. Each test would
+// fail if the cause were another one: the sampled loop's pole at z = -1.13 when the output acts at
+// the sample instant, and the motors' voltage limit when it acts one period late -- not the
+// complementary filter, and not the accelerometer at the sensor's height seeing the body's
+// acceleration.
+constexpr double kFell_rad = 1.0;
+constexpr double kFiveDeg_rad = 5.0 * 0.017453292519943295;
+constexpr double kNoLimit_V = 100.0;  // a supply (and no 6 V clamp) the PID never reaches
+constexpr std::array<const char*, 2> kMotor2Presets = {"two_wheeled_robot_motor2.toml",
+                                                       "two_wheeled_robot_paper_motor2.toml"};
+
+const char* source_name(AngleSource s) {
+  return s == AngleSource::kTruePsi ? "true psi" : "filter";
+}
+
+TEST(RobotMotor2Cause, AtTheSampleInstantItFallsFromAnySmallAngleEvenWithTheTrueAngle) {
+  for (const char* preset : kMotor2Presets) {
+    for (const auto source : {AngleSource::kTruePsi, AngleSource::kFilter}) {
+      const double m = robot_max_abs_psi_rad({preset, 0.08, source, false, kNoLimit_V}, 0.001, 5.0);
+      std::printf("%s, output at once, %s, no voltage limit, from 0.001 rad: max |psi| %.4f rad\n",
+                  preset, source_name(source), m);
+      EXPECT_GT(m, kFell_rad) << preset;  // neither the filter nor the clamp: the sampled PID
+    }
+  }
+}
+
+TEST(RobotMotor2Cause, OnePeriodLateWithoutAVoltageLimitItHoldsWithTheFilterAtTheSensorHeight) {
+  for (const char* preset : kMotor2Presets) {
+    for (const auto source : {AngleSource::kTruePsi, AngleSource::kFilter}) {
+      const double m =
+          robot_max_abs_psi_rad({preset, 0.08, source, true, kNoLimit_V}, kFiveDeg_rad, 5.0);
+      std::printf(
+          "%s, one period late, %s at 0.08 m, no voltage limit, from 5 deg: max |psi| "
+          "%.4f rad\n",
+          preset, source_name(source), m);
+      EXPECT_LT(m, kFiveDeg_rad + 0.005) << preset;  // never leaned further than it started
+    }
+  }
+}
+
+TEST(RobotMotor2Cause, OnePeriodLateTheMotorsVoltageLimitTopplesItFromAboveAboutHalfADegree) {
+  // 5 deg asks for 221 V/rad x 0.087 rad = 19 V at the first sample; the motors take 6 V and the
+  // integrator (no anti-windup in eq. 71) winds up. 0.003 rad stays linear.
+  for (const char* preset : kMotor2Presets) {
+    const double small =
+        robot_max_abs_psi_rad({preset, 0.08, AngleSource::kFilter, true}, 0.003, 5.0);
+    const double larger =
+        robot_max_abs_psi_rad({preset, 0.08, AngleSource::kFilter, true}, 0.03, 5.0);
+    const double true_psi =
+        robot_max_abs_psi_rad({preset, 0.08, AngleSource::kTruePsi, true}, kFiveDeg_rad, 5.0);
+    std::printf(
+        "%s, one period late, 6 V: filter from 0.003 rad %.4f rad, from 0.03 rad %.4f "
+        "rad; true psi from 5 deg %.4f rad\n",
+        preset, small, larger, true_psi);
+    EXPECT_LT(small, 0.005) << preset;
+    EXPECT_GT(larger, kFell_rad) << preset;
+    EXPECT_GT(true_psi, kFell_rad) << preset;  // the true angle does not save it
+  }
+}
+
+TEST(RobotMotor2Cause, TheAccelerometerAtTheSensorHeightEstimatesBetterThanAtTheAxle) {
+  // At the axle the accelerometer sees the wheels accelerating the whole robot, and atan2(a_x, a_z)
+  // swings with the drive; 0.08 m up, the body's angular acceleration cancels much of it. Both hold
+  // without a voltage limit; at the axle the lean overshoots to several times its start.
+  for (const char* preset : kMotor2Presets) {
+    const double axle =
+        robot_max_abs_psi_rad({preset, 0.0, AngleSource::kFilter, true, kNoLimit_V}, 0.01, 5.0);
+    const double sensor =
+        robot_max_abs_psi_rad({preset, 0.08, AngleSource::kFilter, true, kNoLimit_V}, 0.01, 5.0);
+    std::printf(
+        "%s, one period late, no voltage limit, from 0.01 rad: max |psi| %.4f rad with "
+        "the IMU at 0 m, %.4f rad at 0.08 m\n",
+        preset, axle, sensor);
+    EXPECT_GT(axle, 0.03) << preset;
+    EXPECT_LT(sensor, 0.0105) << preset;
   }
 }
 
