@@ -10,6 +10,7 @@
 # The mutation seed is $HIL_FUZZ_SEED, else 1: a CI run then repeats the local run of the same
 # commit (up to the exec count the machine reaches in SECONDS), so a red CI is reproducible and a
 # green local run predicts CI. HIL_FUZZ_SEED=0 draws a fresh seed (exploratory runs).
+# HIL_FUZZ_MAX_LEN=N caps the input size (below).
 set -euo pipefail
 bin=$1
 src=$2
@@ -51,6 +52,10 @@ fi
 args=("${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -rss_limit_mb=2048
   -timeout=60 -seed="$seed")
 [ -f "$src/$name.dict" ] && args+=(-dict="$src/$name.dict")
+# HIL_FUZZ_MAX_LEN caps the input size (libFuzzer's -max_len, else 4096 once the corpus grows):
+# a harness that judges a sequence slows by 5-6x as its inputs grow to 4096 bytes, with no new
+# coverage past the first few hundred.
+[ -n "${HIL_FUZZ_MAX_LEN:-}" ] && args+=(-max_len="$HIL_FUZZ_MAX_LEN")
 rc=0
 start=$(date +%s)
 "$bin" "${args[@]}" "$corpus" "$seeds" >"$log" 2>&1 || rc=$?
