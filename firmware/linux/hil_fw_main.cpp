@@ -48,6 +48,7 @@ struct Options {
   hil::link::LinkOptions link = serial_link();
   std::string plant = "rwp";
   std::string plant_config;   // default: config/plants/<the plant's preset>, found as hil-rig does
+  std::string controller;     // one of the plant's reference controllers; empty = its default
   double rate_hz = 0.0;       // control rate; 0 = the controller's own (rwp: 200 Hz)
   double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
   uint32_t inject_delay_us = 0;   // fault: send each output this long after computing it
@@ -121,7 +122,8 @@ PlantController make_plant_controller(const Options& opt) {
                                            ? hil::plant::find_default_preset(entry)
                                            : std::filesystem::path(opt.plant_config);
   auto plant = hil::plant::make_plant(entry.name, preset);
-  auto controller = entry.make_controller(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
+  auto controller = hil::plant::find_controller(entry, opt.controller)
+                        .make(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
   const uint32_t hash = hil::plant::port_table_hash(entry, *plant);
   return {entry, std::move(plant), std::move(controller), hash};
 }
@@ -384,6 +386,9 @@ void add_options(CLI::App& app, Options& opt) {
                                         hil::plant::plant_names().end());
   app.add_option("--plant", opt.plant, "plant whose reference controller runs (default rwp)")
       ->check(CLI::IsMember(plants));
+  app.add_option("--controller", opt.controller, hil::plant::describe_controllers())
+      ->check(CLI::IsMember(std::vector<std::string>(hil::plant::controller_names().begin(),
+                                                     hil::plant::controller_names().end())));
   app.add_option("--plant-config", opt.plant_config,
                  "plant TOML the controller is configured from (default "
                  "config/plants/<plant>.toml)");
@@ -441,6 +446,12 @@ bool options_valid(const Options& opt) {
   }
   if (opt.link.kind == hil::link::LinkKind::kSerial && opt.link.device.empty()) {
     std::fprintf(stderr, "hil-fw: --link serial needs --device PATH\n");
+    return false;
+  }
+  try {  // a controller another plant has ("--plant rwp --controller paper")
+    (void)hil::plant::find_controller(hil::plant::find_plant(opt.plant), opt.controller);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "hil-fw: %s\n", e.what());
     return false;
   }
   return true;

@@ -290,6 +290,7 @@ struct SimArgs {
   PlantSource plant;
   hil::model::SimOptions sim_options;
   double control_period_s = 0.0;
+  std::string controller;  // one of the plant's reference controllers; empty = its default
   std::string csv_path;
 };
 
@@ -362,6 +363,9 @@ CLI::App* add_sim_command(CLI::App& app, SimArgs& a, bool& as_json) {
       ->check(hil::rt::finite_range(0, 1, "seconds"));
   sim->add_option("--control-period", a.control_period_s, "controller period, s (default: its own)")
       ->check(hil::rt::finite_range(0, 10, "seconds"));
+  sim->add_option("--controller", a.controller, hil::plant::describe_controllers())
+      ->check(CLI::IsMember(std::vector<std::string>(hil::plant::controller_names().begin(),
+                                                     hil::plant::controller_names().end())));
   sim->add_option("--csv", a.csv_path, "write the trajectory here");
   sim->add_option("--csv-every", a.sim_options.csv_decimation, "one row every N plant steps")
       ->check(CLI::PositiveNumber);
@@ -484,7 +488,8 @@ CommandOutput run_sim(const SimArgs& a) {
   auto plant = hil::plant::make_plant(a.plant.plant, a.plant.preset);
   if (!a.plant.x0.empty()) plant->reset(to_std(hil::model::parse_vector(a.plant.x0, "--x0")));
   const auto& entry = hil::plant::find_plant(a.plant.plant);
-  auto controller = entry.make_controller(*plant, a.control_period_s);
+  auto controller =
+      hil::plant::find_controller(entry, a.controller).make(*plant, a.control_period_s);
   std::ofstream csv;
   if (!a.csv_path.empty()) {
     csv.open(a.csv_path);

@@ -101,7 +101,9 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
   spdlog::info("plant {}: id {}, port table {:#010x} (declared in the rig's heartbeats)",
                entry.name, static_cast<int>(entry.id), loop_config_.port_table_hash);
   loop_config_.judged = judged_->value;
-  loop_config_.judged_threshold = judged_->default_threshold;
+  loop_config_.judged_threshold = opt_.balance_threshold
+                                      ? *opt_.balance_threshold / judged_->report_scale
+                                      : judged_->default_threshold;
   // --duration 0: run until SIGINT/SIGTERM (the systemd service).
   loop_config_.max_plant_steps =
       static_cast<uint64_t>(std::llround(opt_.duration_s * loop_rate_hz_));

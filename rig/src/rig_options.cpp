@@ -128,6 +128,10 @@ void add_rig_options(CLI::App& app, RigOptions& o) {
   app.add_option("--initial-angle-deg", o.initial_angle_deg,
                  "override the initial angle from upright, deg")
       ->check(finite_range(-180.0, 180.0));
+  app.add_option("--balance-threshold", o.balance_threshold,
+                 "balanced = |judged quantity| below this, in its report unit (deg for every "
+                 "plant today); default: the plant's, 0.5")
+      ->check(rt::finite_positive(180.0));
   add_link_and_can_options(app, o);
   add_run_options(app, o);
   add_rt_options(app, o);

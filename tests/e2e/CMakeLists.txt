@@ -1,6 +1,6 @@
 # End-to-end tests with real processes (rig, firmware, monitor).
 add_executable(test_e2e_closed_loop test_closed_loop.cpp test_link_peers.cpp test_loop_thread_syscalls.cpp
-  test_bench_timing.cpp)
+  test_bench_timing.cpp test_every_plant.cpp)
 target_link_libraries(test_e2e_closed_loop PRIVATE hil_test_process hil_rt nlohmann_json::nlohmann_json
   GTest::gtest_main)
 target_compile_definitions(test_e2e_closed_loop PRIVATE

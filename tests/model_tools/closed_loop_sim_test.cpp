@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hil/fw/complementary_filter.hpp"
+#include "hil/fw/robot_lqr_controller.hpp"
 #include "hil/fw/tustin_pid.hpp"
 #include "hil/model/closed_loop_sim.hpp"
 #include "hil/plant/registry.hpp"
@@ -56,7 +57,7 @@ TEST(ClosedLoopSim, RobotPaperPidFallsWithTheFirstMotor) {
   o.duration_s = 2.0;
   const auto run_preset = [&](const char* preset) {
     auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
-    auto controller = plant::make_reference_controller(*plant);
+    auto controller = plant::make_reference_controller(*plant, 0.0, "paper");
     return run_closed_loop(*plant, *controller, o, nullptr);
   };
   const auto weak = run_preset("two_wheeled_robot.toml");
@@ -114,7 +115,7 @@ TEST(ClosedLoopSim, RobotMotor2FallsAlsoWhenThePidOutputIsLate) {
   o.duration_s = 5.0;
   const auto run_preset = [&](const char* preset, bool late) {
     auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
-    auto controller = plant::make_reference_controller(*plant);
+    auto controller = plant::make_reference_controller(*plant, 0.0, "paper");
     if (late) controller = std::make_unique<OnePeriodLate>(std::move(controller));
     return run_closed_loop(*plant, *controller, o, nullptr);
   };
@@ -295,6 +296,64 @@ TEST(RobotMotor2Cause, TheAccelerometerAtTheSensorHeightEstimatesBetterThanAtThe
         preset, axle, sensor);
     EXPECT_GT(axle, 0.03) << preset;
     EXPECT_LT(sensor, 0.0105) << preset;
+  }
+}
+
+// --- The corrected controller (--controller lqr, the robot's default) ---
+
+double run_from(plant::Plant& plant, fw::Controller& controller, double psi0_rad,
+                double duration_s) {
+  std::vector<double> x0(plant.state().size(), 0.0);
+  x0[1] = psi0_rad;
+  plant.reset(x0);
+  SimOptions o;
+  o.duration_s = duration_s;
+  return run_closed_loop(plant, controller, o, nullptr).max_abs_balance_angle_rad;
+}
+
+TEST(ClosedLoopSim, RobotCorrectedLqrBalancesMotor2From5Degrees) {
+  for (const char* preset : kMotor2Presets) {
+    auto plant = plant::make_plant("two_wheeled_robot", kPresets / preset);
+    auto controller = plant::make_reference_controller(*plant);  // the default: lqr
+    ASSERT_EQ(controller->name(), "RobotLqrController");
+    const double max_psi = run_from(*plant, *controller, kFiveDeg_rad, 5.0);
+    const double final_psi = plant->state()[1], final_theta = plant->state()[0];
+    std::printf("%s, lqr from 5 deg: max |psi| %.4f rad, final psi %.5f rad, wheel %.3f rad\n",
+                preset, max_psi, final_psi, final_theta);
+    EXPECT_LT(max_psi, kFiveDeg_rad + 0.001) << preset;  // caught at once
+    EXPECT_LT(std::abs(final_psi), 0.5 * 0.017453292519943295) << preset;
+    EXPECT_LT(std::abs(final_theta), 0.5) << preset;  // the wheels end within 1 cm
+  }
+}
+
+// The recoverable lean. Below the back-emf mode the paper's motor-2 model is
+// psi'' - lambda^2 psi = k U' (k = 4566.13 / 34284.7 = 0.1332 rad/(V s), lambda = 9.386 1/s);
+// its unstable mode m = lambda psi + psi' - k U obeys m' = lambda (m + k U), so from rest at psi0
+// (m = lambda psi0) no |U| <= U_max brings it back once psi0 > k U_max / lambda: 4.88 deg at the
+// paper's 6 V, 6.83 deg at the full 8.4 V. The LQR, clamped at each, is caught on either side.
+TEST(RobotMotor2Cause, AtThePapers6VNoControllerCatches5DegreesOnThePaperModel) {
+  constexpr double kDeg = 0.017453292519943295;
+  const auto max_psi = [](double limit_V, double psi0_rad) {
+    auto plant =
+        plant::make_plant("two_wheeled_robot", kPresets / "two_wheeled_robot_paper_motor2.toml");
+    const auto& ports = plant->sensor_ports();
+    fw::RobotLqrControllerConfig c;
+    c.max_voltage_V = limit_V;
+    c.wheel_rad_per_count = ports[0].scale;
+    c.filter.gyro_lsb_per_dps = 1.0 / (ports[6].scale * 180.0 / 3.141592653589793);
+    c.battery_V_at_full = ports[8].scale * 1023.0;
+    fw::RobotLqrController lqr(c);
+    return run_from(*plant, lqr, psi0_rad, 5.0);
+  };
+  for (const auto& [limit_V, bound_deg] : {std::pair{6.0, 4.88}, std::pair{8.4, 6.83}}) {
+    const double inside = max_psi(limit_V, (bound_deg - 0.4) * kDeg);
+    const double outside = max_psi(limit_V, (bound_deg + 0.4) * kDeg);
+    std::printf(
+        "paper model motor 2, lqr clamped at %.1f V: from %.2f deg max |psi| %.4f rad, "
+        "from %.2f deg %.4f rad\n",
+        limit_V, bound_deg - 0.4, inside, bound_deg + 0.4, outside);
+    EXPECT_LT(inside, bound_deg * kDeg) << limit_V;
+    EXPECT_GT(outside, kFell_rad) << limit_V;
   }
 }
 

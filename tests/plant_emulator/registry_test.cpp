@@ -8,6 +8,8 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "hil/plant/registry.hpp"
 #include "hil/plant/two_wheeled_robot.hpp"
@@ -49,12 +51,17 @@ TEST(PlantRegistry, EveryEntryMakesItsPlantAndController) {
     ASSERT_NE(plant, nullptr);
     EXPECT_EQ(plant->name(), e.name);
     EXPECT_EQ(&entry_of(*plant), &e);
-    const auto c = e.make_controller(*plant, 0.0);
-    ASSERT_NE(c, nullptr);
-    EXPECT_EQ(c->actuator_count(), plant->actuator_count()) << e.name;
-    EXPECT_GT(c->control_period_s(), 0.0) << e.name;
-    EXPECT_DOUBLE_EQ(e.make_controller(*plant, 0.02)->control_period_s(), 0.02) << e.name;
-    EXPECT_FALSE(c->has_sensor());
+    ASSERT_FALSE(e.controllers.empty()) << e.name;
+    for (const auto& ce : e.controllers) {
+      const auto c = ce.make(*plant, 0.0);
+      ASSERT_NE(c, nullptr);
+      EXPECT_EQ(c->actuator_count(), plant->actuator_count()) << e.name << " " << ce.name;
+      EXPECT_GT(c->control_period_s(), 0.0) << e.name << " " << ce.name;
+      EXPECT_DOUBLE_EQ(ce.make(*plant, 0.02)->control_period_s(), 0.02) << e.name;
+      EXPECT_FALSE(c->has_sensor());
+      EXPECT_EQ(&find_controller(e, ce.name), &ce);
+    }
+    EXPECT_EQ(&find_controller(e, ""), &e.controllers.front());
     EXPECT_TRUE(hashes.insert(port_table_hash(e, *plant)).second) << e.name;
     EXPECT_FALSE(e.judged.name.empty());
     EXPECT_EQ(e.judged.unit, "rad");
@@ -64,7 +71,20 @@ TEST(PlantRegistry, EveryEntryMakesItsPlantAndController) {
 
 TEST(PlantRegistry, AControllerOfAnotherPlantIsRefused) {
   const auto cart = find_plant("cart_pendulum").make(kPresets / "cart_pendulum.toml");
-  EXPECT_THROW(find_plant("rwp").make_controller(*cart, 0.0), std::invalid_argument);
+  EXPECT_THROW(find_plant("rwp").controllers.front().make(*cart, 0.0), std::invalid_argument);
+}
+
+TEST(PlantRegistry, AControllerNameThePlantDoesNotHaveNamesTheOnesItHas) {
+  try {
+    (void)find_controller(find_plant("rwp"), "paper");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "--controller paper: plant \"rwp\" has no such controller; allowed \"lqr\"");
+  }
+  const auto names = controller_names();
+  EXPECT_EQ(std::vector<std::string_view>(names.begin(), names.end()),
+            (std::vector<std::string_view>{"lqr", "state_feedback", "paper"}));
 }
 
 TEST(PlantRegistry, MakePlantRejectsABadPresetNamingFileAndKey) {
@@ -132,16 +152,20 @@ TEST(PlantRegistry, RobotControllerReadsTheImuAndBatteryPorts) {
   EXPECT_EQ(ports[TwoWheeledRobot::kAccelZ].name, "accel_z");
   EXPECT_EQ(ports[TwoWheeledRobot::kGyroY].name, "gyro_y");
   EXPECT_EQ(ports[TwoWheeledRobot::kBatteryAdc].name, "battery_voltage");
-  auto c = make_reference_controller(*robot);
-  std::array<int32_t, TwoWheeledRobot::kSensorCount> codes{};
-  robot->read_sensors(codes);
-  c->on_sensor(7, std::span<const int32_t>(codes.data(), 4));  // truncated frame: ignored
-  EXPECT_FALSE(c->has_sensor());
-  c->on_sensor(8, codes);
-  EXPECT_TRUE(c->has_sensor());
-  std::array<double, 1> duty{};
-  EXPECT_EQ(c->compute(duty), 1U);
-  EXPECT_EQ(c->sensor_seq_used(), 8U);
+  EXPECT_EQ(ports[TwoWheeledRobot::kLeftEncoder].name, "left_wheel_angle");
+  EXPECT_EQ(ports[TwoWheeledRobot::kRightEncoder].name, "right_wheel_angle");
+  for (const char* name : {"lqr", "paper"}) {
+    auto c = make_reference_controller(*robot, 0.0, name);
+    std::array<int32_t, TwoWheeledRobot::kSensorCount> codes{};
+    robot->read_sensors(codes);
+    c->on_sensor(7, std::span<const int32_t>(codes.data(), 4));  // truncated frame: ignored
+    EXPECT_FALSE(c->has_sensor()) << name;
+    c->on_sensor(8, codes);
+    EXPECT_TRUE(c->has_sensor()) << name;
+    std::array<double, 1> duty{};
+    EXPECT_EQ(c->compute(duty), 1U);
+    EXPECT_EQ(c->sensor_seq_used(), 8U);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "hil/plant/registry.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -9,6 +10,7 @@
 
 #include "hil/fw/cart_pendulum_controller.hpp"
 #include "hil/fw/robot_balance_controller.hpp"
+#include "hil/fw/robot_lqr_controller.hpp"
 #include "hil/fw/rwp_lqr_controller.hpp"
 #include "hil/plant/cart_pendulum.hpp"
 #include "hil/plant/cart_pendulum_config.hpp"
@@ -91,7 +93,8 @@ double cart_angle_rad(const Plant& plant) noexcept {
 std::unique_ptr<Plant> make_robot(const std::filesystem::path& file) {
   return build<TwoWheeledRobot>(file, load_two_wheeled_robot_params(file));
 }
-std::unique_ptr<fw::Controller> robot_controller(const Plant& plant, double period_s) {
+// The paper's controller: complementary filter + the Tustin PID of eq. 71, clamped to 6 V.
+std::unique_ptr<fw::Controller> robot_paper_controller(const Plant& plant, double period_s) {
   const auto& p = as<TwoWheeledRobot>(plant);
   fw::RobotBalanceControllerConfig c;
   c.filter.gyro_lsb_per_dps = p.imu().gyro_lsb_per_rad_s() * (std::numbers::pi / 180.0);
@@ -107,31 +110,62 @@ std::unique_ptr<fw::Controller> robot_controller(const Plant& plant, double peri
   c.battery_port = TwoWheeledRobot::kBatteryAdc;
   return std::make_unique<fw::RobotBalanceController>(c);
 }
+// The corrected controller: discrete LQR on the filter, the gyro and the wheel encoders.
+std::unique_ptr<fw::Controller> robot_lqr_controller(const Plant& plant, double period_s) {
+  const auto& p = as<TwoWheeledRobot>(plant);
+  fw::RobotLqrControllerConfig c;
+  c.filter.gyro_lsb_per_dps = p.imu().gyro_lsb_per_rad_s() * (std::numbers::pi / 180.0);
+  if (period_s > 0.0) c.sample_time_s = period_s;
+  c.wheel_rad_per_count = p.sensor_ports()[TwoWheeledRobot::kLeftEncoder].scale;
+  c.battery_adc_max_code = p.battery_adc().max_code();
+  c.battery_V_at_full = p.params().battery_adc.value_at_full;
+  c.left_wheel_port = TwoWheeledRobot::kLeftEncoder;
+  c.right_wheel_port = TwoWheeledRobot::kRightEncoder;
+  c.accel_x_port = TwoWheeledRobot::kAccelX;
+  c.accel_z_port = TwoWheeledRobot::kAccelZ;
+  c.gyro_y_port = TwoWheeledRobot::kGyroY;
+  c.battery_port = TwoWheeledRobot::kBatteryAdc;
+  return std::make_unique<fw::RobotLqrController>(c);
+}
 // psi, unwrapped (a robot that fell keeps its large pitch).
 double robot_pitch_rad(const Plant& plant) noexcept {
   return plant.state()[TwoWheeledRobot::kPsi];
 }
+
+const std::array<ControllerEntry, 1> kRwpControllers = {{
+    {"lqr", "the published LQR (seed 000)", &rwp_controller},
+}};
+const std::array<ControllerEntry, 1> kCartControllers = {{
+    {"state_feedback", "state feedback on the potentiometer ADC codes through the servo drive",
+     &cart_controller},
+}};
+const std::array<ControllerEntry, 2> kRobotControllers = {{
+    {"lqr", "corrected: discrete LQR on filter, gyro and encoders, up to the full battery",
+     &robot_lqr_controller},
+    {"paper", "the paper's: complementary filter + Tustin PID (eq. 71), 6 V; falls on motor 2",
+     &robot_paper_controller},
+}};
 
 const std::array<PlantEntry, 3> kEntries = {{
     {"rwp",
      link::PlantId::kReactionWheelPendulum,
      "rwp.toml",
      &make_rwp,
-     &rwp_controller,
+     kRwpControllers,
      {"pendulum angle from upright", "rad", &rwp_angle_rad, kHalfDegree_rad, "deg", kRadToDeg},
      ReactionWheelPendulum::kTheta},
     {"cart_pendulum",
      link::PlantId::kCartPendulum,
      "cart_pendulum.toml",
      &make_cart,
-     &cart_controller,
+     kCartControllers,
      {"pendulum angle from upright", "rad", &cart_angle_rad, kHalfDegree_rad, "deg", kRadToDeg},
      CartPendulum::kTheta},
     {"two_wheeled_robot",
      link::PlantId::kTwoWheeledRobot,
      "two_wheeled_robot.toml",
      &make_robot,
-     &robot_controller,
+     kRobotControllers,
      {"body pitch from upright", "rad", &robot_pitch_rad, kHalfDegree_rad, "deg", kRadToDeg},
      TwoWheeledRobot::kPsi},
 }};
@@ -139,6 +173,17 @@ const std::array<PlantEntry, 3> kEntries = {{
 const std::array<std::string_view, kEntries.size()> kNames = [] {
   std::array<std::string_view, kEntries.size()> names{};
   for (std::size_t i = 0; i < kEntries.size(); ++i) names[i] = kEntries[i].name;
+  return names;
+}();
+
+// Every controller name once, in the entries' order.
+const std::vector<std::string_view> kControllerNames = [] {
+  std::vector<std::string_view> names;
+  for (const auto& e : kEntries) {
+    for (const auto& c : e.controllers) {
+      if (std::find(names.begin(), names.end(), c.name) == names.end()) names.push_back(c.name);
+    }
+  }
   return names;
 }();
 
@@ -167,6 +212,21 @@ std::span<const std::string_view> plant_names() noexcept {
   return kNames;
 }
 
+std::span<const std::string_view> controller_names() noexcept {
+  return kControllerNames;
+}
+
+std::string describe_controllers() {
+  std::string text = "reference controller of the plant (default: its first):";
+  for (const auto& e : kEntries) {
+    text += "\n  " + std::string(e.name) + ":";
+    for (const auto& c : e.controllers) {
+      text += "\n    " + std::string(c.name) + ": " + std::string(c.summary);
+    }
+  }
+  return text;
+}
+
 const PlantEntry& find_plant(std::string_view name) {
   if (const auto* e = lookup(name)) return *e;
   throw std::invalid_argument("plant \"" + std::string(name) + "\": unknown plant name; allowed " +
@@ -177,9 +237,22 @@ const PlantEntry& entry_of(const Plant& plant) {
   return find_plant(plant.name());
 }
 
+const ControllerEntry& find_controller(const PlantEntry& entry, std::string_view controller) {
+  if (controller.empty()) return entry.controllers.front();
+  std::string allowed;
+  for (const auto& c : entry.controllers) {
+    if (c.name == controller) return c;
+    allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c.name) + "\"";
+  }
+  throw std::invalid_argument("--controller " + std::string(controller) + ": plant \"" +
+                              std::string(entry.name) + "\" has no such controller; allowed " +
+                              allowed);
+}
+
 std::unique_ptr<fw::Controller> make_reference_controller(const Plant& plant,
-                                                          double control_period_s) {
-  return entry_of(plant).make_controller(plant, control_period_s);
+                                                          double control_period_s,
+                                                          std::string_view controller) {
+  return find_controller(entry_of(plant), controller).make(plant, control_period_s);
 }
 
 // A preset that another plant's loader accepts was given to the wrong plant (issue 13): the error

@@ -29,17 +29,23 @@ struct JudgedQuantity {
   double report_scale = 1;       // report_unit per unit
 };
 
+// One of a plant's reference controllers (firmware/core), configured from the plant's parameters
+// (encoder resolution, ADC calibration, IMU scale); control_period_s <= 0 keeps the controller's
+// own period. The plant must be one of the entry's.
+struct ControllerEntry {
+  std::string_view name;     // hil-fw / hil-model sim --controller NAME
+  std::string_view summary;  // one line for --help and the docs
+  std::unique_ptr<fw::Controller> (*make)(const Plant& plant, double control_period_s) = nullptr;
+};
+
 struct PlantEntry {
   std::string_view name;  // --plant NAME
   link::PlantId id = link::PlantId::kUndeclared;
   std::string_view default_preset;  // file name in config/plants/
   // Loads the preset and builds the plant; throws ConfigError naming the file and the key.
   std::unique_ptr<Plant> (*make)(const std::filesystem::path& preset) = nullptr;
-  // The reference controller, configured from the plant's parameters (encoder resolution, ADC
-  // calibration, IMU scale); control_period_s <= 0 keeps the controller's own period. The plant
-  // must be one this entry made.
-  std::unique_ptr<fw::Controller> (*make_controller)(const Plant& plant,
-                                                     double control_period_s) = nullptr;
+  // The reference controllers; the first is the default.
+  std::span<const ControllerEntry> controllers;
   JudgedQuantity judged;
   // The state component that --initial-angle-deg sets (the judged angle at t = 0).
   std::size_t initial_angle_state = 0;
@@ -54,9 +60,17 @@ const PlantEntry& find_plant(std::string_view name);
 // The entry that made this plant (matched by Plant::name()); throws like find_plant.
 const PlantEntry& entry_of(const Plant& plant);
 
-// entry_of(plant).make_controller(plant, control_period_s).
+// The controller called `controller` of the entry (empty: its default). Throws
+// std::invalid_argument for a name the entry does not have, listing the ones it has.
+const ControllerEntry& find_controller(const PlantEntry& entry, std::string_view controller);
+// find_controller(entry_of(plant), controller).make(plant, control_period_s).
 std::unique_ptr<fw::Controller> make_reference_controller(const Plant& plant,
-                                                          double control_period_s = 0.0);
+                                                          double control_period_s = 0.0,
+                                                          std::string_view controller = {});
+// Every controller name of every plant, for CLI choices ("lqr", "paper", ...; no repeats).
+std::span<const std::string_view> controller_names() noexcept;
+// The --controller help text: each plant's controllers, the default first, with their summaries.
+std::string describe_controllers();
 
 // find_plant(name).make(toml_file), but an unknown name throws ConfigError(file, "plant", ...)
 // listing the allowed names.

@@ -1,0 +1,90 @@
+// Every seed plant in the loop over a pty, from the paper's initial condition, with the plant's
+// reference firmware (hil-fw --plant NAME --controller NAME) on the far side (issue 13).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "e2e_support.hpp"
+#include "process.hpp"
+
+namespace {
+
+using hil::test::load_json;
+using hil::test::Process;
+using hil::test::unique_rig_name;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kPresets = HIL_SOURCE_DIR "/config/plants/";
+
+struct PlantRun {
+  std::string plant;
+  std::string preset;      // file in config/plants/
+  std::string controller;  // hil-fw --controller; empty: the plant's default
+  double initial_deg = 0;
+  double duration_s = 10;
+};
+
+// Runs the rig with the firmware over a pty; returns the rig's JSON report (exit 0 asserted).
+json run_plant(const PlantRun& p) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string preset = kPresets + p.preset;
+  std::string fw =
+      std::string(HIL_FW) + " --plant " + p.plant + " --plant-config " + preset + " --device {tty}";
+  if (!p.controller.empty()) fw += " --controller " + p.controller;
+  Process rig(
+      {HIL_RIG, "--rig-name", unique_rig_name(p.plant), "--plant", p.plant, "--plant-config",
+       preset, "--link", "pty", "--dut-cmd", fw, "--duration", std::to_string(p.duration_s),
+       "--initial-angle-deg", std::to_string(p.initial_deg), "--report-json", dir + "/rig.json"},
+      dir + "/rig.log");
+  const int rc = rig.wait(120s);
+  EXPECT_EQ(rc, 0) << hil::test::read_file(dir + "/rig.log");
+  return load_json(dir + "/rig.json");
+}
+
+// What every run must show whatever the plant did: a clean link and a DUT that kept answering.
+void expect_clean_link(const json& r) {
+  EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
+  EXPECT_EQ(r["event_counts"].value("dut_silent", 0u), 0u);
+  EXPECT_FALSE(r["dut_plant"]["refused"].get<bool>());
+  EXPECT_EQ(r["dut_plant"]["short_actuator_frames"].get<uint64_t>(), 0u);
+}
+
+TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
+  const json r = run_plant({"cart_pendulum", "cart_pendulum.toml", "", 3.0, 10.0});
+  SCOPED_TRACE(r.dump(2));
+  const auto& b = r["balance"];
+  EXPECT_GT(b["max_abs"].get<double>(), 2.9);   // it started at 3 deg
+  EXPECT_LT(b["max_abs"].get<double>(), 30.0);  // never reached the pendulum's stops
+  EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);
+  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(), 3.0);
+  expect_clean_link(r);
+}
+
+TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
+  const json r =
+      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "lqr", 5.0, 10.0});
+  SCOPED_TRACE(r.dump(2));
+  const auto& b = r["balance"];
+  EXPECT_GT(b["max_abs"].get<double>(), 4.9);
+  EXPECT_LT(b["max_abs"].get<double>(), 5.1);         // caught at once
+  EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);  // the second half of the run
+  expect_clean_link(r);
+}
+
+// A reproduced finding of the paper, not a failure: its own discrete PID on motor 2 falls
+// (docs/models.md "Why the motor-2 robot falls").
+TEST(PlantsInTheLoop, RobotWithThePapersControllerFallsOnMotor2AsTheAnalysisSays) {
+  const json r =
+      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "paper", 5.0, 5.0});
+  SCOPED_TRACE(r.dump(2));
+  const double max_deg = r["balance"]["max_abs"].get<double>();
+  std::printf("reproduced: the paper's PID on motor 2 from 5 deg falls (max |pitch| %.0f deg)\n",
+              max_deg);
+  EXPECT_GT(max_deg, 60.0);
+  expect_clean_link(r);
+}
+
+}  // namespace
