@@ -101,6 +101,13 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
   spdlog::info("plant {}: id {}, port table {:#010x} (declared in the rig's heartbeats)",
                entry.name, static_cast<int>(entry.id), loop_config_.port_table_hash);
   loop_config_.judged = judged_->value;
+  if (entry.reported.size() > loop_config_.reported.size()) {
+    throw std::logic_error("registry: plant " + std::string(entry.name) +
+                           " reports more quantities than RigLoopConfig::kMaxReported");
+  }
+  for (std::size_t i = 0; i < entry.reported.size(); ++i) {
+    loop_config_.reported[i] = entry.reported[i].value;
+  }
   loop_config_.judged_threshold = opt_.balance_threshold
                                       ? *opt_.balance_threshold / judged_->report_scale
                                       : judged_->default_threshold;
@@ -268,6 +275,10 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
   run.judged_quantity = judged_->name;
   run.judged_unit = judged_->report_unit;
   run.judged_report_scale = judged_->report_scale;
+  for (const auto& q : plant::entry_of(*plant_).reported) {
+    run.reported.push_back(
+        {std::string(q.key), std::string(q.name), std::string(q.unit), q.is_count});
+  }
   run.link = link::to_string(opt_.link.kind);
   run.link_path = link_path_;
   run.dut_command = dut_.command();

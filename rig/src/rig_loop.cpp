@@ -155,6 +155,12 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
       results_.max_abs_angle_window_rad = std::max(results_.max_abs_angle_window_rad, angle);
     }
   }
+  if (results_.plant_started) {
+    for (std::size_t i = 0; i < cfg_.reported.size() && cfg_.reported[i] != nullptr; ++i) {
+      results_.reported_max_abs[i] =
+          std::max(results_.reported_max_abs[i], std::abs(cfg_.reported[i](plant_)));
+    }
+  }
   window_exec_max_ns_ = std::max(window_exec_max_ns_, clock_.now_ns() - now);
 }
 

@@ -59,6 +59,15 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
                   {"max_abs_angle_deg", loop.max_abs_angle_rad * kRadToDeg},
                   // -1 when the quantity never exceeded the threshold
                   {"last_time_above_threshold_s", loop.last_time_above_threshold_s}};
+  // The plant's further quantities: {key: {name, unit, max_abs}} (a count: its final value).
+  j["plant_quantities"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < run.reported.size() && i < loop.reported_max_abs.size(); ++i) {
+    const auto& q = run.reported[i];
+    j["plant_quantities"][q.key] = {{"name", q.name},
+                                    {"unit", q.unit},
+                                    {"is_count", q.is_count},
+                                    {"max_abs", loop.reported_max_abs[i]}};
+  }
   j["loop"] = {{"cycles", timing.cycles},
                {"overruns", timing.overruns},
                {"skipped_periods", timing.skipped_periods},
@@ -146,6 +155,18 @@ std::string report_to_text(const nlohmann::json& r) {
       b.value("max_abs_window", b["max_abs_angle_window_deg"].get<double>()), unit,
       b.value("threshold", b["threshold_deg"].get<double>()), unit,
       b["last_time_above_threshold_s"].get<double>(), b["plant_time_s"].get<double>());
+  if (r.contains("plant_quantities") && !r["plant_quantities"].empty()) {
+    std::string line;
+    for (const auto& [key, q] : r["plant_quantities"].items()) {
+      if (!line.empty()) line += "; ";
+      line +=
+          q["is_count"].get<bool>()
+              ? fmt::format("{}: {:.0f}", q["name"].get<std::string>(), q["max_abs"].get<double>())
+              : fmt::format("max |{}| {:.4g} {}", q["name"].get<std::string>(),
+                            q["max_abs"].get<double>(), q["unit"].get<std::string>());
+    }
+    s += "  plant       : " + line + "\n";
+  }
   s += fmt::format("  loop        : {} cycles at {:.0f} Hz, overruns {}, skipped periods {}\n",
                    l["cycles"].get<uint64_t>(), r["rig"]["loop_rate_hz"].get<double>(),
                    l["overruns"].get<uint64_t>(), l["skipped_periods"].get<uint64_t>());

@@ -60,6 +60,9 @@ TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
   EXPECT_LT(b["max_abs"].get<double>(), 30.0);  // never reached the pendulum's stops
   EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);
   EXPECT_LT(b["last_time_above_threshold_s"].get<double>(), 3.0);
+  const auto& q = r["plant_quantities"];
+  EXPECT_EQ(q["end_stop_hits"]["max_abs"].get<double>(), 0.0);  // no end stop was hit
+  EXPECT_LT(q["cart_position_m"]["max_abs"].get<double>(), 0.2);
   expect_clean_link(r);
 }
 
@@ -71,6 +74,7 @@ TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
   EXPECT_GT(b["max_abs"].get<double>(), 4.9);
   EXPECT_LT(b["max_abs"].get<double>(), 5.1);         // caught at once
   EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);  // the second half of the run
+  EXPECT_LT(r["plant_quantities"]["wheel_travel_m"]["max_abs"].get<double>(), 0.05);
   expect_clean_link(r);
 }
 

@@ -23,6 +23,7 @@ gtest_discover_tests(test_rig_loop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 
 add_executable(test_rig_judging test_rig_judging.cpp)
 target_link_libraries(test_rig_judging PRIVATE hil_rig_core GTest::gtest_main)
+target_compile_definitions(test_rig_judging PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 hil_warnings(test_rig_judging)
 gtest_discover_tests(test_rig_judging DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 

@@ -5,8 +5,10 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
@@ -97,6 +99,64 @@ TEST(RigJudging, ReportNamesTheQuantityAndKeepsTheDegreeKeys) {
   const std::string text = hil::rig::report_to_text(j);
   EXPECT_NE(text.find("max |body pitch from upright| after t=5.0 s: 0.573 deg"), std::string::npos)
       << text;
+}
+
+double constant_minus_two(const hil::plant::Plant&) noexcept {
+  return -2.0;
+}
+
+TEST(RigJudging, ThePlantsFurtherQuantitiesAreReportedAsTheirLargestMagnitude) {
+  hil::plant::RwpParams params;
+  params.initial_state = {5 * kDeg, 0, 0, 0};
+  hil::plant::ReactionWheelPendulum plant(params);
+  hil::link::FramedLink link(hil::link::SerialPort::create_pty_master(115200));
+  auto telemetry = std::make_unique<hil::rig::TelemetryQueue>();
+  auto events = std::make_unique<hil::rig::EventQueue>();
+  hil::rig::RigLoopConfig cfg;
+  cfg.wait_for_dut_ns = 0;
+  cfg.reported[0] = &constant_minus_two;
+  cfg.reported[1] = &constant_quarter_rad;
+  hil::rig::RigLoop loop(cfg, plant, link, *telemetry, *events);
+  loop.on_start();
+  for (uint64_t k = 0; k < 10; ++k) {
+    hil::rt::CycleInfo info;
+    info.cycle = info.period_index = k;
+    info.woke_ns = info.deadline_ns = hil::rt::monotonic_ns();
+    loop.on_cycle(info);
+  }
+  EXPECT_DOUBLE_EQ(loop.results().reported_max_abs[0], 2.0);
+  EXPECT_DOUBLE_EQ(loop.results().reported_max_abs[1], 0.25);
+  EXPECT_EQ(loop.results().reported_max_abs[2], 0.0);
+
+  hil::rig::RunDescription run;
+  run.reported = {{"a_m", "thing a", "m", false}, {"hits", "hits", "", true}};
+  const auto j =
+      hil::rig::make_report(run, loop.results(), hil::rt::LoopStats{}, hil::link::LinkStats{},
+                            hil::rig::TelemetryFigures{}, hil::rig::RigEventLog{}, cfg);
+  EXPECT_DOUBLE_EQ(j["plant_quantities"]["a_m"]["max_abs"].get<double>(), 2.0);
+  EXPECT_EQ(j["plant_quantities"]["a_m"]["unit"], "m");
+  EXPECT_DOUBLE_EQ(j["plant_quantities"]["hits"]["max_abs"].get<double>(), 0.25);
+  const std::string text = hil::rig::report_to_text(j);
+  EXPECT_NE(text.find("plant       : max |thing a| 2 m; hits: 0"), std::string::npos) << text;
+}
+
+TEST(RigJudging, TheCartReportsItsTravelAndEndStopHitsAndTheRobotItsWheelTravel) {
+  const auto& cart = hil::plant::find_plant("cart_pendulum");
+  ASSERT_EQ(cart.reported.size(), 2u);
+  EXPECT_EQ(cart.reported[0].key, "cart_position_m");
+  EXPECT_EQ(cart.reported[1].key, "end_stop_hits");
+  EXPECT_TRUE(cart.reported[1].is_count);
+  const auto robot =
+      hil::plant::make_plant("two_wheeled_robot", std::filesystem::path(HIL_SOURCE_DIR) /
+                                                      "config/plants/two_wheeled_robot.toml");
+  const auto& r = hil::plant::entry_of(*robot).reported;
+  ASSERT_EQ(r.size(), 1u);
+  std::vector<double> x0(robot->state().size(), 0.0);
+  x0[0] = 2.0;  // theta: two radians of wheel
+  robot->reset(x0);
+  EXPECT_NEAR(r[0].value(*robot), 2.0 * 0.0204, 1e-12);  // times the wheel radius
+  EXPECT_TRUE(hil::plant::find_plant("rwp").reported.empty());
+  static_assert(hil::rig::RigLoopConfig::kMaxReported >= 2);
 }
 
 // Issue 15: the link-peer events are counted in the report, a packed value is no duration

@@ -127,10 +127,30 @@ std::unique_ptr<fw::Controller> robot_lqr_controller(const Plant& plant, double 
   c.battery_port = TwoWheeledRobot::kBatteryAdc;
   return std::make_unique<fw::RobotLqrController>(c);
 }
+// The wheels' travel over the floor: theta r.
+double robot_wheel_travel_m(const Plant& plant) noexcept {
+  const auto& p = static_cast<const TwoWheeledRobot&>(plant);
+  return p.state()[TwoWheeledRobot::kTheta] * p.params().wheel_radius_m;
+}
 // psi, unwrapped (a robot that fell keeps its large pitch).
 double robot_pitch_rad(const Plant& plant) noexcept {
   return plant.state()[TwoWheeledRobot::kPsi];
 }
+
+double cart_position_m(const Plant& plant) noexcept {
+  return plant.state()[CartPendulum::kX];
+}
+double cart_end_stop_hits(const Plant& plant) noexcept {
+  return static_cast<double>(static_cast<const CartPendulum&>(plant).impact_count());
+}
+const std::array<ReportedQuantity, 2> kCartReported = {{
+    {"cart_position_m", "cart position from the centre", "m", &cart_position_m, false},
+    {"end_stop_hits", "end-stop hits (cart travel and pendulum stops)", "", &cart_end_stop_hits,
+     true},
+}};
+const std::array<ReportedQuantity, 1> kRobotReported = {{
+    {"wheel_travel_m", "wheel travel over the floor", "m", &robot_wheel_travel_m, false},
+}};
 
 const std::array<ControllerEntry, 1> kRwpControllers = {{
     {"lqr", "the published LQR (seed 000)", &rwp_controller},
@@ -153,6 +173,7 @@ const std::array<PlantEntry, 3> kEntries = {{
      &make_rwp,
      kRwpControllers,
      {"pendulum angle from upright", "rad", &rwp_angle_rad, kHalfDegree_rad, "deg", kRadToDeg},
+     {},
      ReactionWheelPendulum::kTheta},
     {"cart_pendulum",
      link::PlantId::kCartPendulum,
@@ -160,6 +181,7 @@ const std::array<PlantEntry, 3> kEntries = {{
      &make_cart,
      kCartControllers,
      {"pendulum angle from upright", "rad", &cart_angle_rad, kHalfDegree_rad, "deg", kRadToDeg},
+     kCartReported,
      CartPendulum::kTheta},
     {"two_wheeled_robot",
      link::PlantId::kTwoWheeledRobot,
@@ -167,6 +189,7 @@ const std::array<PlantEntry, 3> kEntries = {{
      &make_robot,
      kRobotControllers,
      {"body pitch from upright", "rad", &robot_pitch_rad, kHalfDegree_rad, "deg", kRadToDeg},
+     kRobotReported,
      TwoWheeledRobot::kPsi},
 }};
 // The names, in the entries' order (built once from them: no second list to keep in step).

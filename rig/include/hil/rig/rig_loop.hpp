@@ -45,7 +45,10 @@ struct RigLoopConfig {
   // upright). nullptr: not judged (the figures stay 0 and -1).
   plant::JudgedFn judged = nullptr;
   double judged_threshold = 0.5 * 3.14159265358979323846 / 180.0;
-  double settle_window_start_s = 5.0;       // max |judged| is taken from this plant time on
+  double settle_window_start_s = 5.0;  // max |judged| is taken from this plant time on
+  // The plant's further reported quantities (PlantEntry::reported): max |value| over the run.
+  static constexpr std::size_t kMaxReported = 4;
+  std::array<plant::JudgedFn, kMaxReported> reported{};
   uint64_t max_plant_steps = 0;             // stop integrating after this many steps (0 = no limit)
   int64_t stats_period_ns = 1'000'000'000;  // timing snapshot export interval
   // What the rig's heartbeats declare; a DUT whose heartbeat declares another plant or port table
@@ -81,6 +84,7 @@ struct RigLoopResults {
   double max_abs_angle_window_rad = 0;      // over sim time >= settle_window_start_s
   double last_time_above_threshold_s = -1;  // last plant time |judged| exceeded the threshold
   double max_abs_angle_rad = 0;
+  std::array<double, RigLoopConfig::kMaxReported> reported_max_abs{};  // of RigLoopConfig::reported
   bool plant_started = false;
   double plant_time_s = 0;
 };

@@ -19,6 +19,13 @@ struct RunDescription {
   // those per unit of RigLoopConfig::judged (deg per rad).
   std::string judged_quantity = "angle from upright", judged_unit = "deg";
   double judged_report_scale = 180.0 / 3.14159265358979323846;
+  // The plant's further quantities (PlantEntry::reported), in RigLoopResults::reported_max_abs
+  // order.
+  struct Reported {
+    std::string key, name, unit;
+    bool is_count = false;
+  };
+  std::vector<Reported> reported;
   std::vector<std::string> rt_notes;
   bool rt_fully_granted = false;
   long loop_thread_id = 0;  // kernel TID of the loop thread

@@ -29,6 +29,16 @@ struct JudgedQuantity {
   double report_scale = 1;       // report_unit per unit
 };
 
+// A further quantity the rig reports for the plant beside the judged one: the largest |value| over
+// the run (for a counter such as the cart's end-stop hits, its final value).
+struct ReportedQuantity {
+  std::string_view key;      // JSON key in the report's "plant_quantities": "cart_position_m"
+  std::string_view name;     // in words: "cart position from the centre"
+  std::string_view unit;     // of value(): "m", "" for a count
+  JudgedFn value = nullptr;  // RT-safe, noexcept
+  bool is_count = false;     // a counter: reported as "name: N", not "max |name|"
+};
+
 // One of a plant's reference controllers (firmware/core), configured from the plant's parameters
 // (encoder resolution, ADC calibration, IMU scale); control_period_s <= 0 keeps the controller's
 // own period. The plant must be one of the entry's.
@@ -47,6 +57,7 @@ struct PlantEntry {
   // The reference controllers; the first is the default.
   std::span<const ControllerEntry> controllers;
   JudgedQuantity judged;
+  std::span<const ReportedQuantity> reported;  // at most RigLoopConfig::kMaxReported
   // The state component that --initial-angle-deg sets (the judged angle at t = 0).
   std::size_t initial_angle_state = 0;
 };
