@@ -1,7 +1,7 @@
 # hil_fw_core: the portable controller (what runs on the microcontroller); no Linux in it.
 add_library(hil_fw_core core/src/rwp_lqr_controller.cpp core/src/cart_pendulum_controller.cpp
   core/src/complementary_filter.cpp core/src/tustin_pid.cpp core/src/robot_balance_controller.cpp
-  core/src/robot_lqr_controller.cpp)
+  core/src/robot_lqr_controller.cpp core/src/rwp_swing_up_controller.cpp)
 target_include_directories(hil_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 hil_warnings(hil_fw_core)
 

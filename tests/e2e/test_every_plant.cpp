@@ -52,6 +52,17 @@ void expect_clean_link(const json& r) {
   EXPECT_EQ(r["dut_plant"]["short_actuator_frames"].get<uint64_t>(), 0u);
 }
 
+TEST(PlantsInTheLoop, RwpSwingUpFromHangingIsUprightWithin15SecondsAndHeld) {
+  const json r = run_plant({"rwp", "rwp.toml", "swing_up", 180.0, 20.0});
+  SCOPED_TRACE(r.dump(2));
+  const auto& b = r["balance"];
+  EXPECT_GT(b["max_abs"].get<double>(), 179.0);                     // it started hanging
+  EXPECT_GT(b["last_time_above_threshold_s"].get<double>(), 3.0);   // and had to swing up
+  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(), 15.0);  // upright for good by 15 s
+  EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);
+  expect_clean_link(r);
+}
+
 TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
   const json r = run_plant({"cart_pendulum", "cart_pendulum.toml", "", 3.0, 10.0});
   SCOPED_TRACE(r.dump(2));

@@ -39,6 +39,37 @@ TEST(ClosedLoopSim, RwpLqrBalancesFrom5Degrees) {
   EXPECT_NE(csv.str().find("time_s,theta_rad,theta_dot_rad_s"), std::string::npos);
 }
 
+// From hanging (exactly, as the rig's --initial-angle-deg 180 puts it) the swing-up pumps the
+// pendulum over in about 6 s and the LQR holds it upright to the end.
+TEST(ClosedLoopSim, RwpSwingUpFromHangingIsUprightWithin15SecondsAndStays) {
+  auto plant = plant::make_plant("rwp", kPresets / "rwp.toml");
+  std::vector<double> x0(plant->state().size(), 0.0);
+  x0[0] = 3.141592653589793;
+  plant->reset(x0);
+  auto controller = plant::make_reference_controller(*plant, 0.0, "swing_up");
+  SimOptions o;
+  o.duration_s = 20.0;
+  std::ostringstream csv;
+  o.csv_decimation = 50;  // 200 Hz rows
+  const auto r = run_closed_loop(*plant, *controller, o, &csv);
+  // The last time |theta| was above 0.5 deg, from the CSV (theta_rad is the first state).
+  double last_above_s = -1.0;
+  std::istringstream rows(csv.str());
+  std::string line;
+  std::getline(rows, line);  // header
+  while (std::getline(rows, line)) {
+    const double t = std::stod(line);
+    const double theta = std::stod(line.substr(line.find(',') + 1));
+    const double wrapped = std::remainder(theta, 2.0 * 3.141592653589793);
+    if (std::abs(wrapped) > 0.5 * 0.017453292519943295) last_above_s = t;
+  }
+  std::printf("rwp swing-up from hanging: last above 0.5 deg at %.3f s, final %.5f rad\n",
+              last_above_s, r.final_balance_angle_rad);
+  EXPECT_GT(last_above_s, 3.0);   // it really had to swing
+  EXPECT_LT(last_above_s, 15.0);  // upright within 15 s, and held to the end
+  EXPECT_LT(std::abs(r.final_balance_angle_rad), 0.5 * 0.017453292519943295);
+}
+
 TEST(ClosedLoopSim, CartPendulumStateFeedbackBalancesFrom3Degrees) {
   auto plant = plant::make_plant("cart_pendulum", kPresets / "cart_pendulum.toml");
   auto controller = plant::make_reference_controller(*plant);

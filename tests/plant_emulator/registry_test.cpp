@@ -80,11 +80,12 @@ TEST(PlantRegistry, AControllerNameThePlantDoesNotHaveNamesTheOnesItHas) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "--controller paper: plant \"rwp\" has no such controller; allowed \"lqr\"");
+                 "--controller paper: plant \"rwp\" has no such controller; allowed \"lqr\", "
+                 "\"swing_up\"");
   }
   const auto names = controller_names();
   EXPECT_EQ(std::vector<std::string_view>(names.begin(), names.end()),
-            (std::vector<std::string_view>{"lqr", "state_feedback", "paper"}));
+            (std::vector<std::string_view>{"lqr", "swing_up", "state_feedback", "paper"}));
 }
 
 TEST(PlantRegistry, MakePlantRejectsABadPresetNamingFileAndKey) {

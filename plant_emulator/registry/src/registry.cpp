@@ -12,6 +12,7 @@
 #include "hil/fw/robot_balance_controller.hpp"
 #include "hil/fw/robot_lqr_controller.hpp"
 #include "hil/fw/rwp_lqr_controller.hpp"
+#include "hil/fw/rwp_swing_up_controller.hpp"
 #include "hil/plant/cart_pendulum.hpp"
 #include "hil/plant/cart_pendulum_config.hpp"
 #include "hil/plant/reaction_wheel_pendulum.hpp"
@@ -53,14 +54,26 @@ std::unique_ptr<Plant> build(const std::filesystem::path& file, const Params& pa
 std::unique_ptr<Plant> make_rwp(const std::filesystem::path& file) {
   return build<ReactionWheelPendulum>(file, load_rwp_params(file));
 }
-std::unique_ptr<fw::Controller> rwp_controller(const Plant& plant, double period_s) {
-  const auto& p = as<ReactionWheelPendulum>(plant);
+fw::RwpControllerConfig rwp_lqr_config(const ReactionWheelPendulum& p, double period_s) {
   fw::RwpControllerConfig c;
   c.pendulum_counts_per_rev = p.pendulum_encoder().decoded_counts_per_rev();
   c.motor_counts_per_rev = p.motor_encoder().decoded_counts_per_rev();
   c.gear_ratio = p.params().gear_ratio;
   if (period_s > 0.0) c.control_period_s = period_s;
-  return std::make_unique<fw::RwpLqrController>(c);
+  return c;
+}
+std::unique_ptr<fw::Controller> rwp_controller(const Plant& plant, double period_s) {
+  return std::make_unique<fw::RwpLqrController>(
+      rwp_lqr_config(as<ReactionWheelPendulum>(plant), period_s));
+}
+std::unique_ptr<fw::Controller> rwp_swing_up_controller(const Plant& plant, double period_s) {
+  const auto& p = as<ReactionWheelPendulum>(plant);
+  fw::RwpSwingUpConfig c;
+  c.lqr = rwp_lqr_config(p, period_s);
+  c.pendulum_inertia_kgm2 = p.params().pendulum_inertia_kgm2;
+  c.gravity_torque_Nm =
+      p.params().total_mass_kg() * p.params().gravity_m_s2 * p.params().com_distance_m;
+  return std::make_unique<fw::RwpSwingUpController>(c);
 }
 // theta wrapped to [-pi, pi): a pendulum that fell and came round is upright again.
 double rwp_angle_rad(const Plant& plant) noexcept {
@@ -152,8 +165,10 @@ const std::array<ReportedQuantity, 1> kRobotReported = {{
     {"wheel_travel_m", "wheel travel over the floor", "m", &robot_wheel_travel_m, false},
 }};
 
-const std::array<ControllerEntry, 1> kRwpControllers = {{
+const std::array<ControllerEntry, 2> kRwpControllers = {{
     {"lqr", "the published LQR (seed 000)", &rwp_controller},
+    {"swing_up", "from hanging: energy pumping with the wheel, then the LQR within 20 deg",
+     &rwp_swing_up_controller},
 }};
 const std::array<ControllerEntry, 1> kCartControllers = {{
     {"state_feedback", "state feedback on the potentiometer ADC codes through the servo drive",
