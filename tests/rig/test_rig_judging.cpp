@@ -28,7 +28,9 @@ struct LoopRun {
 };
 
 // 0.3 s of plant time from 5 deg with nothing driving the motor.
-LoopRun run_cycles(hil::plant::JudgedFn judged) {
+LoopRun run_cycles(
+    hil::plant::JudgedFn judged,
+    std::array<hil::plant::JudgedFn, hil::rig::RigLoopConfig::kMaxReported> reported = {}) {
   hil::plant::RwpParams params;
   params.initial_state = {5 * kDeg, 0, 0, 0};
   hil::plant::ReactionWheelPendulum plant(params);
@@ -38,6 +40,7 @@ LoopRun run_cycles(hil::plant::JudgedFn judged) {
   hil::rig::RigLoopConfig cfg;
   cfg.wait_for_dut_ns = 0;
   cfg.judged = judged;
+  cfg.reported = reported;
   cfg.settle_window_start_s = 0.1;
   hil::rig::RigLoop loop(cfg, plant, link, *telemetry, *events);
   loop.on_start();
@@ -106,33 +109,16 @@ double constant_minus_two(const hil::plant::Plant&) noexcept {
 }
 
 TEST(RigJudging, ThePlantsFurtherQuantitiesAreReportedAsTheirLargestMagnitude) {
-  hil::plant::RwpParams params;
-  params.initial_state = {5 * kDeg, 0, 0, 0};
-  hil::plant::ReactionWheelPendulum plant(params);
-  hil::link::FramedLink link(hil::link::SerialPort::create_pty_master(115200));
-  auto telemetry = std::make_unique<hil::rig::TelemetryQueue>();
-  auto events = std::make_unique<hil::rig::EventQueue>();
-  hil::rig::RigLoopConfig cfg;
-  cfg.wait_for_dut_ns = 0;
-  cfg.reported[0] = &constant_minus_two;
-  cfg.reported[1] = &constant_quarter_rad;
-  hil::rig::RigLoop loop(cfg, plant, link, *telemetry, *events);
-  loop.on_start();
-  for (uint64_t k = 0; k < 10; ++k) {
-    hil::rt::CycleInfo info;
-    info.cycle = info.period_index = k;
-    info.woke_ns = info.deadline_ns = hil::rt::monotonic_ns();
-    loop.on_cycle(info);
-  }
-  EXPECT_DOUBLE_EQ(loop.results().reported_max_abs[0], 2.0);
-  EXPECT_DOUBLE_EQ(loop.results().reported_max_abs[1], 0.25);
-  EXPECT_EQ(loop.results().reported_max_abs[2], 0.0);
+  const LoopRun r = run_cycles(nullptr, {&constant_minus_two, &constant_quarter_rad});
+  EXPECT_DOUBLE_EQ(r.results.reported_max_abs[0], 2.0);
+  EXPECT_DOUBLE_EQ(r.results.reported_max_abs[1], 0.25);
+  EXPECT_EQ(r.results.reported_max_abs[2], 0.0);
 
   hil::rig::RunDescription run;
   run.reported = {{"a_m", "thing a", "m", false}, {"hits", "hits", "", true}};
   const auto j =
-      hil::rig::make_report(run, loop.results(), hil::rt::LoopStats{}, hil::link::LinkStats{},
-                            hil::rig::TelemetryFigures{}, hil::rig::RigEventLog{}, cfg);
+      hil::rig::make_report(run, r.results, hil::rt::LoopStats{}, hil::link::LinkStats{},
+                            hil::rig::TelemetryFigures{}, hil::rig::RigEventLog{}, r.config);
   EXPECT_DOUBLE_EQ(j["plant_quantities"]["a_m"]["max_abs"].get<double>(), 2.0);
   EXPECT_EQ(j["plant_quantities"]["a_m"]["unit"], "m");
   EXPECT_DOUBLE_EQ(j["plant_quantities"]["hits"]["max_abs"].get<double>(), 0.25);

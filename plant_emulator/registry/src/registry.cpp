@@ -106,38 +106,37 @@ double cart_angle_rad(const Plant& plant) noexcept {
 std::unique_ptr<Plant> make_robot(const std::filesystem::path& file) {
   return build<TwoWheeledRobot>(file, load_two_wheeled_robot_params(file));
 }
-// The paper's controller: complementary filter + the Tustin PID of eq. 71, clamped to 6 V.
-std::unique_ptr<fw::Controller> robot_paper_controller(const Plant& plant, double period_s) {
-  const auto& p = as<TwoWheeledRobot>(plant);
-  fw::RobotBalanceControllerConfig c;
+// What both robot controllers read: the IMU's gyro scale, the battery ADC and the port indices.
+template <class RobotControllerConfig>
+void set_imu_and_battery(RobotControllerConfig& c, const TwoWheeledRobot& p) {
   c.filter.gyro_lsb_per_dps = p.imu().gyro_lsb_per_rad_s() * (std::numbers::pi / 180.0);
-  if (period_s > 0.0) {
-    c.filter.dt_s = period_s;
-    c.pid.sample_time_s = period_s;
-  }
   c.battery_adc_max_code = p.battery_adc().max_code();
   c.battery_V_at_full = p.params().battery_adc.value_at_full;
   c.accel_x_port = TwoWheeledRobot::kAccelX;
   c.accel_z_port = TwoWheeledRobot::kAccelZ;
   c.gyro_y_port = TwoWheeledRobot::kGyroY;
   c.battery_port = TwoWheeledRobot::kBatteryAdc;
+}
+// The paper's controller: complementary filter + the Tustin PID of eq. 71, clamped to 6 V.
+std::unique_ptr<fw::Controller> robot_paper_controller(const Plant& plant, double period_s) {
+  const auto& p = as<TwoWheeledRobot>(plant);
+  fw::RobotBalanceControllerConfig c;
+  set_imu_and_battery(c, p);
+  if (period_s > 0.0) {
+    c.filter.dt_s = period_s;
+    c.pid.sample_time_s = period_s;
+  }
   return std::make_unique<fw::RobotBalanceController>(c);
 }
 // The corrected controller: discrete LQR on the filter, the gyro and the wheel encoders.
 std::unique_ptr<fw::Controller> robot_lqr_controller(const Plant& plant, double period_s) {
   const auto& p = as<TwoWheeledRobot>(plant);
   fw::RobotLqrControllerConfig c;
-  c.filter.gyro_lsb_per_dps = p.imu().gyro_lsb_per_rad_s() * (std::numbers::pi / 180.0);
+  set_imu_and_battery(c, p);
   if (period_s > 0.0) c.sample_time_s = period_s;
   c.wheel_rad_per_count = p.sensor_ports()[TwoWheeledRobot::kLeftEncoder].scale;
-  c.battery_adc_max_code = p.battery_adc().max_code();
-  c.battery_V_at_full = p.params().battery_adc.value_at_full;
   c.left_wheel_port = TwoWheeledRobot::kLeftEncoder;
   c.right_wheel_port = TwoWheeledRobot::kRightEncoder;
-  c.accel_x_port = TwoWheeledRobot::kAccelX;
-  c.accel_z_port = TwoWheeledRobot::kAccelZ;
-  c.gyro_y_port = TwoWheeledRobot::kGyroY;
-  c.battery_port = TwoWheeledRobot::kBatteryAdc;
   return std::make_unique<fw::RobotLqrController>(c);
 }
 // The wheels' travel over the floor: theta r.
