@@ -285,7 +285,10 @@ struct MonitorRun {
     dds.topics->take(port_tables);
     for (const auto& t : port_tables) {
       const uint64_t rejected = directory.rejected_port_tables();
-      if (directory.accept(t) && outputs.recorder) outputs.recorder->set_ports(t);
+      if (directory.accept(t)) {
+        if (outputs.recorder) outputs.recorder->set_ports(t);
+        monitor.set_judged_state(hil::monitor::view(t.rig_name), t.judged_state);
+      }
       if (directory.rejected_port_tables() != rejected)
         fmt::print(stderr, "hil-monitor: rejected {}\n", directory.last_rejection());
     }

@@ -36,7 +36,7 @@ std::string render_live_view(const std::vector<std::pair<std::string, WindowSumm
   out += fmt::format(
       "{:<20} {:<8} {:<17} {:>8} {:>9} {:>7} {:>7} {:>8} {:>6} {:>15} {:>7} {:>7} {:>7} "
       "{:>5} {}\n",
-      "RIG", "STATE", "PLANT", "TLM Hz", "SEQ", "GAPS", "|x0|deg", "WAKEmax", "OVR/s",
+      "RIG", "STATE", "PLANT", "TLM Hz", "SEQ", "GAPS", "|ANG|deg", "WAKEmax", "OVR/s",
       "FRAMES s/r/bad", "DUTp99", "PERp50", "PERp99", "CHK", "LAST EVENT");
   static const WindowSummary kNone{};
   for (const auto& name : names) {
@@ -62,7 +62,7 @@ std::string render_live_view(const std::vector<std::pair<std::string, WindowSumm
         "{}\n",
         name.substr(0, 20), state, plant_of(r).substr(0, 17), w.rate_hz, w.last_seq,
         w.missing_total,
-        w.has_state0 ? fmt::format("{:.2f}", w.max_abs_state0_deg) : std::string("-"),
+        w.has_angle ? fmt::format("{:.2f}", w.max_abs_angle_deg) : std::string("-"),
         fmt::format("{:.0f}us", static_cast<double>(w.wakeup_latency_max_ns) / 1e3),
         t != nullptr ? fmt::format("{}", t->overruns_interval) : std::string("-"),
         l != nullptr ? fmt::format("{}/{}/{}", l->frames_sent, l->frames_received, l->frames_bad)

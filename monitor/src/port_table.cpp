@@ -92,7 +92,8 @@ void append_ports(std::string& out, std::string_view key, const PortSample* port
 PortTableSample make_port_table(std::string_view plant, uint32_t port_table_hash,
                                 std::span<const std::string_view> state_names,
                                 std::span<const link::PortDescriptor> sensors,
-                                std::span<const link::PortDescriptor> actuators) {
+                                std::span<const link::PortDescriptor> actuators,
+                                std::size_t judged_state) {
   if (sensors.size() > kMaxSensors || actuators.size() > kMaxActuators) {
     throw std::invalid_argument(fmt::format(
         "plant {}: {} sensor and {} actuator ports; telemetry carries at most {} and {}", plant,
@@ -103,6 +104,7 @@ PortTableSample make_port_table(std::string_view plant, uint32_t port_table_hash
   t.port_table_hash = port_table_hash;
   // Telemetry carries the first kMaxStates states (RigLoop::make_sample): name those.
   t.state_count = static_cast<uint8_t>(std::min(state_names.size(), kMaxStates));
+  t.judged_state = static_cast<uint8_t>(std::min<std::size_t>(judged_state, 255));
   for (std::size_t i = 0; i < t.state_count; ++i) set_fixed(t.state_names[i], state_names[i]);
   t.sensor_count = static_cast<uint8_t>(sensors.size());
   for (std::size_t i = 0; i < sensors.size(); ++i) t.sensors[i] = to_sample(sensors[i]);
@@ -130,6 +132,10 @@ std::string validate(const PortTableSample& t) {
     return fail(fmt::format(
         "state_count {}, sensor_count {}, actuator_count {}: allowed 0..{}, 0..{}, 0..{}",
         t.state_count, t.sensor_count, t.actuator_count, kMaxStates, kMaxSensors, kMaxActuators));
+  }
+  if (t.state_count > 0 && t.judged_state >= t.state_count) {
+    return fail(fmt::format("judged_state {}: allowed 0..{} (a state of the table)", t.judged_state,
+                            t.state_count - 1));
   }
   for (std::size_t i = 0; i < t.state_count; ++i) {
     e = check_name(fmt::format("state {} name", i), view(t.state_names[i]), 31);

@@ -26,11 +26,12 @@ void RigStatistics::add(const TelemetrySample& s, int64_t receive_time_ns) noexc
     window_start_ns_ = receive_time_ns;
   }
   ++window_samples_;
-  if (s.state_count >= 1) {
-    window_max_abs_state0_rad_ = window_has_state0_
-                                     ? std::max(window_max_abs_state0_rad_, std::abs(s.state[0]))
-                                     : std::abs(s.state[0]);
-    window_has_state0_ = true;
+  if (s.state_count > judged_state_) {
+    // Wrapped, as the rig judges it: a pendulum that went round is upright again.
+    const double angle = std::abs(std::remainder(s.state[judged_state_], 2.0 * std::numbers::pi));
+    window_max_abs_angle_rad_ =
+        window_has_angle_ ? std::max(window_max_abs_angle_rad_, angle) : angle;
+    window_has_angle_ = true;
   }
   window_wakeup_max_ns_ = window_samples_ == 1
                               ? s.wakeup_latency_max_ns
@@ -47,8 +48,8 @@ WindowSummary RigStatistics::close_window(int64_t now_ns) noexcept {
   w.last_seq = sequence_.highest_seq();
   w.gap_events_total = sequence_.gap_events();
   w.missing_total = sequence_.missing();
-  w.has_state0 = window_has_state0_;
-  w.max_abs_state0_deg = window_max_abs_state0_rad_ * 180.0 / std::numbers::pi;
+  w.has_angle = window_has_angle_;
+  w.max_abs_angle_deg = window_max_abs_angle_rad_ * 180.0 / std::numbers::pi;
   w.wakeup_latency_max_ns = window_wakeup_max_ns_;
   w.overruns_total = latest_.overruns_total;
   w.frames_sent = latest_.frames_sent;
@@ -60,8 +61,8 @@ WindowSummary RigStatistics::close_window(int64_t now_ns) noexcept {
   window_started_ = !sequence_.empty();  // no rate before the first sample
   window_start_ns_ = now_ns;
   window_samples_ = 0;
-  window_has_state0_ = false;
-  window_max_abs_state0_rad_ = 0;
+  window_has_angle_ = false;
+  window_max_abs_angle_rad_ = 0;
   window_wakeup_max_ns_ = 0;
   return w;
 }

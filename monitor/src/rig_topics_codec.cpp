@@ -90,7 +90,7 @@ void from_dds(const hil_RigStatus& in, RigStatusSample& out) noexcept {
 #define HIL_PORT_FIELDS(X) X(kind) X(width_bits) X(sign) X(zero_code) X(scale)
 #define HIL_PORT_STRINGS(X) X(name) X(unit)
 #define HIL_PORT_TABLE_FIELDS(X) \
-  X(seq) X(port_table_hash) X(state_count) X(sensor_count) X(actuator_count)
+  X(seq) X(port_table_hash) X(state_count) X(sensor_count) X(actuator_count) X(judged_state)
 #define HIL_PORT_TABLE_STRINGS(X) X(rig_name) X(plant)
 
 static_assert(std::size(hil_PortTable{}.state_names) == kMaxStates &&

@@ -55,9 +55,20 @@ bool TelemetryMonitor::accept(const ReceivedTelemetry& r) {
     return false;
   }
   auto it = rigs_.find(rig);
-  if (it == rigs_.end()) it = rigs_.emplace(std::string(rig), RigStatistics{}).first;
+  if (it == rigs_.end()) {
+    it = rigs_.emplace(std::string(rig), RigStatistics{}).first;
+    if (const auto j = judged_states_.find(rig); j != judged_states_.end()) {
+      it->second.set_judged_state(j->second);
+    }
+  }
   it->second.add(r.sample, r.receive_time_ns);
   return true;
+}
+
+void TelemetryMonitor::set_judged_state(std::string_view rig, uint8_t index) {
+  // Kept apart from rigs_: a port table alone is no telemetry received.
+  judged_states_.insert_or_assign(std::string(rig), index);
+  if (const auto it = rigs_.find(rig); it != rigs_.end()) it->second.set_judged_state(index);
 }
 
 bool TelemetryMonitor::all_ended() const {
@@ -129,10 +140,10 @@ std::string TelemetryMonitor::report_text(std::string_view ended_by, double elap
 
 std::string format_summary_line(std::string_view rig, const WindowSummary& w) {
   return fmt::format(
-      "[{}] {:.1f} Hz seq {} gaps {} ({} missing) |x0| max {} wake max {} overruns {} "
+      "[{}] {:.1f} Hz seq {} gaps {} ({} missing) |angle| max {} wake max {} overruns {} "
       "frames s/r/bad {}/{}/{} dut lat {} {}",
       rig, w.rate_hz, w.last_seq, w.gap_events_total, w.missing_total,
-      w.has_state0 ? fmt::format("{:.2f} deg", w.max_abs_state0_deg) : std::string("-"),
+      w.has_angle ? fmt::format("{:.2f} deg", w.max_abs_angle_deg) : std::string("-"),
       format_us(w.wakeup_latency_max_ns), w.overruns_total, w.frames_sent, w.frames_received,
       w.frames_bad, format_us(w.dut_latency_last_ns), w.dut_alive ? "alive" : "DEAD");
 }

@@ -119,9 +119,9 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
   wiring_ = std::make_unique<RigLoopWiring>(loop_config_, *plant_, *link_.link);
   pump_ = wiring_->make_pump(publisher_.get());
   pump_->attach_rig_topics(rig_topics_.get());
-  pump_->attach_port_table(monitor::make_port_table(entry.name, loop_config_.port_table_hash,
-                                                    plant_->state_names(), plant_->sensor_ports(),
-                                                    plant_->actuator_ports()));
+  pump_->attach_port_table(monitor::make_port_table(
+      entry.name, loop_config_.port_table_hash, plant_->state_names(), plant_->sensor_ports(),
+      plant_->actuator_ports(), entry.initial_angle_state));
   configure_loop();
 }
 

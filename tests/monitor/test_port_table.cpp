@@ -85,6 +85,8 @@ TEST(PortTable, ValidateRejectsMalformedTables) {
   const Case cases[] = {
       {"sensor count", [](PortTableSample& t) { t.sensor_count = 13; }, "allowed 0..8, 0..12"},
       {"state count", [](PortTableSample& t) { t.state_count = 9; }, "state_count 9"},
+      {"judged state", [](PortTableSample& t) { t.judged_state = t.state_count; },
+       "judged_state 2: allowed 0..1 (a state of the table)"},
       {"actuator count", [](PortTableSample& t) { t.actuator_count = 200; }, "actuator_count 200"},
       {"name chars", [](PortTableSample& t) { set_fixed(t.sensors[1].name, "a,b"); },
        "sensor 1 name 'a,b' has characters outside [A-Za-z0-9_]"},
@@ -145,9 +147,12 @@ TEST(PortTable, EveryRegistryPlantsTableIsValidAndNamesItsColumns) {
     const auto plant = entry.make(preset);
     PortTableSample t =
         make_port_table(entry.name, plant::port_table_hash(entry, *plant), plant->state_names(),
-                        plant->sensor_ports(), plant->actuator_ports());
+                        plant->sensor_ports(), plant->actuator_ports(), entry.initial_angle_state);
     set_fixed(t.rig_name, "main");
     EXPECT_EQ(validate(t), "") << entry.name;
+    EXPECT_EQ(t.judged_state, entry.initial_angle_state) << entry.name;
+    EXPECT_TRUE(std::string(plant->state_names()[t.judged_state]).ends_with("_rad"))
+        << entry.name;  // an angle: theta of the pendulums, psi of the robot
     EXPECT_EQ(t.sensor_count, plant->sensor_count()) << entry.name;
     EXPECT_EQ(t.actuator_count, plant->actuator_count()) << entry.name;
     const std::string header = CsvRecorder::header(t);

@@ -215,7 +215,7 @@ TEST(RigTopicsRoundTrip, PortTableReachesALateReaderIntact) {
       12, {"wheel_duty", PortKind::kPwmDuty, 16, "1", 1.0 / 32767, 0, 1, ""});
   const std::vector<std::string_view> states = {"theta_rad", "theta_dot_rad_s", "phi_rad"};
   const PortTableSample sent =
-      make_port_table("two_wheeled_robot", 0xdeadbeef, states, sensors, actuators);
+      make_port_table("two_wheeled_robot", 0xdeadbeef, states, sensors, actuators, 2);
   ASSERT_TRUE(writer.publish(sent));
 
   TelemetrySubscriber sub(0, rig);
@@ -230,6 +230,7 @@ TEST(RigTopicsRoundTrip, PortTableReachesALateReaderIntact) {
   EXPECT_EQ(t.port_table_hash, 0xdeadbeefu);
   ASSERT_EQ(t.state_count, 3u);
   EXPECT_EQ(view(t.state_names[1]), "theta_dot_rad_s");
+  EXPECT_EQ(t.judged_state, 2u);
   ASSERT_EQ(t.sensor_count, 12u);
   ASSERT_EQ(t.actuator_count, 12u);
   for (std::size_t i = 0; i < 12; ++i) {

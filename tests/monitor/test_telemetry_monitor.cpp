@@ -76,7 +76,7 @@ TEST(TelemetryMonitor, SecondSummaryShowsWindowValues) {
     ReceivedTelemetry r = make("rig", s, static_cast<int64_t>(s) * 10 * kMs, 0);
     r.receive_time_ns = static_cast<int64_t>(s) * 10 * kMs;
     r.sample.state_count = 1;
-    r.sample.state[0] = (s == 40) ? -std::numbers::pi / 4 : 0.1;  // -45 deg is the largest |x0|
+    r.sample.state[0] = (s == 40) ? -std::numbers::pi / 4 : 0.1;  // -45 deg is the largest angle
     r.sample.wakeup_latency_max_ns = (s == 70) ? 400'000 : 10'000;
     r.sample.overruns_total = s / 10;
     r.sample.dut_latency_last_ns = 31'200;
@@ -96,7 +96,33 @@ TEST(TelemetryMonitor, SecondSummaryShowsWindowValues) {
   const std::vector<std::string> next = m.close_second(2000 * kMs);
   ASSERT_EQ(next.size(), 1u);
   EXPECT_NE(next[0].find("[rig] 0.0 Hz"), std::string::npos) << next[0];
-  EXPECT_NE(next[0].find("|x0| max -"), std::string::npos) << next[0];
+  EXPECT_NE(next[0].find("|angle| max -"), std::string::npos) << next[0];
+}
+
+// The angle is the state the rig's port table names (the cart's theta is state 2, the robot's
+// psi state 1), wrapped to +-180 deg (a pendulum that went round is upright again). A port table
+// alone is no telemetry: the monitor still waits for samples.
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(TelemetryMonitor, TheSummaryAngleIsTheJudgedStateWrapped) {
+  TelemetryMonitor m;
+  m.set_judged_state("cart", 2);
+  EXPECT_FALSE(m.any_received());
+  for (uint64_t s = 0; s < 10; ++s) {
+    ReceivedTelemetry r = make("cart", s, static_cast<int64_t>(s) * 10 * kMs, 0);
+    r.sample.state_count = 4;
+    r.sample.state[0] = 0.3;                                  // x_m: not an angle
+    r.sample.state[2] = 2.0 * std::numbers::pi + 0.1 * kDeg;  // theta, once round
+    m.accept(r);
+  }
+  const std::vector<std::string> lines = m.close_second(1000 * kMs);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("|angle| max 0.10 deg"), std::string::npos) << lines[0];
+  m.set_judged_state("cart", 5);  // beyond the samples' states: no angle
+  ReceivedTelemetry r = make("cart", 10, 100 * kMs, 0);
+  r.sample.state_count = 4;
+  m.accept(r);
+  EXPECT_NE(m.close_second(2000 * kMs)[0].find("|angle| max -"), std::string::npos);
 }
 
 TEST(TelemetryMonitor, EndedRigWithoutNewSamplesIsNotPrinted) {

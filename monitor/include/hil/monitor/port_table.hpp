@@ -37,6 +37,7 @@ struct PortTableSample {
   FixedString<31> plant{};
   uint32_t port_table_hash = 0;
   uint8_t state_count = 0, sensor_count = 0, actuator_count = 0;
+  uint8_t judged_state = 0;  // index of the state the rig judges (PlantEntry::initial_angle_state)
   std::array<FixedString<31>, kMaxStates> state_names{};
   std::array<PortSample, kMaxSensors> sensors{};
   std::array<PortSample, kMaxActuators> actuators{};
@@ -49,7 +50,8 @@ static_assert(std::is_trivially_copyable_v<PortTableSample>);
 PortTableSample make_port_table(std::string_view plant, uint32_t port_table_hash,
                                 std::span<const std::string_view> state_names,
                                 std::span<const link::PortDescriptor> sensors,
-                                std::span<const link::PortDescriptor> actuators);
+                                std::span<const link::PortDescriptor> actuators,
+                                std::size_t judged_state = 0);
 
 // "" if the table is well formed, else what is wrong (the rig, the member, the allowed values):
 // rig name printable without space or comma, counts within the bounds, names non-empty

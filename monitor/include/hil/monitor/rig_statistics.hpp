@@ -16,8 +16,10 @@ struct WindowSummary {
   double rate_hz = 0;
   uint64_t last_seq = 0;
   uint64_t gap_events_total = 0, missing_total = 0;
-  bool has_state0 = false;            // some sample in the window had state_count >= 1
-  double max_abs_state0_deg = 0;      // max |state[0]| over the window, rad -> degrees
+  // The judged angle (the port table's judged_state; state 0 until a table names one), wrapped to
+  // [-180, 180): max of its magnitude over the window, deg. False: no sample had that state.
+  bool has_angle = false;
+  double max_abs_angle_deg = 0;
   int64_t wakeup_latency_max_ns = 0;  // max over the window
   uint64_t overruns_total = 0;        // from the latest sample
   uint64_t frames_sent = 0, frames_received = 0, frames_bad = 0;
@@ -29,6 +31,8 @@ class RigStatistics {
  public:
   // receive_time_ns: monitor CLOCK_MONOTONIC at the take. RT-safe (no allocation).
   void add(const TelemetrySample& s, int64_t receive_time_ns) noexcept;
+  // Which state the window's angle is (hil_ports judged_state); 0 until set.
+  void set_judged_state(uint8_t index) noexcept { judged_state_ = index; }
   // Summarises the window that started at the previous close (or the first sample) and starts a
   // new one at now_ns.
   WindowSummary close_window(int64_t now_ns) noexcept;
@@ -54,8 +58,9 @@ class RigStatistics {
   int64_t window_start_ns_ = 0;
   bool window_started_ = false;
   uint64_t window_samples_ = 0;
-  bool window_has_state0_ = false;
-  double window_max_abs_state0_rad_ = 0;
+  uint8_t judged_state_ = 0;
+  bool window_has_angle_ = false;
+  double window_max_abs_angle_rad_ = 0;
   int64_t window_wakeup_max_ns_ = 0;
 };
 

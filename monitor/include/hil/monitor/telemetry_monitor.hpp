@@ -25,6 +25,9 @@ class TelemetryMonitor {
   // Records a sample; false (and counted in ignored()) if it is from a rig not watched.
   bool accept(const ReceivedTelemetry& r);
 
+  // The rig's port table names the state it judges (hil_ports judged_state): the summary's angle.
+  void set_judged_state(std::string_view rig, uint8_t index);
+
   bool any_received() const { return !rigs_.empty(); }
   // True when every watched rig seen so far has sent a sample with end_of_run (false if none seen).
   bool all_ended() const;
@@ -48,6 +51,7 @@ class TelemetryMonitor {
  private:
   std::string rig_filter_;
   std::map<std::string, RigStatistics, std::less<>> rigs_;
+  std::map<std::string, uint8_t, std::less<>> judged_states_;  // from the port tables
   uint64_t ignored_ = 0;
 };
 
