@@ -357,6 +357,28 @@ TEST(ClosedLoopSim, RobotCorrectedLqrBalancesMotor2From5Degrees) {
   }
 }
 
+// The same catch with the MPU6050's datasheet noise (400 ug/sqrt(Hz), 0.005 (deg/s)/sqrt(Hz)) and
+// biases a sensor has out of the box (0.02 g on the forward axis, 1 deg/s on the pitch axis): the
+// filter's estimate is off by a fraction of a degree, and the robot leans on it and holds.
+TEST(ClosedLoopSim, RobotCorrectedLqrBalancesMotor2WithImuNoiseAndBias) {
+  for (const char* preset : kMotor2Presets) {
+    auto plant =
+        robot_preset_with(preset, {{"accel_noise_density_g_rtHz = 0.0",
+                                    "accel_noise_density_g_rtHz = 0.0004\naccel_bias_x_g = 0.02"},
+                                   {"gyro_noise_density_dps_rtHz = 0.0",
+                                    "gyro_noise_density_dps_rtHz = 0.005\ngyro_bias_y_dps = 1.0"}});
+    auto controller = plant::make_reference_controller(*plant);
+    const double max_psi = run_from(*plant, *controller, kFiveDeg_rad, 10.0);
+    const double final_psi = plant->state()[1], final_theta = plant->state()[0];
+    std::printf(
+        "%s, lqr, noisy biased IMU, from 5 deg: max |psi| %.4f rad, final psi %.5f rad, "
+        "wheel %.3f rad\n",
+        preset, max_psi, final_psi, final_theta);
+    EXPECT_LT(max_psi, kFiveDeg_rad + 0.002) << preset;
+    EXPECT_LT(std::abs(final_psi), 1.0 * 0.017453292519943295) << preset;
+  }
+}
+
 // The recoverable lean. Below the back-emf mode the paper's motor-2 model is
 // psi'' - lambda^2 psi = k U' (k = 4566.13 / 34284.7 = 0.1332 rad/(V s), lambda = 9.386 1/s);
 // its unstable mode m = lambda psi + psi' - k U obeys m' = lambda (m + k U), so from rest at psi0
