@@ -130,7 +130,7 @@ void add_rig_options(CLI::App& app, RigOptions& o) {
       ->check(finite_range(-180.0, 180.0));
   app.add_option("--balance-threshold", o.balance_threshold,
                  "balanced = |judged quantity| below this, in its report unit (deg for every "
-                 "plant today); default: the plant's, 0.5")
+                 "plant today); default: the plant's (0.5; the robot 1, its encoders' quantum)")
       ->check(rt::finite_positive(180.0));
   add_link_and_can_options(app, o);
   add_run_options(app, o);

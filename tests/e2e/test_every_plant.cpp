@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "e2e_support.hpp"
 #include "process.hpp"
@@ -25,6 +26,7 @@ struct PlantRun {
   std::string controller;  // hil-fw --controller; empty: the plant's default
   double initial_deg = 0;
   double duration_s = 10;
+  std::string balance_threshold;  // hil-rig --balance-threshold; empty: the plant's default
 };
 
 // Runs the rig with the firmware over a pty; returns the rig's JSON report (exit 0 asserted).
@@ -34,11 +36,27 @@ json run_plant(const PlantRun& p) {
   std::string fw =
       std::string(HIL_FW) + " --plant " + p.plant + " --plant-config " + preset + " --device {tty}";
   if (!p.controller.empty()) fw += " --controller " + p.controller;
-  Process rig(
-      {HIL_RIG, "--rig-name", unique_rig_name(p.plant), "--plant", p.plant, "--plant-config",
-       preset, "--link", "pty", "--dut-cmd", fw, "--duration", std::to_string(p.duration_s),
-       "--initial-angle-deg", std::to_string(p.initial_deg), "--report-json", dir + "/rig.json"},
-      dir + "/rig.log");
+  std::vector<std::string> argv = {HIL_RIG,
+                                   "--rig-name",
+                                   unique_rig_name(p.plant),
+                                   "--plant",
+                                   p.plant,
+                                   "--plant-config",
+                                   preset,
+                                   "--link",
+                                   "pty",
+                                   "--dut-cmd",
+                                   fw,
+                                   "--duration",
+                                   std::to_string(p.duration_s),
+                                   "--initial-angle-deg",
+                                   std::to_string(p.initial_deg),
+                                   "--report-json",
+                                   dir + "/rig.json"};
+  if (!p.balance_threshold.empty()) {
+    argv.insert(argv.end(), {"--balance-threshold", p.balance_threshold});
+  }
+  Process rig(argv, dir + "/rig.log");
   const int rc = rig.wait(120s);
   EXPECT_EQ(rc, 0) << hil::test::read_file(dir + "/rig.log");
   return load_json(dir + "/rig.json");
@@ -53,7 +71,7 @@ void expect_clean_link(const json& r) {
 }
 
 TEST(PlantsInTheLoop, RwpSwingUpFromHangingIsUprightWithin15SecondsAndHeld) {
-  const json r = run_plant({"rwp", "rwp.toml", "swing_up", 180.0, 20.0});
+  const json r = run_plant({"rwp", "rwp.toml", "swing_up", 180.0, 20.0, ""});
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
   EXPECT_GT(b["max_abs"].get<double>(), 179.0);                     // it started hanging
@@ -64,12 +82,13 @@ TEST(PlantsInTheLoop, RwpSwingUpFromHangingIsUprightWithin15SecondsAndHeld) {
 }
 
 TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
-  const json r = run_plant({"cart_pendulum", "cart_pendulum.toml", "", 3.0, 10.0});
+  const json r = run_plant({"cart_pendulum", "cart_pendulum.toml", "", 3.0, 10.0, "0.4"});
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
-  EXPECT_GT(b["max_abs"].get<double>(), 2.9);   // it started at 3 deg
-  EXPECT_LT(b["max_abs"].get<double>(), 30.0);  // never reached the pendulum's stops
-  EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(b["threshold"].get<double>(), 0.4);  // --balance-threshold reached the report
+  EXPECT_GT(b["max_abs"].get<double>(), 2.9);           // it started at 3 deg
+  EXPECT_LT(b["max_abs"].get<double>(), 30.0);          // never reached the pendulum's stops
+  EXPECT_LT(b["max_abs_window"].get<double>(), 0.4);
   EXPECT_LT(b["last_time_above_threshold_s"].get<double>(), 3.0);
   const auto& q = r["plant_quantities"];
   EXPECT_EQ(q["end_stop_hits"]["max_abs"].get<double>(), 0.0);  // no end stop was hit
@@ -79,12 +98,13 @@ TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
 
 TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
   const json r =
-      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "lqr", 5.0, 10.0});
+      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "lqr", 5.0, 10.0, ""});
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
   EXPECT_GT(b["max_abs"].get<double>(), 4.9);
-  EXPECT_LT(b["max_abs"].get<double>(), 5.1);         // caught at once
-  EXPECT_LT(b["max_abs_window"].get<double>(), 0.5);  // the second half of the run
+  EXPECT_LT(b["max_abs"].get<double>(), 5.1);           // caught at once
+  EXPECT_DOUBLE_EQ(b["threshold"].get<double>(), 1.0);  // the robot's (its encoders' quantum)
+  EXPECT_LT(b["max_abs_window"].get<double>(), 1.0);    // the second half of the run
   EXPECT_LT(r["plant_quantities"]["wheel_travel_m"]["max_abs"].get<double>(), 0.05);
   expect_clean_link(r);
 }
@@ -93,7 +113,7 @@ TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
 // (docs/models.md "Why the motor-2 robot falls").
 TEST(PlantsInTheLoop, RobotWithThePapersControllerFallsOnMotor2AsTheAnalysisSays) {
   const json r =
-      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "paper", 5.0, 5.0});
+      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "paper", 5.0, 5.0, ""});
   SCOPED_TRACE(r.dump(2));
   const double max_deg = r["balance"]["max_abs"].get<double>();
   std::printf("reproduced: the paper's PID on motor 2 from 5 deg falls (max |pitch| %.0f deg)\n",

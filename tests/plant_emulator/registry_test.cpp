@@ -65,7 +65,10 @@ TEST(PlantRegistry, EveryEntryMakesItsPlantAndController) {
     EXPECT_TRUE(hashes.insert(port_table_hash(e, *plant)).second) << e.name;
     EXPECT_FALSE(e.judged.name.empty());
     EXPECT_EQ(e.judged.unit, "rad");
-    EXPECT_NEAR(e.judged.default_threshold * e.judged.report_scale, 0.5, 1e-12);  // 0.5 deg
+    // 0.5 deg for the pendulums, 1 deg for the robot (its encoders' quantum, registry.cpp).
+    EXPECT_NEAR(e.judged.default_threshold * e.judged.report_scale,
+                e.name == "two_wheeled_robot" ? 1.0 : 0.5, 1e-12)
+        << e.name;
   }
 }
 

@@ -94,10 +94,10 @@ TEST(RigJudging, ReportNamesTheQuantityAndKeepsTheDegreeKeys) {
   const auto& b = j["balance"];
   EXPECT_EQ(b["quantity"], "body pitch from upright");
   EXPECT_EQ(b["unit"], "deg");
-  EXPECT_NEAR(b["threshold"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(b["threshold"].get<double>(), 1.0, 1e-12);  // the robot's
   EXPECT_NEAR(b["max_abs_window"].get<double>(), 0.01 / kDeg, 1e-9);
   EXPECT_NEAR(b["max_abs_angle_window_deg"].get<double>(), 0.01 / kDeg, 1e-9);
-  EXPECT_NEAR(b["threshold_deg"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(b["threshold_deg"].get<double>(), 1.0, 1e-12);
   EXPECT_NEAR(b["max_abs_angle_deg"].get<double>(), 0.1 / kDeg, 1e-9);
   const std::string text = hil::rig::report_to_text(j);
   EXPECT_NE(text.find("max |body pitch from upright| after t=5.0 s: 0.573 deg"), std::string::npos)

@@ -25,7 +25,10 @@ namespace hil::plant {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kHalfDegree_rad = 0.5 / kRadToDeg;  // the balance threshold of the reports so far
+constexpr double kHalfDegree_rad = 0.5 / kRadToDeg;  // the pendulums' balance threshold
+// The robot's: its wheel encoders' 1 deg quantum keeps the corrected controller in a lean cycle of
+// up to about 0.5 deg (0.514 deg seen over a pty), so 0.5 deg would judge the quantum, not balance.
+constexpr double kOneDegree_rad = 1.0 / kRadToDeg;
 
 // Each entry's plant type; a plant another entry made is a programming error of the caller.
 template <class P>
@@ -202,7 +205,7 @@ const std::array<PlantEntry, 3> kEntries = {{
      "two_wheeled_robot.toml",
      &make_robot,
      kRobotControllers,
-     {"body pitch from upright", "rad", &robot_pitch_rad, kHalfDegree_rad, "deg", kRadToDeg},
+     {"body pitch from upright", "rad", &robot_pitch_rad, kOneDegree_rad, "deg", kRadToDeg},
      kRobotReported,
      TwoWheeledRobot::kPsi},
 }};

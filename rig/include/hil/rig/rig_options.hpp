@@ -28,7 +28,7 @@ struct RigOptions {
   std::string plant_config;  // default: config/plants/<plant>.toml found next to the binary
   std::optional<double> initial_angle_deg;
   // The balance threshold in the judged quantity's report unit (deg for the three plants);
-  // unset: the plant's own (PlantEntry::judged.default_threshold, 0.5 deg).
+  // unset: the plant's own (PlantEntry::judged.default_threshold: 0.5 deg, the robot 1 deg).
   std::optional<double> balance_threshold;
   link::LinkOptions link;
   uint32_t can_bitrate = 500000;   // for the bus-load estimate (the interface is set with ip)
