@@ -36,6 +36,7 @@ struct PlantSource {
   std::string x0, u0;
   std::string states;  // keep only these state indices or names ("0,1,3")
   double input_scale = 1.0;
+  bool same_duty = false;  // every actuator takes one duty: B's columns summed into one
 };
 
 struct MatrixSource {
@@ -106,6 +107,9 @@ void add_plant_options(CLI::App* app, PlantSource& p) {
   app->add_option("--input-scale", p.input_scale,
                   "divide B by this (e.g. the supply voltage: B per volt instead of per duty)")
       ->check(hil::rt::finite_positive());
+  app->add_flag("--same-duty", p.same_duty,
+                "one input for all actuators (B's columns summed): the robot's two motors "
+                "driven together");
 }
 
 void add_matrix_options(CLI::App* app, MatrixSource& m, bool with_cd, bool with_tf) {
@@ -140,7 +144,8 @@ Linearised linearise_plant(const PlantSource& src) {
   std::vector<double> x0(n, 0.0), u0(plant->input_count(), 0.0);
   if (!src.x0.empty()) x0 = to_std(hil::model::parse_vector(src.x0, "--x0"));
   if (!src.u0.empty()) u0 = to_std(hil::model::parse_vector(src.u0, "--u0"));
-  const auto lin = hil::model::linearize(*plant, x0, u0);
+  auto lin = hil::model::linearize(*plant, x0, u0);
+  if (src.same_duty) lin.B = Eigen::MatrixXd(lin.B.rowwise().sum());
   Linearised out;
   out.plant = src.plant;
   out.max_error = lin.max_error_estimate;

@@ -85,31 +85,45 @@ PortTables<2, 1> cart_pendulum_ports(const CartPendulumParams& p) {
   return t;
 }
 
-PortTables<9, 1> two_wheeled_robot_ports(const TwoWheeledRobotParams& p) {
-  PortTables<9, 1> t;
+PortTables<9, 2> two_wheeled_robot_ports(const TwoWheeledRobotParams& p) {
+  PortTables<9, 2> t;
   const Mpu6050Imu imu(p.imu);
   const double a = imu.accel_lsb_per_m_s2();
   const double g = imu.gyro_lsb_per_rad_s();
-  constexpr std::string_view kWheel =
-      "wheel relative to the body (theta + psi); 0 at theta + psi = 0; positive = rolling towards "
-      "+x relative to the body (both wheels turn together)";
-  t.sensors[0] = encoder_port("left_wheel_angle", p.wheel_encoder, kWheel);
-  t.sensors[1] = encoder_port("right_wheel_angle", p.wheel_encoder, kWheel);
+  t.sensors[0] =
+      encoder_port("left_wheel_angle", p.wheel_encoder,
+                   "left wheel relative to the body: theta - W/(2 r) yaw + psi (0 when that is 0); "
+                   "positive = the wheel rolling towards +x relative to the body");
+  t.sensors[1] = encoder_port(
+      "right_wheel_angle", p.wheel_encoder,
+      "right wheel relative to the body: theta + W/(2 r) yaw + psi (0 when that is 0); "
+      "positive = the wheel rolling towards +x relative to the body (as the left one: the "
+      "mirrored motor's counts are already negated)");
   t.sensors[2] = imu_port("accel_x", "m/s^2", a,
                           "specific force along the IMU's x axis (body, forward: +x when upright); "
                           "includes bias and noise");
-  t.sensors[3] = imu_port("accel_y", "m/s^2", a, "specific force along y (the axle); 0 (planar)");
+  t.sensors[3] = imu_port("accel_y", "m/s^2", a,
+                          "specific force along y (the axle, positive to the left): the turn's "
+                          "centripetal and Coriolis terms; 0 while the robot does not turn");
   t.sensors[4] =
       imu_port("accel_z", "m/s^2", a, "specific force along the body axis, up: +g upright at rest");
-  t.sensors[5] = imu_port("gyro_x", "rad/s", g, "rate about x; 0 (planar)");
+  t.sensors[5] = imu_port("gyro_x", "rad/s", g,
+                          "rate about x (body forward) = yaw_rate sin(psi); 0 while not turning");
   t.sensors[6] = imu_port("gyro_y", "rad/s", g,
                           "rate about y (the axle) = -psi_dot (psi positive leaning towards -x)");
-  t.sensors[7] = imu_port("gyro_z", "rad/s", g, "rate about z; 0 (planar)");
+  t.sensors[7] =
+      imu_port("gyro_z", "rad/s", g,
+               "rate about z (the body axis) = yaw_rate cos(psi); positive turning left");
   t.sensors[8] = adc_port("battery_voltage", "V", p.battery_adc,
                           "battery (bridge supply) voltage through the divider into the ADC");
-  t.actuators[0] = duty_port("motor_duty", "1", 1.0,
-                             "both motors' H-bridge duty, -1 .. 1 of the battery; positive turns "
-                             "the wheels towards +x relative to the body (theta + psi increasing)");
+  t.actuators[0] = duty_port("left_motor_duty", "1", 1.0,
+                             "left motor's H-bridge duty, -1 .. 1 of the battery; positive turns "
+                             "the left wheel towards +x relative to the body (its encoder "
+                             "counting up); left above right turns the robot right (yaw down)");
+  t.actuators[1] = duty_port("right_motor_duty", "1", 1.0,
+                             "right motor's H-bridge duty, -1 .. 1 of the battery; positive turns "
+                             "the right wheel towards +x relative to the body (its encoder "
+                             "counting up); right above left turns the robot left (yaw up)");
   return t;
 }
 

@@ -13,8 +13,9 @@ namespace hil::plant {
 namespace {
 
 constexpr std::array<std::string_view, TwoWheeledRobot::kMaxStateSize> kStateNames = {
-    "theta_rad", "psi_rad", "theta_dot_rad_s", "psi_dot_rad_s", "motor_current_A"};
-constexpr double kMotors = 2.0;
+    "theta_rad", "psi_rad",        "theta_dot_rad_s",      "psi_dot_rad_s",
+    "yaw_rad",   "yaw_rate_rad_s", "left_motor_current_A", "right_motor_current_A"};
+constexpr double kMotors = 2.0;  // in the pitch block's linear model: both motors at the same U
 static_assert(std::tuple_size_v<decltype(TwoWheeledRobotData::sensors)> ==
               TwoWheeledRobot::kSensorCount);
 
@@ -27,11 +28,30 @@ double wheels(const TwoWheeledRobotParams& p) {
   return p.both_wheels_inertia ? 2.0 : 1.0;
 }
 
-// Fastest decay rate of the linearised model: the velocity block's trace (its damping, dominated by
-// the back-emf) and, with inductance, R / L.
+// The yaw inertia Y(psi) = Y0 + k sin^2 psi (header comment of TwoWheeledRobot).
+double yaw_inertia_upright(const TwoWheeledRobotParams& p) {
+  const double w = p.track_width_m, r = p.wheel_radius_m;
+  return p.wheel_mass_kg * w * w / 2 + p.wheel_inertia_kgm2 * w * w / (2 * r * r) +
+         p.wheel_inertia_kgm2 + p.body_yaw_inertia_kgm2;
+}
+double yaw_inertia_tilt(const TwoWheeledRobotParams& p) {
+  return p.body_mass_kg * p.com_height_m * p.com_height_m + p.body_roll_inertia_kgm2 -
+         p.body_yaw_inertia_kgm2;
+}
+
+// Fastest decay rate of the linearised model: the pitch velocity block's trace (its damping,
+// dominated by the back-emf), the yaw's back-emf damping and, with inductance, R / L.
 double stiff_rate(const TwoWheeledRobotParams& p) {
   const auto m = two_wheeled_robot_linear_model(p);
   double rate = std::abs(m.A(2, 2) + m.A(3, 3));
+  const double n = p.motor.gear_ratio;
+  const double k_w =
+      n * n * p.motor.torque_constant_Nm_A * p.motor.back_emf_V_s / p.motor.resistance_ohm +
+      p.motor.viscous_friction_Nms;
+  const double g = p.track_width_m / (2 * p.wheel_radius_m);
+  rate = std::max(
+      rate, 2 * g * g * k_w /
+                std::min(yaw_inertia_upright(p), yaw_inertia_upright(p) + yaw_inertia_tilt(p)));
   if (p.motor.inductance_H > 0.0) {
     rate = std::max(rate, p.motor.resistance_ohm / p.motor.inductance_H);
   }
@@ -47,9 +67,13 @@ TwoWheeledRobotModel::TwoWheeledRobotModel(const TwoWheeledRobotParams& p)
       b(p.body_mass_kg * p.wheel_radius_m * p.com_height_m),
       c(p.body_inertia_kgm2),
       mgl(p.body_mass_kg * p.gravity_m_s2 * p.com_height_m),
+      yaw_inertia_upright_kgm2(yaw_inertia_upright(p)),
+      yaw_inertia_tilt_kgm2(yaw_inertia_tilt(p)),
+      half_track_per_radius(p.track_width_m / (2 * p.wheel_radius_m)),
       motor(p.motor),
       current_state(motor.has_inductance()),
-      state_size(current_state ? 5 : 4),
+      state_size(current_state ? TwoWheeledRobot::kMaxStateSize
+                               : TwoWheeledRobot::kMechanicalStateSize),
       hbridge(p.hbridge),
       encoder(p.wheel_encoder),
       imu(p.imu),
@@ -66,8 +90,8 @@ TwoWheeledRobot::TwoWheeledRobot(std::shared_ptr<const TwoWheeledRobotModel> mod
     throw std::invalid_argument(
         "TwoWheeledRobot: model is null; allowed a built TwoWheeledRobotModel");
   }
-  data_.hbridge = model_->hbridge.initial_state();
-  reset(std::span<const double>(model_->params.initial_state.data(), 4));
+  data_.hbridge = {model_->hbridge.initial_state(), model_->hbridge.initial_state()};
+  reset(model_->params.initial_state);
 }
 
 TwoWheeledRobotData TwoWheeledRobot::make_data() const {
@@ -91,74 +115,106 @@ std::span<const std::string_view> TwoWheeledRobot::state_names() const noexcept 
 }
 
 void TwoWheeledRobot::set_actuators(std::span<const double> duty) noexcept {
-  if (!duty.empty()) model_->hbridge.set_duty(data_.hbridge, duty[0]);
+  for (std::size_t j = 0; j < std::min<std::size_t>(duty.size(), 2); ++j)
+    model_->hbridge.set_duty(data_.hbridge[j], duty[j]);
 }
 
-inline double TwoWheeledRobot::wheel_drive_torque_Nm(double theta_dot, double psi_dot,
-                                                     double current_A, double voltage_V,
-                                                     bool open_circuit) const noexcept {
-  const double motor_speed = model_->params.motor_speed_relative ? theta_dot + psi_dot : theta_dot;
-  double current = 0.0;
+TwoWheeledRobot::MotorVoltages TwoWheeledRobot::bridge_voltages_V() const noexcept {
+  return {data_.hbridge[0].voltage_V(), data_.hbridge[1].voltage_V()};
+}
+
+TwoWheeledRobot::MotorOpen TwoWheeledRobot::bridges_open() const noexcept {
+  return {data_.hbridge[0].open_circuit(), data_.hbridge[1].open_circuit()};
+}
+
+inline TwoWheeledRobot::MotorSpeeds TwoWheeledRobot::motor_speeds(double theta_dot, double psi_dot,
+                                                                  double yaw_rate) const noexcept {
+  const double body = model_->params.motor_speed_relative ? psi_dot : 0.0;
+  const double turn = model_->half_track_per_radius * yaw_rate;
+  return {theta_dot - turn + body, theta_dot + turn + body};
+}
+
+inline TwoWheeledRobot::WheelTorques TwoWheeledRobot::wheel_torques(
+    const MotorSpeeds& w, const MotorVoltages& voltage_V, const MotorOpen& open,
+    double left_current_A, double right_current_A) const noexcept {
+  const DcMotor& m = model_->motor;
+  double left = 0.0, right = 0.0;
   if (model_->current_state) {
-    current = open_circuit ? 0.0 : current_A;
+    left = open[0] ? 0.0 : left_current_A;
+    right = open[1] ? 0.0 : right_current_A;
   } else {
-    current = model_->motor.current_A(voltage_V, motor_speed, open_circuit);
+    left = m.current_A(voltage_V[0], w.left, open[0]);
+    right = m.current_A(voltage_V[1], w.right, open[1]);
   }
-  return kMotors * model_->motor.output_torque_Nm(current, motor_speed);
+  return {m.output_torque_Nm(left, w.left), m.output_torque_Nm(right, w.right)};
 }
 
-inline TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(double psi, double psi_dot,
-                                                                     double tau_Nm) const noexcept {
+inline TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(
+    double psi, double psi_dot, double yaw_rate, const WheelTorques& tau) const noexcept {
   const double s = std::sin(psi);
   const double c = std::cos(psi);
-  const double r1 = tau_Nm - model_->b * s * psi_dot * psi_dot;
-  const double r2 = model_->mgl * s + tau_Nm;
+  const double tau_sum = tau.left + tau.right;
+  const double k = model_->yaw_inertia_tilt_kgm2;
+  const double r1 = tau_sum - model_->b * s * psi_dot * psi_dot;
+  const double r2 = model_->mgl * s + k * s * c * yaw_rate * yaw_rate + tau_sum;
   const double bc = model_->b * c;
   const double det = model_->a * model_->c - bc * bc;
-  return {(model_->c * r1 + bc * r2) / det, (bc * r1 + model_->a * r2) / det};
+  const double yaw_inertia = model_->yaw_inertia_upright_kgm2 + k * s * s;
+  const double yaw_ddot = (model_->half_track_per_radius * (tau.right - tau.left) -
+                           2.0 * k * s * c * psi_dot * yaw_rate) /
+                          yaw_inertia;
+  return {(model_->c * r1 + bc * r2) / det, (bc * r1 + model_->a * r2) / det, yaw_ddot};
 }
 
-TwoWheeledRobot::State TwoWheeledRobot::derivative(const State& x, double voltage_V,
-                                                   bool open_circuit) const noexcept {
-  const double tau =
-      wheel_drive_torque_Nm(x[kThetaDot], x[kPsiDot], x[kCurrent], voltage_V, open_circuit);
-  const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], tau);
-  double current_rate = 0.0;
-  if (model_->current_state && !open_circuit) {
-    const double motor_speed =
-        model_->params.motor_speed_relative ? x[kThetaDot] + x[kPsiDot] : x[kThetaDot];
-    current_rate = model_->motor.current_rate_A_s(voltage_V, x[kCurrent], motor_speed);
+TwoWheeledRobot::State TwoWheeledRobot::derivative(const State& x, const MotorVoltages& voltage_V,
+                                                   const MotorOpen& open) const noexcept {
+  const MotorSpeeds w = motor_speeds(x[kThetaDot], x[kPsiDot], x[kYawRate]);
+  const WheelTorques tau = wheel_torques(w, voltage_V, open, x[kLeftCurrent], x[kRightCurrent]);
+  const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], x[kYawRate], tau);
+  double left_rate = 0.0, right_rate = 0.0;
+  if (model_->current_state) {
+    if (!open[0]) left_rate = model_->motor.current_rate_A_s(voltage_V[0], x[kLeftCurrent], w.left);
+    if (!open[1])
+      right_rate = model_->motor.current_rate_A_s(voltage_V[1], x[kRightCurrent], w.right);
   }
   State dx;
-  dx << x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot, current_rate;
+  dx << x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot, x[kYawRate], acc.yaw_ddot,
+      left_rate, right_rate;
   return dx;
 }
 
-inline Eigen::Vector4d TwoWheeledRobot::mechanical_derivative(const Eigen::Vector4d& x,
-                                                              double voltage_V,
-                                                              bool open_circuit) const noexcept {
-  const double tau = wheel_drive_torque_Nm(x[kThetaDot], x[kPsiDot], 0.0, voltage_V, open_circuit);
-  const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], tau);
-  return {x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot};
+inline TwoWheeledRobot::Mechanical TwoWheeledRobot::mechanical_derivative(
+    const Mechanical& x, const MotorVoltages& voltage_V, const MotorOpen& open) const noexcept {
+  const MotorSpeeds w = motor_speeds(x[kThetaDot], x[kPsiDot], x[kYawRate]);
+  const WheelTorques tau = wheel_torques(w, voltage_V, open, 0.0, 0.0);
+  const Accelerations acc = accelerations(x[kPsi], x[kPsiDot], x[kYawRate], tau);
+  Mechanical dx;
+  dx << x[kThetaDot], x[kPsiDot], acc.theta_ddot, acc.psi_ddot, x[kYawRate], acc.yaw_ddot;
+  return dx;
 }
 
 bool TwoWheeledRobot::evaluate_derivative(std::span<const double> x, std::span<const double> duty,
                                           std::span<double> dx) const noexcept {
-  if (x.size() != model_->state_size || dx.size() != model_->state_size || duty.size() != 1)
+  if (x.size() != model_->state_size || dx.size() != model_->state_size || duty.size() != 2)
     return false;
   State xs = State::Zero();
   for (std::size_t i = 0; i < model_->state_size; ++i) xs[static_cast<Eigen::Index>(i)] = x[i];
-  const double effective = model_->hbridge.effective_duty_for(duty[0]);
-  const bool open = model_->hbridge.open_circuit_for(effective);
-  const State d = derivative(xs, data_.hbridge.supply_V() * effective, open);
+  MotorVoltages v{};
+  MotorOpen open{};
+  for (std::size_t j = 0; j < 2; ++j) {
+    const double effective = model_->hbridge.effective_duty_for(duty[j]);
+    open[j] = model_->hbridge.open_circuit_for(effective);
+    v[j] = data_.hbridge[j].supply_V() * effective;
+  }
+  const State d = derivative(xs, v, open);
   for (std::size_t i = 0; i < model_->state_size; ++i) dx[i] = d[static_cast<Eigen::Index>(i)];
   return true;
 }
 
 void TwoWheeledRobot::step(double dt_s) noexcept {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  const double v = data_.hbridge.voltage_V();
-  const bool open = data_.hbridge.open_circuit();
+  const MotorVoltages v = bridge_voltages_V();
+  const MotorOpen open = bridges_open();
   // A strong motor (Table 5) makes the back-emf damping a stiff mode (26611 1/s): RK4 is only
   // stable below h |lambda| = 2.78 and accurate well below it, so the step is divided until
   // h |lambda| <= 0.25.
@@ -176,18 +232,19 @@ void TwoWheeledRobot::step(double dt_s) noexcept {
       const State k4 = derivative(data_.x + h * k3, v, open);
       data_.x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
-    if (open) data_.x[kCurrent] = 0.0;
+    if (open[0]) data_.x[kLeftCurrent] = 0.0;
+    if (open[1]) data_.x[kRightCurrent] = 0.0;
   } else {
-    // L = 0: the same RK4 on the four mechanical states (fixed-size, no current entry).
-    Eigen::Vector4d x = data_.x.head<4>();
+    // L = 0: the same RK4 on the six mechanical states (fixed-size, no current entries).
+    Mechanical x = data_.x.head<6>();
     for (int i = 0; i < data_.substeps; ++i) {
-      const Eigen::Vector4d k1 = mechanical_derivative(x, v, open);
-      const Eigen::Vector4d k2 = mechanical_derivative(x + (0.5 * h) * k1, v, open);
-      const Eigen::Vector4d k3 = mechanical_derivative(x + (0.5 * h) * k2, v, open);
-      const Eigen::Vector4d k4 = mechanical_derivative(x + h * k3, v, open);
+      const Mechanical k1 = mechanical_derivative(x, v, open);
+      const Mechanical k2 = mechanical_derivative(x + (0.5 * h) * k1, v, open);
+      const Mechanical k3 = mechanical_derivative(x + (0.5 * h) * k2, v, open);
+      const Mechanical k4 = mechanical_derivative(x + h * k3, v, open);
       x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
-    data_.x.head<4>() = x;
+    data_.x.head<6>() = x;
   }
 
   const double increment = dt_s - data_.time_compensation_s;
@@ -199,30 +256,37 @@ void TwoWheeledRobot::step(double dt_s) noexcept {
 
 void TwoWheeledRobot::imu_truth(std::array<double, 3>& specific_force_m_s2,
                                 std::array<double, 3>& angular_rate_rad_s) const noexcept {
-  const double psi = data_.x[kPsi];
-  const double psi_dot = data_.x[kPsiDot];
-  const Accelerations acc =
-      accelerations(psi, psi_dot,
-                    wheel_drive_torque_Nm(data_.x[kThetaDot], psi_dot, data_.x[kCurrent],
-                                          data_.hbridge.voltage_V(), data_.hbridge.open_circuit()));
+  const auto& x = data_.x;
+  const double psi = x[kPsi], psi_dot = x[kPsiDot], yaw_rate = x[kYawRate];
+  const WheelTorques tau =
+      wheel_torques(motor_speeds(x[kThetaDot], psi_dot, yaw_rate), bridge_voltages_V(),
+                    bridges_open(), x[kLeftCurrent], x[kRightCurrent]);
+  const Accelerations acc = accelerations(psi, psi_dot, yaw_rate, tau);
   const double psi_ddot = acc.psi_ddot;
   const double s = std::sin(psi);
   const double c = std::cos(psi);
   const double l = model_->params.imu_distance_m;
-  // IMU point P = (r theta - l sin psi, r + l cos psi); specific force = a_P - g_vector.
-  const double fx =
-      model_->params.wheel_radius_m * acc.theta_ddot - l * (psi_ddot * c - psi_dot * psi_dot * s);
+  const double v = model_->params.wheel_radius_m * x[kThetaDot];
+  // IMU point P = (-l sin psi, 0, l cos psi) from the axle centre in the heading frame (x forward,
+  // y left, z up), which turns at yaw_rate while the axle centre moves at v along x. a_P in that
+  // frame, with the Coriolis and centripetal terms of the turn; specific force = a_P - g_vector.
+  const double fx = model_->params.wheel_radius_m * acc.theta_ddot -
+                    l * (psi_ddot * c - psi_dot * psi_dot * s) + yaw_rate * yaw_rate * l * s;
+  const double fy = v * yaw_rate + l * (-acc.yaw_ddot * s - 2.0 * yaw_rate * psi_dot * c);
   const double fz = -l * (psi_ddot * s + psi_dot * psi_dot * c) + model_->params.gravity_m_s2;
-  // Sensor axes: x = (cos psi, sin psi), z = (-sin psi, cos psi) in the world (x, z) plane.
-  specific_force_m_s2 = {fx * c + fz * s, 0.0, -fx * s + fz * c};
-  // The body turns about +y at -psi_dot (psi is positive leaning towards -x).
-  angular_rate_rad_s = {0.0, -psi_dot, 0.0};
+  // Sensor axes: x = (cos psi, 0, sin psi), y = the axle (left), z = (-sin psi, 0, cos psi).
+  specific_force_m_s2 = {fx * c + fz * s, fy, -fx * s + fz * c};
+  // The body turns about +y at -psi_dot (psi is positive leaning towards -x) and about the
+  // vertical at yaw_rate.
+  angular_rate_rad_s = {yaw_rate * s, -psi_dot, yaw_rate * c};
 }
 
 void TwoWheeledRobot::update_sensors() noexcept {
-  const double wheel_relative_rad = data_.x[kTheta] + data_.x[kPsi];
-  data_.sensors[kLeftEncoder] = model_->encoder.counts(wheel_relative_rad);
-  data_.sensors[kRightEncoder] = data_.sensors[kLeftEncoder];
+  // Each wheel relative to the body: its own angle (theta -/+ W/(2 r) yaw) plus psi.
+  const double turn_rad = model_->half_track_per_radius * data_.x[kYaw];
+  const double mean_relative_rad = data_.x[kTheta] + data_.x[kPsi];
+  data_.sensors[kLeftEncoder] = model_->encoder.counts(mean_relative_rad - turn_rad);
+  data_.sensors[kRightEncoder] = model_->encoder.counts(mean_relative_rad + turn_rad);
   // The registers hold between the IMU's samples: the specific force (one more evaluation of the
   // dynamics) is computed only at a sample instant.
   if (model_->imu.sample_due(data_.imu, data_.time_s)) {
@@ -235,7 +299,7 @@ void TwoWheeledRobot::update_sensors() noexcept {
     data_.sensors[kGyroX + axis] = data_.imu.gyro_raw()[axis];
   }
   data_.sensors[kBatteryAdc] =
-      model_->battery_adc.convert(data_.battery_noise, data_.hbridge.supply_V());
+      model_->battery_adc.convert(data_.battery_noise, data_.hbridge[0].supply_V());
 }
 
 void TwoWheeledRobot::read_sensors(std::span<int32_t> counts) const noexcept {
@@ -244,11 +308,13 @@ void TwoWheeledRobot::read_sensors(std::span<int32_t> counts) const noexcept {
 }
 
 void TwoWheeledRobot::reset(std::span<const double> x0) {
-  if (x0.size() != model_->state_size && x0.size() != 4) {
-    throw std::invalid_argument("TwoWheeledRobot::reset: state has " + std::to_string(x0.size()) +
-                                " entries; allowed exactly " + std::to_string(model_->state_size) +
-                                " [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s" +
-                                (model_->current_state ? ", motor_current_A] (or 4)" : "]"));
+  if (x0.size() != model_->state_size && x0.size() != kMechanicalStateSize &&
+      x0.size() != kPitchStateSize) {
+    throw std::invalid_argument(
+        "TwoWheeledRobot::reset: state has " + std::to_string(x0.size()) +
+        " entries; allowed 4 [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s], 6 (+ yaw_rad, "
+        "yaw_rate_rad_s)" +
+        (model_->current_state ? " or 8 (+ left_motor_current_A, right_motor_current_A)" : ""));
   }
   for (std::size_t i = 0; i < x0.size(); ++i) {
     if (!std::isfinite(x0[i])) {
@@ -260,7 +326,7 @@ void TwoWheeledRobot::reset(std::span<const double> x0) {
   for (std::size_t i = 0; i < x0.size(); ++i) data_.x[static_cast<Eigen::Index>(i)] = x0[i];
   data_.time_s = 0.0;
   data_.time_compensation_s = 0.0;
-  model_->hbridge.set_duty(data_.hbridge, 0.0);
+  for (auto& bridge : data_.hbridge) model_->hbridge.set_duty(bridge, 0.0);
   model_->imu.reset(data_.imu);
   data_.battery_noise = model_->battery_adc.initial_noise();
   update_sensors();
@@ -269,13 +335,25 @@ void TwoWheeledRobot::reset(std::span<const double> x0) {
 double TwoWheeledRobot::total_energy_J() const noexcept {
   const double th_d = data_.x[kThetaDot];
   const double psi_d = data_.x[kPsiDot];
+  const double yaw_d = data_.x[kYawRate];
+  const double s = std::sin(data_.x[kPsi]);
+  const double yaw_inertia =
+      model_->yaw_inertia_upright_kgm2 + model_->yaw_inertia_tilt_kgm2 * s * s;
   double energy = 0.5 * model_->a * th_d * th_d -
                   model_->b * std::cos(data_.x[kPsi]) * th_d * psi_d +
-                  0.5 * model_->c * psi_d * psi_d + model_->mgl * std::cos(data_.x[kPsi]);
-  if (model_->current_state)
-    energy +=
-        kMotors * 0.5 * model_->params.motor.inductance_H * data_.x[kCurrent] * data_.x[kCurrent];
+                  0.5 * model_->c * psi_d * psi_d + 0.5 * yaw_inertia * yaw_d * yaw_d +
+                  model_->mgl * std::cos(data_.x[kPsi]);
+  if (model_->current_state) {
+    const double il = data_.x[kLeftCurrent], ir = data_.x[kRightCurrent];
+    energy += 0.5 * model_->params.motor.inductance_H * (il * il + ir * ir);
+  }
   return energy;
+}
+
+double TwoWheeledRobot::yaw_momentum_Nms() const noexcept {
+  const double s = std::sin(data_.x[kPsi]);
+  return (model_->yaw_inertia_upright_kgm2 + model_->yaw_inertia_tilt_kgm2 * s * s) *
+         data_.x[kYawRate];
 }
 
 double TwoWheeledRobot::wheel_momentum_Nms() const noexcept {

@@ -28,12 +28,18 @@ const std::array kKeys = {
                   [](P& p) { return &p.body_inertia_kgm2; }),
     number_key<P>("body", "com_height_m", kOptional, Range::closed(0, 10),
                   [](P& p) { return &p.com_height_m; }),
+    number_key<P>("body", "yaw_inertia_kgm2", kOptional, Range::closed(0, 100),
+                  [](P& p) { return &p.body_yaw_inertia_kgm2; }),
+    number_key<P>("body", "roll_inertia_kgm2", kOptional, Range::closed(0, 100),
+                  [](P& p) { return &p.body_roll_inertia_kgm2; }),
     number_key<P>("wheel", "mass_kg", kOptional, Range::closed(0, 100),
                   [](P& p) { return &p.wheel_mass_kg; }),
     number_key<P>("wheel", "inertia_kgm2", kOptional, Range::closed(0, 100),
                   [](P& p) { return &p.wheel_inertia_kgm2; }),
     number_key<P>("wheel", "radius_m", kOptional, Range::left_open(0, 10),
                   [](P& p) { return &p.wheel_radius_m; }),
+    number_key<P>("wheel", "track_width_m", kOptional, Range::left_open(0, 10),
+                  [](P& p) { return &p.track_width_m; }),
     boolean_key<P>("wheel", "both_wheels_inertia", [](P& p) { return &p.both_wheels_inertia; }),
     number_key<P>("motor", "resistance_ohm", kOptional, Range::left_open(0, 1e4),
                   [](P& p) { return &p.motor.resistance_ohm; }),
@@ -108,6 +114,10 @@ const std::array kKeys = {
                   [](P& p) { return &p.initial_state[2]; }),
     number_key<P>("initial", "psi_dot_rad_s", kOptional, Range::closed(-100, 100),
                   [](P& p) { return &p.initial_state[3]; }),
+    number_key<P>("initial", "yaw_rad", kOptional, Range::closed(-1e6, 1e6),
+                  [](P& p) { return &p.initial_state[4]; }),
+    number_key<P>("initial", "yaw_rate_rad_s", kOptional, Range::closed(-100, 100),
+                  [](P& p) { return &p.initial_state[5]; }),
 };
 
 std::span<const Key> keys() {
@@ -140,6 +150,19 @@ std::string cross_check(const P& p) {
       0.0) {
     return "body.inertia_kgm2 = " + format_number(p.body_inertia_kgm2) +
            ": the mass matrix is singular; allowed > 0 with a positive mass";
+  }
+  // The yaw inertia Y0 + k sin^2(psi) (two_wheeled_robot.hpp) must stay positive at every pitch:
+  // its two extremes are upright (wheels + I_z) and lying flat (wheels + I_x + m_p L^2).
+  const double wheels_yaw =
+      p.wheel_mass_kg * p.track_width_m * p.track_width_m / 2 +
+      p.wheel_inertia_kgm2 *
+          (1 + p.track_width_m * p.track_width_m / (2 * p.wheel_radius_m * p.wheel_radius_m));
+  if (!(wheels_yaw + p.body_yaw_inertia_kgm2 > 0.0) ||
+      !(wheels_yaw + p.body_roll_inertia_kgm2 + p.body_mass_kg * p.com_height_m * p.com_height_m >
+        0.0)) {
+    return "body.yaw_inertia_kgm2 = " + format_number(p.body_yaw_inertia_kgm2) +
+           ": the yaw inertia is zero (no wheel mass or inertia, no body inertia); allowed > 0 "
+           "when wheel.mass_kg and wheel.inertia_kgm2 are 0";
   }
   return {};
 }

@@ -14,10 +14,14 @@
 namespace hil::fw {
 namespace {
 
+// One period's duty; every channel the controller drives gets it (the robot's two motors), and
+// only actuator_count() entries are written.
 double compute_one(Controller& c) {
   std::array<double, 4> duty{9, 9, 9, 9};
-  EXPECT_EQ(c.compute(duty), 1U);
-  EXPECT_EQ(duty[1], 9.0);  // only actuator_count() entries written
+  const std::size_t n = c.actuator_count();
+  EXPECT_EQ(c.compute(duty), n);
+  for (std::size_t i = 1; i < n; ++i) EXPECT_EQ(duty[i], duty[0]) << i;
+  EXPECT_EQ(duty[n], 9.0);
   return duty[0];
 }
 
@@ -58,6 +62,7 @@ TEST(ControllerInterface, CartPortsZeroAndOneAreThePositionAndAngleCodes) {
 TEST(ControllerInterface, RobotReadsItsConfiguredPortsAndIgnoresTruncatedFrames) {
   RobotBalanceControllerConfig cfg;
   RobotBalanceController direct{cfg}, via{cfg};
+  EXPECT_EQ(via.actuator_count(), 2U);  // left and right motor
   Controller& c = via;
   std::array<int32_t, 9> codes{11, 11, 900, 0, 16000, 0, -250, 0, 860};
   c.on_sensor(1, std::span<const int32_t>(codes.data(), 4));  // a 4-channel link

@@ -19,6 +19,7 @@
 #include "hil/fw/complementary_filter.hpp"
 #include "hil/fw/robot_lqr_controller.hpp"
 #include "hil/fw/tustin_pid.hpp"
+#include "hil/link/frames.hpp"
 #include "hil/model/closed_loop_sim.hpp"
 #include "hil/plant/registry.hpp"
 
@@ -111,29 +112,28 @@ class OnePeriodLate final : public fw::Controller {
   explicit OnePeriodLate(std::unique_ptr<fw::Controller> inner) : inner_(std::move(inner)) {}
   std::string_view name() const noexcept override { return "one period late"; }
   double control_period_s() const noexcept override { return inner_->control_period_s(); }
-  std::size_t actuator_count() const noexcept override { return 1; }
+  std::size_t actuator_count() const noexcept override { return inner_->actuator_count(); }
   void on_sensor(std::uint32_t seq, std::span<const std::int32_t> s) noexcept override {
     inner_->on_sensor(seq, s);
   }
   bool has_sensor() const noexcept override { return inner_->has_sensor(); }
   std::uint32_t sensor_seq_used() const noexcept override { return inner_->sensor_seq_used(); }
   std::size_t compute(std::span<double> duty) noexcept override {
-    if (duty.empty()) return 0;
-    const double out = pending_;
-    double next = 0.0;
-    inner_->compute(std::span<double>(&next, 1));
+    const std::size_t n = std::min(duty.size(), inner_->actuator_count());
+    std::array<double, link::kMaxChannels> next{};
+    inner_->compute(std::span<double>(next.data(), n));
+    for (std::size_t i = 0; i < n; ++i) duty[i] = pending_[i];
     pending_ = next;
-    duty[0] = out;
-    return 1;
+    return n;
   }
   void reset() noexcept override {
     inner_->reset();
-    pending_ = 0.0;
+    pending_ = {};
   }
 
  private:
   std::unique_ptr<fw::Controller> inner_;
-  double pending_ = 0.0;
+  std::array<double, link::kMaxChannels> pending_{};
 };
 
 TEST(ClosedLoopSim, RobotMotor2FallsAlsoWhenThePidOutputIsLate) {
@@ -171,7 +171,8 @@ enum class AngleSource { kTruePsi, kFilter };
 class RobotPidOnAngle final : public fw::SingleDutyController {
  public:
   RobotPidOnAngle(const plant::Plant& plant, AngleSource source, double supply_V)
-      : plant_(plant),
+      : SingleDutyController(plant.actuator_count()),
+        plant_(plant),
         source_(source),
         supply_V_(supply_V),
         filter_(fw::ComplementaryFilterConfig{}),

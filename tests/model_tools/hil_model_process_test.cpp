@@ -59,6 +59,7 @@ TEST(HilModelProcess, TfOfTheRobotPresetAndLinearize) {
   const std::string preset =
       std::string(HIL_SOURCE_DIR) + "/config/plants/two_wheeled_robot_paper.toml";
   const auto r = run("tf --plant two_wheeled_robot --plant-config " + preset +
+                     " --states theta_rad,psi_rad,theta_dot_rad_s,psi_dot_rad_s --same-duty"
                      " --output psi_rad --input-scale 8.4 --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);

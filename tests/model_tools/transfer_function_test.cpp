@@ -93,7 +93,14 @@ TEST(TransferFunctionRobot, OwnModelPsiOverUBesideThePapers) {
       p.motor.resistance_ohm = 5.5;
     }
     plant::TwoWheeledRobot robot{p};
-    const auto lin = linearize(robot, std::vector<double>(4, 0.0), std::vector<double>(1, 0.0));
+    // The pitch block, both motors at the same duty (B's two columns summed); at upright the
+    // yaw block is decoupled from it.
+    const auto full = linearize(robot, std::vector<double>(6, 0.0), std::vector<double>(2, 0.0));
+    EXPECT_LT(full.A.topRightCorner(4, 2).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT(full.A.bottomLeftCorner(2, 4).cwiseAbs().maxCoeff(), 1e-9);
+    struct {
+      Eigen::MatrixXd A, B;
+    } lin{full.A.topLeftCorner(4, 4), full.B.topRows(4).rowwise().sum()};
     StateSpace sys{lin.A, lin.B / p.hbridge.supply_V, Eigen::MatrixXd::Zero(1, 4),
                    Eigen::MatrixXd::Zero(1, 1), 0.0};
     sys.C(0, 1) = 1.0;

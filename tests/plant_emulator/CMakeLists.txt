@@ -18,6 +18,7 @@ add_executable(test_plant_emulator
   rwp_realtime_test.cpp
   snapshot_test.cpp
   two_wheeled_robot_test.cpp
+  two_wheeled_robot_yaw_test.cpp
 )
 target_link_libraries(test_plant_emulator PRIVATE hil_plant hil_plant_registry GTest::gtest GTest::gtest_main)
 # Presets and docs are read from the source tree.

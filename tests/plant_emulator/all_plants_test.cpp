@@ -126,7 +126,7 @@ TEST_P(EveryPlant, ExposesItsDynamicsAndNames) {
   EXPECT_EQ(plant->actuator_ports().size(), plant->actuator_count());
   EXPECT_EQ(plant->input_count(), plant->actuator_count());
   std::vector<double> dx(plant->state().size());
-  const std::array<double, 1> u{0.0};
+  const std::vector<double> u(plant->input_count(), 0.0);
   EXPECT_TRUE(plant->evaluate_derivative(plant->state(), u, dx));
   EXPECT_TRUE(std::isfinite(plant->energy_J()));
   std::vector<double> wrong(plant->state().size() + 1);

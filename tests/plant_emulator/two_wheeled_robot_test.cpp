@@ -14,25 +14,34 @@ namespace {
 
 constexpr double kDt = 1e-4;
 
-TEST(TwoWheeledRobotInvariants, EnergyAndWheelMomentumConservedWhenCoasting) {
+TEST(TwoWheeledRobotInvariants, EnergyWheelAndYawMomentumConservedWhenCoasting) {
   TwoWheeledRobotParams p;
   p.hbridge.zero_mode = HBridgeParams::ZeroDutyMode::kCoast;
   p.motor.inductance_H = 0.0;
   TwoWheeledRobot robot{p};
-  // Falls from 0.3 rad and swings through (no floor) for 10 s.
-  robot.reset(std::array<double, 4>{0.0, 0.3, 1.0, 0.5});
-  robot.set_actuators(std::array<double, 1>{0.0});
+  // Falls from 0.3 rad while turning and swings through (no floor) for 10 s: the turn's
+  // centrifugal term works on the pitch, and the pitch changes the yaw inertia.
+  robot.reset(std::array<double, 6>{0.0, 0.3, 1.0, 0.5, 0.0, 2.0});
+  robot.set_actuators(std::array<double, 2>{0.0, 0.0});
   const double e0 = robot.total_energy_J();
   const double p0 = robot.wheel_momentum_Nms();
-  double max_e = 0.0, max_p = 0.0;
+  const double y0 = robot.yaw_momentum_Nms();
+  double max_e = 0.0, max_p = 0.0, max_y = 0.0, max_yaw_rate_change = 0.0;
   for (int k = 0; k < 100000; ++k) {
     robot.step(kDt);
     max_e = std::max(max_e, std::abs(robot.total_energy_J() - e0) / std::abs(e0));
     max_p = std::max(max_p, std::abs(robot.wheel_momentum_Nms() - p0) / std::abs(p0));
+    max_y = std::max(max_y, std::abs(robot.yaw_momentum_Nms() - y0) / std::abs(y0));
+    max_yaw_rate_change =
+        std::max(max_yaw_rate_change, std::abs(robot.state()[TwoWheeledRobot::kYawRate] - 2.0));
   }
-  std::printf("robot: max relative energy drift %.2e, wheel momentum %.2e\n", max_e, max_p);
+  std::printf("robot: max relative energy drift %.2e, wheel momentum %.2e, yaw momentum %.2e\n",
+              max_e, max_p, max_y);
   EXPECT_LT(max_e, 1e-6);
   EXPECT_LT(max_p, 1e-6);
+  EXPECT_LT(max_y, 1e-6);
+  // Not a trivial conservation: the yaw rate itself changes as the body swings.
+  EXPECT_GT(max_yaw_rate_change, 0.1);
 }
 
 TEST(TwoWheeledRobotInvariants, InductanceStoresEnergyConsistently) {
@@ -41,7 +50,7 @@ TEST(TwoWheeledRobotInvariants, InductanceStoresEnergyConsistently) {
   TwoWheeledRobotParams p;
   p.motor.inductance_H = 1e-3;
   TwoWheeledRobot robot{p};
-  robot.reset(std::array<double, 5>{0.0, 0.2, 5.0, 0.0, 0.1});
+  robot.reset(std::array<double, 8>{0.0, 0.2, 5.0, 0.0, 0.0, 3.0, 0.1, -0.05});
   double previous = robot.total_energy_J();
   for (int k = 0; k < 20000; ++k) {
     robot.step(kDt);
@@ -85,15 +94,17 @@ TEST(TwoWheeledRobotLinear, AnalyticJacobianMatchesTheNonlinearModel) {
     const auto lin = two_wheeled_robot_linear_model(p);
     const double h = 1e-6;
     const double volts = p.hbridge.supply_V;
+    // Columns: the 4 pitch states, then both duties together (the linear model's U on both
+    // motors). The yaw states stay 0.
     for (int j = 0; j < 5; ++j) {
-      std::array<double, 4> xp{}, xm{}, dp{}, dm{};
-      std::array<double, 1> up{0.0}, um{0.0};
+      std::array<double, 6> xp{}, xm{}, dp{}, dm{};
+      std::array<double, 2> up{0.0, 0.0}, um{0.0, 0.0};
       if (j < 4) {
         xp[static_cast<std::size_t>(j)] = h;
         xm[static_cast<std::size_t>(j)] = -h;
       } else {
-        up[0] = h;
-        um[0] = -h;
+        up = {h, h};
+        um = {-h, -h};
       }
       ASSERT_TRUE(robot.evaluate_derivative(xp, up, dp));
       ASSERT_TRUE(robot.evaluate_derivative(xm, um, dm));
@@ -103,6 +114,8 @@ TEST(TwoWheeledRobotLinear, AnalyticJacobianMatchesTheNonlinearModel) {
         const double analytic = j < 4 ? lin.A(i, j) : lin.B(i) * volts;
         EXPECT_NEAR(numeric, analytic, 1e-5 * std::max(1.0, std::abs(analytic))) << i << "," << j;
       }
+      // At upright the pitch moves do not turn the robot.
+      EXPECT_NEAR(dp[TwoWheeledRobot::kYawRate], 0.0, 1e-12) << j;
     }
   }
 }
@@ -129,12 +142,15 @@ TEST(TwoWheeledRobotSensors, AccelerometerSeesGravityTiltAndEncodersTheRelativeA
   at_axle.imu_truth(f, w);
   // ... the axle accelerates (r theta_dd), so a_x is not g sin psi; but a_z - g cos psi is the
   // projection of that acceleration only.
-  const auto dx = at_axle.derivative(TwoWheeledRobot::State{0.0, 0.2, 0.0, 0.0, 0.0}, 0.0, false);
+  TwoWheeledRobot::State x0 = TwoWheeledRobot::State::Zero();
+  x0[TwoWheeledRobot::kPsi] = 0.2;
+  const auto dx = at_axle.derivative(x0, {0.0, 0.0}, {false, false});
   const double axle_accel = p.wheel_radius_m * dx[TwoWheeledRobot::kThetaDot];
   EXPECT_NEAR(f[0], axle_accel * std::cos(0.2) + p.gravity_m_s2 * std::sin(0.2), 1e-12);
   EXPECT_NEAR(f[2], -axle_accel * std::sin(0.2) + p.gravity_m_s2 * std::cos(0.2), 1e-12);
-  // Encoders: wheel relative to the body, theta + psi.
+  // Encoders: wheel relative to the body, theta + psi (no yaw: both wheels alike).
   EXPECT_EQ(s[TwoWheeledRobot::kLeftEncoder], robot.wheel_encoder().counts(1.2));
+  EXPECT_EQ(s[TwoWheeledRobot::kRightEncoder], robot.wheel_encoder().counts(1.2));
   // Battery ADC: 8.4 V on a 0..10 V, 10-bit divider.
   EXPECT_EQ(s[TwoWheeledRobot::kBatteryAdc], std::lround(8.4 / 10.0 * 1023));
 }

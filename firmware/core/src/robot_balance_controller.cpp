@@ -5,7 +5,10 @@
 namespace hil::fw {
 
 RobotBalanceController::RobotBalanceController(const RobotBalanceControllerConfig& config) noexcept
-    : cfg_(config), filter_(config.filter), pid_(config.pid) {}
+    : SingleDutyController(kMotorChannels),
+      cfg_(config),
+      filter_(config.filter),
+      pid_(config.pid) {}
 
 void RobotBalanceController::reset() noexcept {
   filter_.reset();

@@ -13,7 +13,9 @@ ComplementaryFilterConfig filter_at(ComplementaryFilterConfig c, double dt_s) no
 }  // namespace
 
 RobotLqrController::RobotLqrController(const RobotLqrControllerConfig& config) noexcept
-    : cfg_(config), filter_(filter_at(config.filter, config.sample_time_s)) {}
+    : SingleDutyController(kMotorChannels),
+      cfg_(config),
+      filter_(filter_at(config.filter, config.sample_time_s)) {}
 
 void RobotLqrController::reset() noexcept {
   filter_.reset();

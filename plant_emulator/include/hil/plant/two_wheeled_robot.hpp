@@ -1,16 +1,21 @@
 #pragma once
-// Two-wheeled self-balancing robot of seed paper 002 (docs/models.md), planar: both wheels turn
-// together, two motors on the body drive them through a TB6612-style bridge fed by the battery.
+// Two-wheeled self-balancing robot of seed paper 002 (docs/models.md): two motors on the body drive
+// the left and right wheels through TB6612-style bridges fed by the battery.
 //
-// Lagrange, q = [theta, psi] (theta wheel angle, psi body pitch in the paper's sign: positive
-// leaning towards -x), a = (m_p + w m_r) r^2 + w J_r (w = 2 wheels, or 1 as in the paper),
-// b = m_p r L, c = J_p (about the axle):
+// Lagrange, q = [theta, psi, yaw] (theta the mean wheel angle, psi body pitch in the paper's sign:
+// positive leaning towards -x, yaw positive turning left), a = (m_p + w m_r) r^2 + w J_r (w = 2
+// wheels, or 1 as in the paper), b = m_p r L, c = J_p (about the axle), and the yaw inertia
+// Y(psi) = Y0 + k sin^2(psi), Y0 = m_r W^2/2 + J_r W^2/(2 r^2) + J_r + I_z, k = m_p L^2 + I_x -
+// I_z:
 //   a th_dd - b cos(psi) psi_dd = tau - b sin(psi) psi_d^2
-//   -b cos(psi) th_dd + c psi_dd = m_p g L sin(psi) + tau
-//   tau = 2 (n K_t i - B w_m),  i = (V - n K_e w_m) / R_a,  w_m = th_d + psi_d (or th_d, paper)
-// The motor torque acts on the wheels and its reaction on the body: it enters both rows because
-// it works on the relative angle theta + psi. Rolling without slip; the body may pass through the
-// floor (no ground contact).
+//   -b cos(psi) th_dd + c psi_dd = m_p g L sin(psi) + k sin(psi) cos(psi) yaw_d^2 + tau
+//   Y(psi) yaw_dd = W / (2 r) (tau_R - tau_L) - 2 k sin(psi) cos(psi) psi_d yaw_d
+//   tau = tau_L + tau_R,  tau_j = n K_t i_j - B w_j,  i_j = (V_j - n K_e w_j) / R_a,
+//   w_L,R = th_d -/+ W / (2 r) yaw_d (+ psi_d: the motors are on the body; or without, paper)
+// The motor torque acts on a wheel and its reaction on the body: it enters the pitch rows because
+// it works on the relative angle theta_j + psi. With equal duties the yaw stays at rest and the
+// pitch rows are the planar model of the paper. Rolling without slip; the body may pass through
+// the floor (no ground contact).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +45,8 @@ struct TwoWheeledRobotModel {
 
   TwoWheeledRobotParams params;
   double a, b, c, mgl;  // the Lagrange coefficients (header comment of TwoWheeledRobot), m_p g L
+  double yaw_inertia_upright_kgm2, yaw_inertia_tilt_kgm2;  // Y0 and k (header comment)
+  double half_track_per_radius;                            // W / (2 r)
   DcMotor motor;
   bool current_state;
   std::size_t state_size;
@@ -48,13 +55,13 @@ struct TwoWheeledRobotModel {
   Mpu6050Model imu;
   PotentiometerAdcModel battery_adc;
   double stiff_rate_1_s;   // fastest linear decay rate, for the sub-step count
-  PortTables<9, 1> ports;  // the declared sensor and actuator ports (plant_ports.hpp)
+  PortTables<9, 2> ports;  // the declared sensor and actuator ports (plant_ports.hpp)
 };
 
 // The robot's mutable part, all that a snapshot holds.
 struct TwoWheeledRobotData {
-  Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();
-  HBridgeState hbridge;
+  Eigen::Matrix<double, 8, 1> x = Eigen::Matrix<double, 8, 1>::Zero();
+  std::array<HBridgeState, 2> hbridge;  // left, right
   Mpu6050State imu;
   GaussianNoise battery_noise;  // the battery ADC's noise generator
   // Sub-steps for the last dt (recomputed only when dt changes).
@@ -67,15 +74,21 @@ struct TwoWheeledRobotData {
 
 class TwoWheeledRobot final : public Plant {
  public:
-  // State [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s] (+ motor_current_A, each motor,
-  // when the motor inductance is > 0).
-  static constexpr std::size_t kTheta = 0, kPsi = 1, kThetaDot = 2, kPsiDot = 3, kCurrent = 4;
-  static constexpr std::size_t kMaxStateSize = 5;
+  // State [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s, yaw_rad, yaw_rate_rad_s]
+  // (+ left_motor_current_A, right_motor_current_A when the motor inductance is > 0). The pitch
+  // block comes first, so that the paper's 4-state models index it unchanged.
+  static constexpr std::size_t kTheta = 0, kPsi = 1, kThetaDot = 2, kPsiDot = 3, kYaw = 4,
+                               kYawRate = 5, kLeftCurrent = 6, kRightCurrent = 7;
+  static constexpr std::size_t kPitchStateSize = 4, kMechanicalStateSize = 6;
+  static constexpr std::size_t kMaxStateSize = 8;
+  static constexpr std::size_t kLeftMotor = 0, kRightMotor = 1;  // actuator channels
   // Sensor channels: wheel encoders, IMU raw registers (int16 as int32), battery ADC code.
   static constexpr std::size_t kLeftEncoder = 0, kRightEncoder = 1, kAccelX = 2, kAccelY = 3,
                                kAccelZ = 4, kGyroX = 5, kGyroY = 6, kGyroZ = 7, kBatteryAdc = 8;
   static constexpr std::size_t kSensorCount = 9;
-  using State = Eigen::Matrix<double, 5, 1>;
+  using State = Eigen::Matrix<double, 8, 1>;
+  using MotorVoltages = std::array<double, 2>;  // left, right at the terminals
+  using MotorOpen = std::array<bool, 2>;        // left, right terminals open (coast at zero)
 
   explicit TwoWheeledRobot(const TwoWheeledRobotParams& params = TwoWheeledRobotParams{});
 
@@ -87,7 +100,7 @@ class TwoWheeledRobot final : public Plant {
   std::span<const link::PortDescriptor> actuator_ports() const noexcept override {
     return model_->ports.actuators;
   }
-  std::size_t actuator_count() const noexcept override { return 1; }  // both motors, one duty
+  std::size_t actuator_count() const noexcept override { return 2; }  // left, right motor
   std::size_t sensor_count() const noexcept override { return kSensorCount; }
   void set_actuators(std::span<const double> duty) noexcept override;
   // RT-safe, allocation-free. RK4, then encoders, IMU (at its sample rate) and battery ADC.
@@ -99,21 +112,23 @@ class TwoWheeledRobot final : public Plant {
   double time_s() const noexcept override { return data_.time_s; }
   void reset(std::span<const double> x0) override;
   double nominal_step_s() const noexcept override { return 1.0 / model_->params.rate_hz; }
-  std::size_t input_count() const noexcept override { return 1; }
+  std::size_t input_count() const noexcept override { return 2; }
   bool evaluate_derivative(std::span<const double> x, std::span<const double> duty,
                            std::span<double> dx) const noexcept override;
   double energy_J() const noexcept override { return total_energy_J(); }
 
-  // RT-safe. dx/dt at motor terminal voltage voltage_V (the entry kCurrent is 0 and ignored
+  // RT-safe. dx/dt at the motors' terminal voltages (the current entries are 0 and ignored
   // without inductance).
-  State derivative(const State& x, double voltage_V, bool open_circuit) const noexcept;
-  // RT-safe. Battery voltage (the bridge supply), e.g. as it sags.
+  State derivative(const State& x, const MotorVoltages& voltage_V,
+                   const MotorOpen& open_circuit) const noexcept;
+  // RT-safe. Battery voltage (both bridges' supply), e.g. as it sags.
   void set_battery_V(double battery_V) noexcept {
-    model_->hbridge.set_supply_V(data_.hbridge, battery_V);
+    for (auto& bridge : data_.hbridge) model_->hbridge.set_supply_V(bridge, battery_V);
   }
 
   double total_energy_J() const noexcept;      // 1/2 q_d' M q_d + m_p g L cos(psi) (+ L i^2)
   double wheel_momentum_Nms() const noexcept;  // dT/d(theta_d) = a th_d - b cos(psi) psi_d
+  double yaw_momentum_Nms() const noexcept;    // dT/d(yaw_d) = Y(psi) yaw_d
   // Specific force (m/s^2) and angular rate (rad/s) at the IMU, sensor frame (x forward, z up
   // along the body).
   void imu_truth(std::array<double, 3>& specific_force_m_s2,
@@ -138,34 +153,46 @@ class TwoWheeledRobot final : public Plant {
   bool restore_snapshot(const PlantSnapshot& snapshot) noexcept override;
 
  private:
+  using Mechanical = Eigen::Matrix<double, 6, 1>;
   struct Accelerations {
-    double theta_ddot, psi_ddot;
+    double theta_ddot, psi_ddot, yaw_ddot;
   };
-  // Torque of both motors on the wheels (its reaction on the body); current_A is the state entry,
-  // used only with inductance.
-  inline double wheel_drive_torque_Nm(double theta_dot, double psi_dot, double current_A,
-                                      double voltage_V, bool open_circuit) const noexcept;
-  // The mass-matrix solve of the two Lagrange equations (header comment).
-  inline Accelerations accelerations(double psi, double psi_dot, double tau_Nm) const noexcept;
-  // derivative() on the 4 mechanical states, for L = 0 (the current is algebraic): what step()
-  // integrates then. These three are inline (defined in the .cpp) so that they inline into
-  // step(); private, so no other translation unit uses them.
-  inline Eigen::Vector4d mechanical_derivative(const Eigen::Vector4d& x, double voltage_V,
-                                               bool open_circuit) const noexcept;
+  struct MotorSpeeds {
+    double left, right;  // rad/s, what the back-emf sees
+  };
+  struct WheelTorques {
+    double left, right;  // N m on each wheel (their reaction on the body)
+  };
+  inline MotorSpeeds motor_speeds(double theta_dot, double psi_dot, double yaw_rate) const noexcept;
+  // The motors' torques; current_A are the state entries, used only with inductance.
+  inline WheelTorques wheel_torques(const MotorSpeeds& w, const MotorVoltages& voltage_V,
+                                    const MotorOpen& open, double left_current_A,
+                                    double right_current_A) const noexcept;
+  // The mass-matrix solve of the three Lagrange equations (header comment).
+  inline Accelerations accelerations(double psi, double psi_dot, double yaw_rate,
+                                     const WheelTorques& tau) const noexcept;
+  // derivative() on the 6 mechanical states, for L = 0 (the currents are algebraic): what step()
+  // integrates then. These are inline (defined in the .cpp) so that they inline into step();
+  // private, so no other translation unit uses them.
+  inline Mechanical mechanical_derivative(const Mechanical& x, const MotorVoltages& voltage_V,
+                                          const MotorOpen& open) const noexcept;
+  MotorVoltages bridge_voltages_V() const noexcept;
+  MotorOpen bridges_open() const noexcept;
   void update_sensors() noexcept;
 
   std::shared_ptr<const TwoWheeledRobotModel> model_;
   TwoWheeledRobotData data_;
 };
 
-// Seed 002 eq. 57-58 exactly as printed, with the parameters (input U in volts, state
-// [theta, psi, theta_d, psi_d]). Ignores both_wheels_inertia / motor_speed_relative.
+// Seed 002 eq. 57-58 exactly as printed, with the parameters (input U in volts on both motors,
+// state [theta, psi, theta_d, psi_d]). Ignores both_wheels_inertia / motor_speed_relative.
 struct RobotLinearModel {
   Eigen::Matrix4d A;
   Eigen::Vector4d B;
 };
 RobotLinearModel two_wheeled_robot_paper_linear_model(const TwoWheeledRobotParams& p) noexcept;
-// Analytic Jacobian at upright of this model (honours both options), input U in volts.
+// Analytic Jacobian at upright of this model's pitch block (honours both options), input U in
+// volts on both motors (the yaw block is decoupled from it at upright).
 RobotLinearModel two_wheeled_robot_linear_model(const TwoWheeledRobotParams& p) noexcept;
 
 }  // namespace hil::plant

@@ -32,12 +32,19 @@ struct TwoWheeledRobotParams {
   EncoderParams wheel_encoder{360};  // x4 counts per wheel turn relative to the body
   Mpu6050Params imu;
   double imu_distance_m = 0.08;  // axle to the IMU along the body axis
+  // Yaw (turning): not in the paper, which is planar; assumptions in docs/models.md. The body is
+  // taken as the paper's l x l x h box (l 0.1 m, h 0.14 m) with the wheels just outside it.
+  double track_width_m = 0.11;             // W, between the two wheels' contact points
+  double body_yaw_inertia_kgm2 = 4.12e-4;  // I_z, about the body axis through its centre of mass
+  double body_roll_inertia_kgm2 =
+      6.09e-4;  // I_x, about the forward axis through the centre of mass
   // Battery voltage through a divider into the PIC's 10-bit ADC: 0 .. 10 V over 0 .. 1023.
   PotentiometerAdcParams battery_adc{10, 0.0, 10.0, 0.0, 21};
   double rate_hz = 10000;
-  // [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s]; theta wheel angle (positive rolls +x),
-  // psi body pitch from upright, positive leaning towards -x (the paper's sign).
-  std::array<double, 4> initial_state{};
+  // [theta_rad, psi_rad, theta_dot_rad_s, psi_dot_rad_s, yaw_rad, yaw_rate_rad_s]; theta the
+  // mean wheel angle (positive rolls +x), psi body pitch from upright, positive leaning towards -x
+  // (the paper's sign), yaw positive turning left (counter-clockwise seen from above).
+  std::array<double, 6> initial_state{};
 };
 
 }  // namespace hil::plant

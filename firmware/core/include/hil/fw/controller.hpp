@@ -39,28 +39,33 @@ class Controller {
   Controller& operator=(const Controller&) = default;
 };
 
-// The seed plants' reference controllers: one duty per period from the newest sensor codes. The
-// bookkeeping the caller sees (has_sensor, the seq a duty acted on) is here once.
+// The seed plants' reference controllers: one duty per period from the newest sensor codes,
+// written to each of channels() actuators (the robot's two motors take the same duty: the paper's
+// controllers balance, they do not steer). The bookkeeping the caller sees (has_sensor, the seq a
+// duty acted on) is here once.
 class SingleDutyController : public Controller {
  public:
-  std::size_t actuator_count() const noexcept final { return 1; }
+  std::size_t actuator_count() const noexcept final { return channels_; }
   bool has_sensor() const noexcept final { return has_sensor_; }
   uint32_t sensor_seq_used() const noexcept final { return used_seq_; }
   std::size_t compute(std::span<double> duty) noexcept final {
     if (duty.empty()) return 0;
     used_seq_ = seq_;
-    duty[0] = update();
-    return 1;
+    const double d = update();
+    const std::size_t n = duty.size() < channels_ ? duty.size() : channels_;
+    for (std::size_t i = 0; i < n; ++i) duty[i] = d;
+    return n;
   }
   // One control period from the newest codes: the saturated duty (0 before the first frame).
   virtual double update() noexcept = 0;
 
  protected:
-  SingleDutyController() = default;
+  explicit SingleDutyController(std::size_t channels = 1) noexcept : channels_(channels) {}
   bool has_sensor_ = false;  // set by the sensor handler, cleared by reset()
   uint32_t seq_ = 0;         // seq of the newest sensor frame
 
  private:
+  std::size_t channels_;
   uint32_t used_seq_ = 0;
 };
 

@@ -26,6 +26,8 @@ struct RobotBalanceControllerConfig {
 // One duty (both motors).
 class RobotBalanceController final : public SingleDutyController {
  public:
+  // The left and right motor take the same duty (the robot is balanced, not steered).
+  static constexpr std::size_t kMotorChannels = 2;
   explicit RobotBalanceController(const RobotBalanceControllerConfig& config) noexcept;
   void on_sensor(int16_t accel_x, int16_t accel_z, int16_t gyro_y, int32_t battery_code) noexcept;
 

@@ -26,6 +26,7 @@ struct RobotLqrControllerConfig {
   // Gains in V per rad and V per rad/s over (theta, psi, theta_dot, psi_dot): 8.4 V times
   //   hil-model lqr --plant two_wheeled_robot --plant-config
   //     config/plants/two_wheeled_robot_motor2.toml --ts 0.01 --q 1,100,0.1,0.1 --r 1
+  //     --states theta_rad,psi_rad,theta_dot_rad_s,psi_dot_rad_s --same-duty
   // (K per duty at the full 8.4 V battery).
   std::array<double, 4> gains_V = {-4.77573, 200.471, -4.72432, 19.1208};
   double max_voltage_V = 8.4;  // the full battery: the motors' 6 V nominal is exceeded briefly
@@ -38,6 +39,8 @@ struct RobotLqrControllerConfig {
 
 class RobotLqrController final : public SingleDutyController {
  public:
+  // The left and right motor take the same duty (the robot is balanced, not steered).
+  static constexpr std::size_t kMotorChannels = 2;
   explicit RobotLqrController(const RobotLqrControllerConfig& config) noexcept;
 
   std::string_view name() const noexcept override { return "RobotLqrController"; }
