@@ -14,7 +14,8 @@ cd /tmp
 # up above them would starve the CAN receive path itself. The guest's vCPUs stall for up to
 # seconds when the host is busy: --overrun-policy skip freezes the plant during a stall (instead
 # of running it uncontrolled to catch up) and --on-dut-silent hold keeps the last duty meanwhile.
-cfg="--plant-config $S/rwp_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 --initial-angle-deg 5 --wait-for-dut 10 --no-telemetry --quiet --priority 20 --overrun-policy skip --on-dut-silent hold"
+rt="--wait-for-dut 10 --no-telemetry --quiet --priority 20 --overrun-policy skip --on-dut-silent hold"
+cfg="--plant-config $S/rwp_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 --initial-angle-deg 5 $rt"
 # hil-fw configures its controller from the same preset (and declares its port-table hash, which
 # the rig checks): there is no config/plants/ beside the binaries in the guest.
 fw="$S/hil-fw --priority 10 --plant-config $S/rwp_qemu.toml"
@@ -135,5 +136,47 @@ grep -E "warn|bus-off|down|up" $out/s5_rig.log | head -20
 r5=$?
 [ $rc -eq 0 ] || cat $out/s5_rig.log
 result "bus-off + interface down/up (vcan2)" $r5
+
+# 6. the cart-pendulum (cart_qemu.toml, 1 kHz) over vcan3, classic CAN, from 3 deg. Its firmware
+#    controls at 100 Hz (10 ms, the paper's rate), so 500 Hz sensor frames give it 5 per period.
+#    Judged as the e2e test does over a pty: balanced within 0.4 deg (the threshold reaches the
+#    report), no end stop hit (cart travel or pendulum stops), a clean link, the DUT never silent.
+ip link add dev vcan3 type vcan && ip link set vcan3 up
+$S/hil-rig --plant cart_pendulum --plant-config $S/cart_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 \
+  --initial-angle-deg 3 --balance-threshold 0.4 $rt --link can --can-iface vcan3 --can-bitrate 500000 \
+  --can-dut-rate-hz 100 --duration 6 \
+  --dut-cmd "$S/hil-fw --priority 10 --plant cart_pendulum --plant-config $S/cart_qemu.toml --link can --can-iface {tty}" \
+  --report-json $out/s6.json > $out/s6_rig.log 2>&1
+rc=$?
+grep -E "CAN bus load|warn" $out/s6_rig.log
+[ $rc -eq 0 ] && $S/hil-can-check json $out/s6.json balance.threshold==0.4 balance.max_abs\>2.9 \
+  balance.last_time_above_threshold_s\<2 balance.max_abs_window\<0.4 balance.plant_time_s\>=5.99 interrupted==0 \
+  plant_quantities.end_stop_hits.max_abs==0 link.frames_bad==0 event_counts.dut_silent==0 \
+  dut_plant.refused==0 dut_latency.count\>450 can.error_frames==0
+r6=$?
+[ $r6 -eq 0 ] || cat $out/s6_rig.log
+result "cart-pendulum closed loop (classic CAN, vcan3)" $r6
+
+# 7. the two-wheeled robot (robot_qemu.toml: motor 2, 1 kHz) over vcan4 in CAN FD mode, from
+#    5 deg, with the corrected controller (lqr, 10 ms): its 9 sensor channels go in one 64-byte FD
+#    message per frame (classic CAN would take 9). Balanced within the robot's own threshold
+#    (1 deg, its encoders' quantum: the default, not passed), a clean link, the DUT never silent.
+#    8 s: in the guest it settles below 1 deg after 1.3 s (0.8 s over a pty on the host) and then
+#    holds a lean cycle of up to ~0.5 deg, judged over the second half (4..8 s).
+ip link add dev vcan4 type vcan && ip link set vcan4 mtu 72 && ip link set vcan4 up
+$S/hil-rig --plant two_wheeled_robot --plant-config $S/robot_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 \
+  --initial-angle-deg 5 $rt --link can --can-iface vcan4 --can-fd --can-bitrate 1000000 --can-data-bitrate 4000000 \
+  --can-dut-rate-hz 100 --duration 8 \
+  --dut-cmd "$S/hil-fw --priority 10 --plant two_wheeled_robot --controller lqr --plant-config $S/robot_qemu.toml --link can --can-iface {tty} --can-fd" \
+  --report-json $out/s7.json > $out/s7_rig.log 2>&1
+rc=$?
+grep -E "CAN bus load|warn" $out/s7_rig.log
+[ $rc -eq 0 ] && $S/hil-can-check json $out/s7.json balance.threshold==1 balance.max_abs\>4.9 \
+  balance.last_time_above_threshold_s\<3 balance.max_abs_window\<1 balance.plant_time_s\>=7.99 interrupted==0 \
+  link.frames_bad==0 event_counts.dut_silent==0 dut_plant.refused==0 dut_latency.count\>600 can.fd==1 \
+  can.error_frames==0
+r7=$?
+[ $r7 -eq 0 ] || cat $out/s7_rig.log
+result "two-wheeled robot closed loop (CAN FD, vcan4)" $r7
 
 exit $failed

@@ -148,7 +148,7 @@ build_initramfs() {  # $1 flavour (uses kdir, kver) -> sets initrd
 share="$work/share"
 rm -rf "$share" && mkdir -p "$share"
 install -m 0755 "$bin_dir/hil-rig" "$bin_dir/hil-fw" "$bin_dir/hil-can-check" "$here/guest_run.sh" "$share/"
-install -m 0644 "$here/rwp_qemu.toml" "$share/"
+install -m 0644 "$here/rwp_qemu.toml" "$here/cart_qemu.toml" "$here/robot_qemu.toml" "$share/"
 
 python_check() {  # $1 out dir: python-can reads both logs of the vcan scenario (Debian's python3-can, so
                   # /usr/bin/python3 rather than whatever python3 comes first in PATH)
