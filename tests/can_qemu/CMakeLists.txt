@@ -11,7 +11,9 @@ target_link_options(hil-can-check PRIVATE -static)
 hil_warnings(hil-can-check)
 
 # Boots both kernels and runs rig + firmware over vcan, over two emulated SJA1000 boards, under
-# injected errors and a flood, and compares candump -l with the rig's --can-log. Needs root for
+# injected errors and a flood, and compares candump -l with the rig's --can-log; then the
+# cart-pendulum (classic CAN) and the two-wheeled robot (CAN FD) in closed loop. About 100 s for
+# both kernels beside another build (TIMEOUT leaves room for a slower CI host). Needs root for
 # apt-get on a fresh machine (CI); fails, never skips, when qemu cannot boot.
 add_test(NAME can_qemu
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_can_qemu.sh
