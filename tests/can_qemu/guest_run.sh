@@ -161,7 +161,7 @@ result "cart-pendulum closed loop (classic CAN, vcan3)" $r6
 #    5 deg, with the corrected controller (lqr, 10 ms): its 9 sensor channels go in one 64-byte FD
 #    message per frame (classic CAN would take 9). Balanced within the robot's own threshold
 #    (1 deg, its encoders' quantum: the default, not passed), a clean link, the DUT never silent.
-#    8 s: in the guest it settles below 1 deg after 1.3 s (0.8 s over a pty on the host) and then
+#    8 s: in the guest it settles below 1 deg after 1.2..1.5 s (0.8 s over a pty on the host), then
 #    holds a lean cycle of up to ~0.5 deg, judged over the second half (4..8 s).
 ip link add dev vcan4 type vcan && ip link set vcan4 mtu 72 && ip link set vcan4 up
 $S/hil-rig --plant two_wheeled_robot --plant-config $S/robot_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 \
