@@ -162,7 +162,9 @@ result "cart-pendulum closed loop (classic CAN, vcan3)" $r6
 #    message per frame (classic CAN would take 9). Balanced within the robot's own threshold
 #    (1 deg, its encoders' quantum: the default, not passed), a clean link, the DUT never silent.
 #    8 s: in the guest it settles below 1 deg after 1.2..1.5 s (0.8 s over a pty on the host), then
-#    holds a lean cycle of up to ~0.5 deg, judged over the second half (4..8 s).
+#    holds a lean cycle of up to ~0.5 deg, judged over the second half (4..8 s). Its plant is the
+#    costliest (~0.51 ms of each 1 ms cycle in the guest): fewer than 5 % skipped periods, or the
+#    plant ran slower than the firmware's clock (a robot that falls for that reason says so here).
 ip link add dev vcan4 type vcan && ip link set vcan4 mtu 72 && ip link set vcan4 up
 $S/hil-rig --plant two_wheeled_robot --plant-config $S/robot_qemu.toml --sensor-rate-hz 500 --telemetry-rate-hz 500 \
   --initial-angle-deg 5 $rt --link can --can-iface vcan4 --can-fd --can-bitrate 1000000 --can-data-bitrate 4000000 \
@@ -174,7 +176,7 @@ grep -E "CAN bus load|warn" $out/s7_rig.log
 [ $rc -eq 0 ] && $S/hil-can-check json $out/s7.json balance.threshold==1 balance.max_abs\>4.9 \
   balance.last_time_above_threshold_s\<3 balance.max_abs_window\<1 balance.plant_time_s\>=7.99 interrupted==0 \
   link.frames_bad==0 event_counts.dut_silent==0 dut_plant.refused==0 dut_latency.count\>600 can.fd==1 \
-  can.error_frames==0
+  can.error_frames==0 loop.skipped_periods\<400
 r7=$?
 [ $r7 -eq 0 ] || cat $out/s7_rig.log
 result "two-wheeled robot closed loop (CAN FD, vcan4)" $r7

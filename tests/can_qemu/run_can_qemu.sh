@@ -14,7 +14,7 @@ source_dir="$(cd "$here/../.." && pwd)"
 bin_dir=""
 work=""
 kernels="generic rt"
-icount_shift=3
+icount_shift=2
 while (($#)); do
   case "$1" in
     --bin-dir) bin_dir="$2"; shift 2 ;;
@@ -185,6 +185,10 @@ EOF
 # fall. With -icount the guest's time is its instruction count (2^shift ns per instruction) and,
 # with sleep=off, jumps ahead when every vCPU is idle: guest timing no longer depends on the
 # host's load, only on the work the guest does. "--icount off" gives the wall-clock behaviour.
+# shift=2 (4 ns per instruction, a 250 MIPS guest): the two-wheeled robot's plant (motor 2, its
+# stiff back-emf mode sub-stepped ~107 times per 1 ms step) takes ~0.51 ms of each 1 ms cycle
+# there; at shift=3 it took more than the cycle, the loop skipped half its periods and the robot
+# fell. The guest's virtual speed costs no wall time: the host runs the same instructions.
 # qemu 7.2 with -icount hangs bringing up a second CPU ("x86: Booting SMP configuration"), so an
 # icount guest has one vCPU (the rig's loop and the firmware then share it, as on a single-core
 # controller host).
