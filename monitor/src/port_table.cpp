@@ -65,10 +65,11 @@ std::string check_port(std::string_view what, const PortSample& p, bool actuator
   const bool known =
       actuator ? kind == link::PortKind::kPwmDuty
                : (kind == link::PortKind::kQuadratureCounts || kind == link::PortKind::kAdcCode ||
-                  kind == link::PortKind::kImuRegister);
+                  kind == link::PortKind::kImuRegister || kind == link::PortKind::kDigitalInputs);
   if (!known)
-    return fmt::format("{} '{}' kind {}: allowed {}", what, view(p.name), p.kind,
-                       actuator ? "4 (PWM duty)" : "1..3 (quadrature, ADC, IMU)");
+    return fmt::format(
+        "{} '{}' kind {}: allowed {}", what, view(p.name), p.kind,
+        actuator ? "4 (PWM duty)" : "1..3, 5 (quadrature, ADC, IMU, digital inputs)");
   if (p.sign != 1 && p.sign != -1)
     return fmt::format("{} '{}' sign {}: allowed -1 or 1", what, view(p.name), p.sign);
   if (!std::isfinite(p.scale) || p.scale == 0)
@@ -162,6 +163,8 @@ std::string_view code_unit(uint8_t kind) noexcept {
       return "lsb";
     case link::PortKind::kPwmDuty:
       return "1";
+    case link::PortKind::kDigitalInputs:
+      return "bits";
   }
   return "?";
 }

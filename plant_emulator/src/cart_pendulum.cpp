@@ -187,6 +187,7 @@ void CartPendulum::impact_cart(double side) noexcept {
   const double before = data_.x[kXDot];
   data_.x[kX] = side * model_->params.travel_limit_m;
   data_.x[kXDot] = -e * before;
+  data_.switches_touched |= side < 0 ? kCartNegativeStop : kCartPositiveStop;
   if (data_.pendulum_held == 0) {
     const double bc = model_->m * model_->d * std::cos(data_.x[kTheta]);
     // The rail's impulse on the cart also turns the pendulum (its pivot is stopped).
@@ -204,6 +205,7 @@ void CartPendulum::impact_pendulum(double side) noexcept {
   const double before = data_.x[kThetaDot];
   data_.x[kTheta] = side * model_->params.angle_limit_rad;
   data_.x[kThetaDot] = -e * before;
+  data_.switches_touched |= side < 0 ? kPendulumNegativeStop : kPendulumPositiveStop;
   if (model_->motor_drive && data_.cart_held == 0) {
     // The stop sits on the cart: its impulse is internal, the cart recoils and the horizontal
     // momentum is unchanged.
@@ -288,6 +290,18 @@ void CartPendulum::step(double dt_s) noexcept {
 void CartPendulum::convert_sensors() noexcept {
   data_.sensors[kPositionAdc] = model_->position_adc.convert(data_.position_noise, data_.x[kX]);
   data_.sensors[kAngleAdc] = model_->angle_adc.convert(data_.angle_noise, data_.x[kTheta]);
+  // A switch closes in a zone before its stop; an impact inside the step closes it too, so that a
+  // bounce shorter than a step is still seen.
+  const CartPendulumParams& p = model_->params;
+  std::uint32_t switches = data_.switches_touched;
+  if (data_.x[kX] <= -(p.travel_limit_m - p.cart_switch_zone_m)) switches |= kCartNegativeStop;
+  if (data_.x[kX] >= p.travel_limit_m - p.cart_switch_zone_m) switches |= kCartPositiveStop;
+  if (data_.x[kTheta] <= -(p.angle_limit_rad - p.pendulum_switch_zone_rad))
+    switches |= kPendulumNegativeStop;
+  if (data_.x[kTheta] >= p.angle_limit_rad - p.pendulum_switch_zone_rad)
+    switches |= kPendulumPositiveStop;
+  data_.sensors[kEndStopSwitches] = static_cast<std::int32_t>(switches);
+  data_.switches_touched = 0;
 }
 
 void CartPendulum::read_sensors(std::span<int32_t> counts) const noexcept {

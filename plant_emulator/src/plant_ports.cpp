@@ -65,14 +65,24 @@ PortTables<2, 1> rwp_ports(const RwpParams& p) {
   return t;
 }
 
-PortTables<2, 1> cart_pendulum_ports(const CartPendulumParams& p) {
-  PortTables<2, 1> t;
+PortTables<3, 1> cart_pendulum_ports(const CartPendulumParams& p) {
+  PortTables<3, 1> t;
   t.sensors[0] = adc_port("cart_position", "m", p.position_adc,
                           "x potentiometer; 0 = centre of the rail, positive = +x (the side "
                           "positive theta leans to); zero code rounded to a whole code");
   t.sensors[1] = adc_port("pendulum_angle", "rad", p.angle_adc,
                           "theta potentiometer; 0 = upright, positive = leaning towards +x; zero "
                           "code rounded to a whole code");
+  t.sensors[2] = {"end_stop_switches",
+                  PortKind::kDigitalInputs,
+                  4,
+                  "1",
+                  1.0,
+                  0,
+                  1,
+                  "limit switches, bit = 1 while closed: bit 0 cart at the -x end of the rail, bit "
+                  "1 at the +x end, bit 2 pendulum on its -theta stop, bit 3 on its +theta stop; "
+                  "closed within stops.*_switch_zone of a stop or after touching it in the step"};
   if (p.drive == CartPendulumParams::Drive::kServo) {
     t.actuators[0] = duty_port("cart_position_reference", "m", p.servo_reference_m_per_unit,
                                "servo drive: x_ref = sat(u, -1, 1) x servo_reference_m_per_unit; "

@@ -109,6 +109,19 @@ TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
   expect_clean_link(r);
 }
 
+// The same with the MPU6050 as it comes (datasheet noise, out-of-box biases, battery ADC noise):
+// the DUT sees what a real one would, and the corrected controller still holds.
+TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2WithANoisyBiasedImu) {
+  const json r = run_plant(
+      {"two_wheeled_robot", "two_wheeled_robot_motor2_noisy_imu.toml", "lqr", 5.0, 10.0, ""});
+  SCOPED_TRACE(r.dump(2));
+  const auto& b = r["balance"];
+  EXPECT_LT(b["max_abs"].get<double>(), 5.2);
+  EXPECT_LT(b["max_abs_window"].get<double>(), 1.0);
+  EXPECT_LT(r["plant_quantities"]["wheel_travel_m"]["max_abs"].get<double>(), 0.05);
+  expect_clean_link(r);
+}
+
 // A reproduced finding of the paper, not a failure: its own discrete PID on motor 2 falls
 // (docs/models.md "Why the motor-2 robot falls").
 TEST(PlantsInTheLoop, RobotWithThePapersControllerFallsOnMotor2AsTheAnalysisSays) {

@@ -360,14 +360,23 @@ TEST(ClosedLoopSim, RobotCorrectedLqrBalancesMotor2From5Degrees) {
 
 // The same catch with the MPU6050's datasheet noise (400 ug/sqrt(Hz), 0.005 (deg/s)/sqrt(Hz)) and
 // biases a sensor has out of the box (0.02 g on the forward axis, 1 deg/s on the pitch axis): the
-// filter's estimate is off by a fraction of a degree, and the robot leans on it and holds.
+// filter's estimate is off by a fraction of a degree, and the robot leans on it and holds. The
+// physical model's preset two_wheeled_robot_motor2_noisy_imu.toml has them (and battery ADC
+// noise); the paper-structure preset gets the same IMU lines here.
 TEST(ClosedLoopSim, RobotCorrectedLqrBalancesMotor2WithImuNoiseAndBias) {
-  for (const char* preset : kMotor2Presets) {
-    auto plant =
-        robot_preset_with(preset, {{"accel_noise_density_g_rtHz = 0.0",
-                                    "accel_noise_density_g_rtHz = 0.0004\naccel_bias_x_g = 0.02"},
-                                   {"gyro_noise_density_dps_rtHz = 0.0",
-                                    "gyro_noise_density_dps_rtHz = 0.005\ngyro_bias_y_dps = 1.0"}});
+  std::vector<std::pair<std::string, std::unique_ptr<plant::Plant>>> plants;
+  plants.emplace_back(
+      "two_wheeled_robot_motor2_noisy_imu.toml",
+      plant::make_plant("two_wheeled_robot", kPresets / "two_wheeled_robot_motor2_noisy_imu.toml"));
+  plants.emplace_back(
+      "two_wheeled_robot_paper_motor2.toml + the same IMU",
+      robot_preset_with("two_wheeled_robot_paper_motor2.toml",
+                        {{"accel_noise_density_g_rtHz = 0.0",
+                          "accel_noise_density_g_rtHz = 0.0004\naccel_bias_x_g = 0.02"},
+                         {"gyro_noise_density_dps_rtHz = 0.0",
+                          "gyro_noise_density_dps_rtHz = 0.005\ngyro_bias_y_dps = 1.0"}}));
+  for (auto& [name, plant] : plants) {
+    const char* preset = name.c_str();
     auto controller = plant::make_reference_controller(*plant);
     const double max_psi = run_from(*plant, *controller, kFiveDeg_rad, 10.0);
     const double final_psi = plant->state()[1], final_theta = plant->state()[0];

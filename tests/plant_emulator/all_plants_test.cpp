@@ -39,6 +39,7 @@ std::vector<PlantCase> cases() {
       {"cart_pendulum", "cart_pendulum_dc_motor.toml", {0.1, 0.2, 0.3, 0.5}, 0.1},
       {"two_wheeled_robot", "two_wheeled_robot.toml", {1.0, 0.3, 2.0, 1.0}, 0.2},
       {"two_wheeled_robot", "two_wheeled_robot_motor2.toml", {1.0, 0.3, 2.0, 1.0}, 0.2},
+      {"two_wheeled_robot", "two_wheeled_robot_motor2_noisy_imu.toml", {1.0, 0.3, 2.0, 1.0}, 0.2},
   };
 }
 

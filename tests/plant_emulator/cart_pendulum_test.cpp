@@ -99,6 +99,45 @@ TEST(CartPendulumStops, SlowImpactsComeToRestOnTheStop) {
   EXPECT_LT(plant.state()[CartPendulum::kTheta], p.angle_limit_rad);
 }
 
+// The limit switches (sensor channel end_stop_switches): closed in the zone before a stop, on
+// it, and for the one step in which a fast bounce touched it and left the zone again.
+int32_t switches(const CartPendulum& plant) {
+  std::array<int32_t, CartPendulum::kSensorCount> s{};
+  plant.read_sensors(s);
+  return s[CartPendulum::kEndStopSwitches];
+}
+
+TEST(CartPendulumStops, LimitSwitchesCloseNearTheStopsAndOnABounce) {
+  CartPendulumParams p;
+  p.gravity_m_s2 = 0.0;
+  p.rest_speed = 1e-9;
+  p.pendulum_restitution = 1.0;
+  CartPendulum plant{p};
+  plant.reset(std::array<double, 4>{0.0, 0.0, 0.1, 0.0});
+  EXPECT_EQ(switches(plant), 0);
+  // In each zone (just inside it), and just outside it.
+  const double zone_rad = p.pendulum_switch_zone_rad;
+  plant.reset(std::array<double, 4>{0.0, 0.0, -(p.angle_limit_rad - 0.9 * zone_rad), 0.0});
+  EXPECT_EQ(switches(plant), int32_t{CartPendulum::kPendulumNegativeStop});
+  plant.reset(std::array<double, 4>{0.0, 0.0, p.angle_limit_rad - 1.1 * zone_rad, 0.0});
+  EXPECT_EQ(switches(plant), 0);
+  plant.reset(std::array<double, 4>{p.travel_limit_m - 0.5 * p.cart_switch_zone_m, 0.0, 0.0, 0.0});
+  EXPECT_EQ(switches(plant), int32_t{CartPendulum::kCartPositiveStop});
+  plant.reset(std::array<double, 4>{-p.travel_limit_m, 0.0, 0.0, 0.0});
+  EXPECT_EQ(switches(plant), int32_t{CartPendulum::kCartNegativeStop});
+  // A fast elastic bounce off the +theta stop within one 10 ms step: before the step and after it
+  // the pendulum is outside the zone, yet the switch reports the touch for that step only.
+  const double v = 4.0, dt = 0.01;
+  plant.reset(std::array<double, 4>{0.0, 0.0, p.angle_limit_rad - 0.4 * v * dt, v});
+  EXPECT_EQ(switches(plant), 0);
+  plant.step(dt);
+  EXPECT_EQ(plant.impact_count(), 1U);
+  EXPECT_LT(plant.state()[CartPendulum::kTheta], p.angle_limit_rad - zone_rad);
+  EXPECT_EQ(switches(plant), int32_t{CartPendulum::kPendulumPositiveStop});
+  plant.step(dt);
+  EXPECT_EQ(switches(plant), 0);
+}
+
 TEST(CartPendulumServo, CartFollowsTheManufacturersPositionLoop) {
   // G(s) = 1 / (1 + 0.023 s + 0.00027 s^2): the unit-step response at t has a closed form.
   CartPendulumParams p;

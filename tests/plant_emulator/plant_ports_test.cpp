@@ -64,11 +64,18 @@ TEST(PlantPorts, RwpDutyPortIsTheBridgeDuty) {
 
 TEST(PlantPorts, CartPendulumAdcsGivePositionAndAngle) {
   for (const char* preset : {"cart_pendulum.toml", "cart_pendulum_dc_motor.toml"}) {
-    CartPendulum plant(load_cart_pendulum_params(kPresets / preset));
+    // The mapping code <-> value; the preset's ADC noise is taken out (it is tested in
+    // parts_test.cpp).
+    CartPendulumParams params = load_cart_pendulum_params(kPresets / preset);
+    params.position_adc.noise_std = 0.0;
+    params.angle_adc.noise_std = 0.0;
+    CartPendulum plant(params);
     const auto ports = plant.sensor_ports();
-    ASSERT_EQ(ports.size(), 2U);
+    ASSERT_EQ(ports.size(), 3U);
     EXPECT_EQ(ports[0].kind, link::PortKind::kAdcCode);
     EXPECT_EQ(ports[0].width_bits, 12);
+    EXPECT_EQ(ports[2].kind, link::PortKind::kDigitalInputs);  // the limit switches
+    EXPECT_EQ(ports[2].width_bits, 4);
     for (const double x : {0.0, 0.1234, -0.2}) {
       for (const double theta : {0.0, 0.05, -0.3}) {
         plant.reset(std::array<double, 4>{x, 0.0, theta, 0.0});

@@ -30,6 +30,8 @@ std::string kind_name(link::PortKind k) {
       return "imu_register";
     case link::PortKind::kPwmDuty:
       return "pwm_duty";
+    case link::PortKind::kDigitalInputs:
+      return "digital_inputs";
   }
   return "?";
 }

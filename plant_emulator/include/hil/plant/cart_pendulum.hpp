@@ -45,7 +45,7 @@ struct CartPendulumModel {
   HBridgeModel hbridge;
   PotentiometerAdcModel position_adc;
   PotentiometerAdcModel angle_adc;
-  PortTables<2, 1> ports;  // the declared sensor and actuator ports (plant_ports.hpp)
+  PortTables<3, 1> ports;  // the declared sensor and actuator ports (plant_ports.hpp)
 };
 
 // The cart-pendulum's mutable part, all that a snapshot holds.
@@ -55,7 +55,8 @@ struct CartPendulumData {
   double servo_reference = 0.0;  // sat(u), servo drive
   GaussianNoise position_noise;  // the ADCs' noise generators
   GaussianNoise angle_noise;
-  std::array<std::int32_t, 2> sensors{};  // converted at the end of the last step
+  std::array<std::int32_t, 3> sensors{};  // converted at the end of the last step
+  std::uint32_t switches_touched = 0;     // limit switches an impact closed during this step
   int cart_held = 0;
   int pendulum_held = 0;
   std::uint64_t impacts = 0;
@@ -69,7 +70,13 @@ class CartPendulum final : public Plant {
   // whose inductance is > 0).
   static constexpr std::size_t kX = 0, kXDot = 1, kTheta = 2, kThetaDot = 3, kCurrent = 4;
   static constexpr std::size_t kMaxStateSize = 5;
-  static constexpr std::size_t kPositionAdc = 0, kAngleAdc = 1;  // sensor channels
+  // Sensor channels: the potentiometers' ADC codes and the limit switches' bit field.
+  static constexpr std::size_t kPositionAdc = 0, kAngleAdc = 1, kEndStopSwitches = 2;
+  static constexpr std::size_t kSensorCount = 3;
+  // Bits of kEndStopSwitches: the cart at the -x / +x end of the rail, the pendulum on its
+  // -theta / +theta stop.
+  static constexpr std::uint32_t kCartNegativeStop = 1u << 0, kCartPositiveStop = 1u << 1,
+                                 kPendulumNegativeStop = 1u << 2, kPendulumPositiveStop = 1u << 3;
   using State = Eigen::Matrix<double, 5, 1>;
 
   // Throws std::invalid_argument if a parameter is out of range (validate_cart_pendulum_params).
@@ -84,7 +91,7 @@ class CartPendulum final : public Plant {
     return model_->ports.actuators;
   }
   std::size_t actuator_count() const noexcept override { return 1; }
-  std::size_t sensor_count() const noexcept override { return 2; }
+  std::size_t sensor_count() const noexcept override { return kSensorCount; }
   // RT-safe. Servo: duty[0] is the position reference in [-1, 1]; DC motor: the H-bridge duty.
   void set_actuators(std::span<const double> duty) noexcept override;
   // RT-safe, allocation-free. RK4 with impacts located inside the step; converts the sensors.

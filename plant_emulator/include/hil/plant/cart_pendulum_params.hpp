@@ -41,6 +41,10 @@ struct CartPendulumParams {
   // An impact slower than this (rad/s for the pendulum, m/s for the cart) leaves the body resting
   // against the stop instead of bouncing (no Zeno chatter).
   double rest_speed = 1e-3;
+  // The limit switches at the stops (sensor channel end_stop_switches): a switch is closed while
+  // its body is within this distance of the stop, or touched it during the plant step.
+  double cart_switch_zone_m = 0.002;
+  double pendulum_switch_zone_rad = 0.00872664625997164788;  // 0.5 deg
 
   PotentiometerAdcParams position_adc{12, -0.3, 0.3, 0.0, 11};  // x, m
   PotentiometerAdcParams angle_adc{12, -0.6, 0.6, 0.0, 12};     // theta, rad

@@ -20,7 +20,7 @@ struct PortTables {
 
 // Throw std::invalid_argument for parameters the parts reject (the plants validate first).
 PortTables<2, 1> rwp_ports(const RwpParams& p);
-PortTables<2, 1> cart_pendulum_ports(const CartPendulumParams& p);
+PortTables<3, 1> cart_pendulum_ports(const CartPendulumParams& p);
 PortTables<9, 2> two_wheeled_robot_ports(const TwoWheeledRobotParams& p);
 
 }  // namespace hil::plant

@@ -24,6 +24,7 @@ enum class PortKind : uint8_t {
   kAdcCode = 2,           // unsigned ADC code, 0 .. 2^width_bits - 1
   kImuRegister = 3,       // signed 16-bit IMU output register
   kPwmDuty = 4,           // actuator: duty in Q15, -32767 .. 32767 (= -1 .. 1)
+  kDigitalInputs = 5,     // bit field, bit i = 1 while digital input i is active (limit switches)
 };
 
 // physical value [unit] = sign * (code - zero_code) * scale
