@@ -27,7 +27,8 @@ void run_plant(benchmark::State& state, Plant& plant, const std::vector<double>&
   plant.reset(x0);
   std::array<int32_t, 16> sensors{};
   const std::span<int32_t> s(sensors.data(), plant.sensor_count());
-  const std::array<double, 1> duty{0.05};
+  const std::array<double, 2> both{0.05, 0.05};  // the robot's two motors take the same duty
+  const std::span<const double> duty(both.data(), plant.actuator_count());
   int k = 0;
   for (auto _ : state) {
     if (++k == kResetEvery) {
@@ -146,8 +147,10 @@ void BM_Hand_cart_pendulum(benchmark::State& state) {
   const double mgd = m * p.gravity_m_s2 * d;
   const double xref = 0.05 * p.servo_reference_m_per_unit;
   const double per_x = 4095 / 0.6, per_th = 4095 / 1.2;
+  const double zone_x = p.travel_limit_m - p.cart_switch_zone_m;
+  const double zone_th = p.angle_limit_rad - p.pendulum_switch_zone_rad;
   double x[4] = {0, 0, 0.01, 0};
-  std::int32_t codes[2];
+  std::int32_t codes[3];
   int k = 0;
   const auto f = [&](const double(&s)[4], double(&dx)[4]) {
     const double xdd = (xref - s[0] - p.servo_a1_s * s[1]) / p.servo_a2_s2;
@@ -168,35 +171,47 @@ void BM_Hand_cart_pendulum(benchmark::State& state) {
     if (std::abs(x[0]) > p.travel_limit_m || std::abs(x[2]) > p.angle_limit_rad) x[2] = 0.01;
     codes[0] = adc_code(x[0], -0.3, per_x, 4095);
     codes[1] = adc_code(x[2], -0.6, per_th, 4095);
+    codes[2] = (x[0] <= -zone_x ? 1 : 0) | (x[0] >= zone_x ? 2 : 0) | (x[2] <= -zone_th ? 4 : 0) |
+               (x[2] >= zone_th ? 8 : 0);
     benchmark::DoNotOptimize(codes);
   }
 }
 
 void BM_Hand_two_wheeled_robot(benchmark::State& state) {
   const hil::plant::TwoWheeledRobotParams p;
-  const double r = p.wheel_radius_m;
+  const double r = p.wheel_radius_m, w = p.track_width_m, L = p.com_height_m;
   const double a = (p.body_mass_kg + 2 * p.wheel_mass_kg) * r * r + 2 * p.wheel_inertia_kgm2;
-  const double b = p.body_mass_kg * r * p.com_height_m, c = p.body_inertia_kgm2;
-  const double mgl = p.body_mass_kg * p.gravity_m_s2 * p.com_height_m;
-  const double v = 0.05 * p.hbridge.supply_V;
+  const double b = p.body_mass_kg * r * L, c = p.body_inertia_kgm2;
+  const double mgl = p.body_mass_kg * p.gravity_m_s2 * L;
+  const double y0 = p.wheel_mass_kg * w * w / 2 + p.wheel_inertia_kgm2 * w * w / (2 * r * r) +
+                    p.wheel_inertia_kgm2 + p.body_yaw_inertia_kgm2;
+  const double ky = p.body_mass_kg * L * L + p.body_roll_inertia_kgm2 - p.body_yaw_inertia_kgm2;
+  const double g = w / (2 * r);
+  const double v_left = 0.05 * p.hbridge.supply_V, v_right = v_left;
   const double n = p.motor.gear_ratio;
   const double cpr = 360 / (2 * std::numbers::pi);
   const double acc_lsb = 16384 / 9.80665, gyro_lsb = 131 * 180 / std::numbers::pi;
-  double x[4] = {0, 0.01, 0, 0};
+  // [theta, psi, theta_dot, psi_dot, yaw, yaw_rate]
+  double x[6] = {0, 0.01, 0, 0, 0, 0};
   std::int32_t s[9];
   double t = 0, next_sample = 0;
   int k = 0;
-  const auto f = [&](const double(&q)[4], double(&d)[4]) {
-    const double wm = q[2] + q[3];
-    const double i = (v - n * p.motor.back_emf_V_s * wm) / p.motor.resistance_ohm;
-    const double tau = 2 * n * p.motor.torque_constant_Nm_A * i;
+  const auto f = [&](const double(&q)[6], double(&d)[6]) {
+    const double wl = q[2] - g * q[5] + q[3], wr = q[2] + g * q[5] + q[3];
+    const double kt = n * p.motor.torque_constant_Nm_A, ke = n * p.motor.back_emf_V_s;
+    const double tl = kt * (v_left - ke * wl) / p.motor.resistance_ohm;
+    const double tr = kt * (v_right - ke * wr) / p.motor.resistance_ohm;
+    const double tau = tl + tr;
     const double sn = std::sin(q[1]), cs = std::cos(q[1]);
-    const double r1 = tau - b * sn * q[3] * q[3], r2 = mgl * sn + tau, bc = b * cs;
+    const double r1 = tau - b * sn * q[3] * q[3], r2 = mgl * sn + ky * sn * cs * q[5] * q[5] + tau;
+    const double bc = b * cs;
     const double det = a * c - bc * bc;
     d[0] = q[2];
     d[1] = q[3];
     d[2] = (c * r1 + bc * r2) / det;
     d[3] = (bc * r1 + a * r2) / det;
+    d[4] = q[5];
+    d[5] = (g * (tr - tl) - 2 * ky * sn * cs * q[3] * q[5]) / (y0 + ky * sn * sn);
   };
   const auto reg = [](double value, double lsb) {
     const double cnt = std::round(value * lsb);
@@ -205,26 +220,29 @@ void BM_Hand_two_wheeled_robot(benchmark::State& state) {
   for (auto _ : state) {
     if (++k == kResetEvery) {
       k = 0;
-      x[0] = x[2] = x[3] = 0;
+      x[0] = x[2] = x[3] = x[4] = x[5] = 0;
       x[1] = 0.01;
       t = next_sample = 0;
     }
-    rk4<4>(x, kDt, f);
+    rk4<6>(x, kDt, f);
     t += kDt;
-    s[0] = s[1] = wrap_counts(x[0] + x[1], cpr);
+    s[0] = wrap_counts(x[0] - g * x[4] + x[1], cpr);
+    s[1] = wrap_counts(x[0] + g * x[4] + x[1], cpr);
     // The IMU holds its registers between samples (1 kHz): the specific force is evaluated only
     // at a sample instant, as the plant does.
     if (t >= next_sample) {
-      double d[4];
+      double d[6];
       f(x, d);
       const double sn = std::sin(x[1]), cs = std::cos(x[1]), l = p.imu_distance_m;
-      const double fx = r * d[2] - l * (d[3] * cs - x[3] * x[3] * sn);
+      const double fx = r * d[2] - l * (d[3] * cs - x[3] * x[3] * sn) + x[5] * x[5] * l * sn;
+      const double fy = r * x[2] * x[5] + l * (-d[5] * sn - 2 * x[5] * x[3] * cs);
       const double fz = -l * (d[3] * sn + x[3] * x[3] * cs) + p.gravity_m_s2;
       s[2] = reg(fx * cs + fz * sn, acc_lsb);
-      s[3] = 0;
+      s[3] = reg(fy, acc_lsb);
       s[4] = reg(-fx * sn + fz * cs, acc_lsb);
-      s[5] = s[7] = 0;
+      s[5] = reg(x[5] * sn, gyro_lsb);
       s[6] = reg(-x[3], gyro_lsb);
+      s[7] = reg(x[5] * cs, gyro_lsb);
       next_sample = (std::floor(t * 1000.0) + 1) / 1000.0;
     }
     s[8] = adc_code(p.hbridge.supply_V, 0.0, 1023 / 10.0, 1023);

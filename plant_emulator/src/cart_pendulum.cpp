@@ -39,6 +39,8 @@ CartPendulumModel::CartPendulumModel(const CartPendulumParams& p)
       hbridge(p.hbridge),
       position_adc(p.position_adc),
       angle_adc(p.angle_adc),
+      cart_switch_at_m(p.travel_limit_m - p.cart_switch_zone_m),
+      pendulum_switch_at_rad(p.angle_limit_rad - p.pendulum_switch_zone_rad),
       ports(cart_pendulum_ports(p)) {}
 
 CartPendulum::CartPendulum(const CartPendulumParams& params)
@@ -292,14 +294,12 @@ void CartPendulum::convert_sensors() noexcept {
   data_.sensors[kAngleAdc] = model_->angle_adc.convert(data_.angle_noise, data_.x[kTheta]);
   // A switch closes in a zone before its stop; an impact inside the step closes it too, so that a
   // bounce shorter than a step is still seen.
-  const CartPendulumParams& p = model_->params;
   std::uint32_t switches = data_.switches_touched;
-  if (data_.x[kX] <= -(p.travel_limit_m - p.cart_switch_zone_m)) switches |= kCartNegativeStop;
-  if (data_.x[kX] >= p.travel_limit_m - p.cart_switch_zone_m) switches |= kCartPositiveStop;
-  if (data_.x[kTheta] <= -(p.angle_limit_rad - p.pendulum_switch_zone_rad))
-    switches |= kPendulumNegativeStop;
-  if (data_.x[kTheta] >= p.angle_limit_rad - p.pendulum_switch_zone_rad)
-    switches |= kPendulumPositiveStop;
+  const double x = data_.x[kX], theta = data_.x[kTheta];
+  if (x <= -model_->cart_switch_at_m) switches |= kCartNegativeStop;
+  if (x >= model_->cart_switch_at_m) switches |= kCartPositiveStop;
+  if (theta <= -model_->pendulum_switch_at_rad) switches |= kPendulumNegativeStop;
+  if (theta >= model_->pendulum_switch_at_rad) switches |= kPendulumPositiveStop;
   data_.sensors[kEndStopSwitches] = static_cast<std::int32_t>(switches);
   data_.switches_touched = 0;
 }

@@ -45,6 +45,7 @@ struct CartPendulumModel {
   HBridgeModel hbridge;
   PotentiometerAdcModel position_adc;
   PotentiometerAdcModel angle_adc;
+  double cart_switch_at_m, pendulum_switch_at_rad;  // |x|, |theta| at which a limit switch closes
   PortTables<3, 1> ports;  // the declared sensor and actuator ports (plant_ports.hpp)
 };
 
