@@ -65,6 +65,7 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
                  },
              });
   if (a == nullptr) return;
+  dut_heard_ = true;
   if (dut_refused_) {
     ++results_.refused_actuator_frames;  // neither applied nor counted as the DUT being alive
     return;
@@ -134,7 +135,8 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
     emit(RigEventKind::kPlantStarted, now);
   }
 
-  // Before the plant starts, the rig still sends sensor frames (the DUT sees a frozen plant).
+  // Before the plant starts, the rig still sends sensor frames (the DUT sees a frozen plant; at
+  // most every unheard_sensor_period_ns until the DUT is first heard: sensor_task).
   bool step = results_.plant_started;
   if (cfg_.max_plant_steps > 0 && results_.plant_steps >= cfg_.max_plant_steps) step = false;
   plant_.set_actuators(std::span<const double>(duty_.data(), plant_.actuator_count()));
@@ -166,6 +168,12 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
 
 void RigLoop::sensor_task(const rt::CycleInfo&) noexcept {
   const int64_t now = clock_.now_ns();
+  if (!dut_heard_ && !results_.plant_started) {
+    if (last_unheard_sensor_ns_ >= 0 &&
+        now - last_unheard_sensor_ns_ < cfg_.unheard_sensor_period_ns)
+      return;
+    last_unheard_sensor_ns_ = now;
+  }
   link::SensorFrame s;
   s.seq = sensor_seq_++;
   s.rig_time_ns = now;
@@ -196,6 +204,7 @@ void RigLoop::on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) no
     return;
   }
   ++results_.heartbeats_received;
+  dut_heard_ = true;
   const PeerUptimeTracker::Verdict v = peers_.on_heartbeat(hb.uptime_ms, rx_time_ns);
   if (v.restarted) {
     emit(RigEventKind::kDutRestarted, rx_time_ns, pack_value(v.expected_ms, v.uptime_ms));

@@ -223,4 +223,29 @@ TEST(ClosedLoop, DutForThisPlantIsAcceptedAndDeclaresTheSamePortTable) {
   EXPECT_EQ(r["dut_plant"]["refused_actuator_frames"].get<uint64_t>(), 0u);
 }
 
+// A DUT that opens its port but reads nothing for 1.5 s (a slow start-up) while --wait-for-dut
+// holds the plant: the rig sends a sensor frame only every 100 ms until it hears the DUT, so no
+// backlog piles up in the pty (before: 1.5 s x 1 kHz of frames, tx_dropped and a jump of
+// hundreds of frames in the DUT's first read), and the run is clean.
+TEST(ClosedLoop, ALateReadingDutFindsNoBacklogOfStaleFrames) {
+  const std::string dir = hil::test::make_temp_dir();
+  Process rig(
+      {HIL_RIG, "--rig-name", unique_rig_name("late"), "--link", "pty", "--dut-cmd",
+       "exec 3<>{tty}; sleep 1.5; exec " + std::string(HIL_FW) + " --device {tty}", "--duration",
+       "2", "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
+      dir + "/rig.log");
+  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  const json r = load_json(dir + "/rig.json");
+  SCOPED_TRACE(r.dump(2));
+  EXPECT_EQ(r["link"]["tx_dropped"].get<uint64_t>(), 0u);
+  // The DUT's first answer may name the one frame that waited for it (< 100 ms old); no more.
+  EXPECT_LE(r["dut_latency"]["stale_answers"].get<uint64_t>(), 1u);
+  EXPECT_TRUE(events_of(r, "dut_wait_timed_out").empty());
+  // 2 s of plant at 1 kHz after the wait, plus ~15 frames while the DUT was unheard.
+  const auto sent = r["dut_latency"]["sensor_frames_sent"].get<uint64_t>();
+  EXPECT_LT(sent, 2000u + 100u);
+  EXPECT_GT(sent, 1900u);
+  EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
+}
+
 }  // namespace

@@ -196,9 +196,10 @@ TEST(RigLoop, PlantHoldsUntilTheFirstActuatorFrameWhileSensorFramesGoOut) {
   EXPECT_EQ(rig->plant.steps(), 0u);
   EXPECT_EQ(rig->loop.results().plant_steps, 0u);
   EXPECT_TRUE(rig->take_events().empty());
-  // Sensor frames at cycles 0, 10, 20 show the frozen plant.
+  // The frozen plant's sensor frame at cycle 0; nothing heard from the DUT yet, so the next
+  // would be 100 ms later (UnheardDut... below).
   const auto sensors = rig->link.sent_of_type<SensorFrame>();
-  ASSERT_EQ(sensors.size(), 3u);
+  ASSERT_EQ(sensors.size(), 1u);
   for (const auto& [time_ns, s] : sensors) EXPECT_EQ(s.counts[0], 0);
 
   rig->run_to(30);
@@ -522,6 +523,29 @@ TEST(RigLoop, DutDeclaringNoPlantIsAccepted) {
   EXPECT_EQ(rig->loop.results().refused_actuator_frames, 0u);
   EXPECT_EQ(rig->loop.results().actuator_frames, 1u);
   EXPECT_EQ(rig->loop.results().heartbeats_received, 1u);
+}
+
+// While the plant waits for a DUT that has not said anything yet, sensor frames go out every
+// 100 ms instead of every 1 ms: a DUT that opens its port late (or is slow to start) does not
+// find seconds of stale frames queued (issue 13: a 645-frame jump and tx_dropped were seen). From
+// the DUT's first heartbeat on, full rate, while the plant still waits for its first answer.
+TEST(RigLoop, UnheardDutGetsASensorFrameEvery100msAndFullRateFromItsFirstHeartbeat) {
+  RigLoopConfig cfg;  // wait_for_dut 2 s, sensor frames every 10 cycles (1 kHz)
+  auto rig = make_rig(cfg);
+  rig->run_to(2999);
+  const auto waiting = rig->link.sent_of_type<SensorFrame>();
+  ASSERT_EQ(waiting.size(), 3u);  // cycles 0, 1000, 2000
+  EXPECT_EQ(waiting[1].first - waiting[0].first, 100'000'000);
+  EXPECT_EQ(waiting[2].first - waiting[1].first, 100'000'000);
+  rig->link.deliver_at(LoopRig::time_of(3000) - 1'000,
+                       dut_heartbeat(hil::link::PlantId::kUndeclared, 0));
+  rig->run_to(3100);
+  EXPECT_EQ(rig->link.sent_of_type<SensorFrame>().size(), 3u + 11u);  // 3000, 3010, .., 3100
+  EXPECT_FALSE(rig->loop.plant_started());
+  EXPECT_EQ(rig->plant.steps(), 0u);
+  // The DUT going silent later does not throttle again: only an unheard DUT is.
+  rig->run_to(4100);
+  EXPECT_EQ(rig->link.sent_of_type<SensorFrame>().size(), 3u + 111u);
 }
 
 }  // namespace

@@ -40,6 +40,11 @@ struct RigLoopConfig {
   int64_t wait_for_dut_ns =
       2'000'000'000;                  // hold the plant until the DUT first answers (0 = don't)
   bool zero_duty_when_silent = true;  // a silent DUT's PWM output drops to 0 (else: hold)
+  // While the plant is held and nothing at all has been heard from the DUT (no frame, no
+  // heartbeat), a sensor frame at most this often: a DUT that opens its port late then finds at
+  // most one queued frame of the frozen plant, not seconds of them (docs/protocol.md 9). Full rate
+  // from the first thing the DUT sends.
+  int64_t unheard_sensor_period_ns = 100'000'000;
   // What the run is judged on, from the plant's registry entry (PlantEntry::judged):
   // |judged(plant)| against judged_threshold, both in the quantity's unit (rad for the angle from
   // upright). nullptr: not judged (the figures stay 0 and -1).
@@ -165,6 +170,8 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   int64_t last_actuator_ns_ = 0;
   int64_t last_dut_latency_ns_ = -1;
   bool dut_alive_ = false;
+  bool dut_heard_ = false;  // any frame or heartbeat from the DUT so far
+  int64_t last_unheard_sensor_ns_ = -1;
   bool dut_refused_ = false;  // the DUT's last heartbeat declared another plant
   // Looped-back link: one kLinkLoopedBack per episode (again after this long without one).
   static constexpr int64_t kLoopedBackEpisodeNs = 1'000'000'000;
