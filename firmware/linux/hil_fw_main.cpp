@@ -382,13 +382,10 @@ int run(const Options& opt, hil::rt::StopSignals& stop) {
 void add_options(CLI::App& app, Options& opt) {
   app.footer(hil::rt::exit_code_table());
   app.option_defaults()->always_capture_default();
-  const std::vector<std::string> plants(hil::plant::plant_names().begin(),
-                                        hil::plant::plant_names().end());
   app.add_option("--plant", opt.plant, "plant whose reference controller runs (default rwp)")
-      ->check(CLI::IsMember(plants));
+      ->check(CLI::IsMember(hil::plant::plant_choices()));
   app.add_option("--controller", opt.controller, hil::plant::describe_controllers())
-      ->check(CLI::IsMember(std::vector<std::string>(hil::plant::controller_names().begin(),
-                                                     hil::plant::controller_names().end())));
+      ->check(CLI::IsMember(hil::plant::controller_choices()));
   app.add_option("--plant-config", opt.plant_config,
                  "plant TOML the controller is configured from (default "
                  "config/plants/<plant>.toml)");

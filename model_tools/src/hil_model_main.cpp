@@ -78,7 +78,7 @@ std::string poly_text(const std::vector<double>& c, const char* var) {
   return out.str();
 }
 
-std::string plant_choices() {
+std::string plant_choices_text() {
   std::string s;
   for (const auto name : hil::plant::plant_names())
     s += (s.empty() ? "" : " | ") + std::string(name);
@@ -86,10 +86,8 @@ std::string plant_choices() {
 }
 
 void add_plant_options(CLI::App* app, PlantSource& p) {
-  std::vector<std::string> names(hil::plant::plant_names().begin(),
-                                 hil::plant::plant_names().end());
-  app->add_option("--plant", p.plant, "plant name: " + plant_choices())
-      ->check(CLI::IsMember(names));
+  app->add_option("--plant", p.plant, "plant name: " + plant_choices_text())
+      ->check(CLI::IsMember(hil::plant::plant_choices()));
   app->add_option("--plant-config", p.preset, "TOML preset of the plant (as hil-rig's)");
   // The old spelling: still accepted, with a note (hidden from --help).
   app->add_option_function<std::string>(
@@ -369,8 +367,7 @@ CLI::App* add_sim_command(CLI::App& app, SimArgs& a, bool& as_json) {
   sim->add_option("--control-period", a.control_period_s, "controller period, s (default: its own)")
       ->check(hil::rt::finite_range(0, 10, "seconds"));
   sim->add_option("--controller", a.controller, hil::plant::describe_controllers())
-      ->check(CLI::IsMember(std::vector<std::string>(hil::plant::controller_names().begin(),
-                                                     hil::plant::controller_names().end())));
+      ->check(CLI::IsMember(hil::plant::controller_choices()));
   sim->add_option("--csv", a.csv_path, "write the trajectory here");
   sim->add_option("--csv-every", a.sim_options.csv_decimation, "one row every N plant steps")
       ->check(CLI::PositiveNumber);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hil/rt/angle.hpp"
+
 namespace hil::monitor {
 
 void RigStatistics::add(const TelemetrySample& s, int64_t receive_time_ns) noexcept {
@@ -28,7 +30,7 @@ void RigStatistics::add(const TelemetrySample& s, int64_t receive_time_ns) noexc
   ++window_samples_;
   if (s.state_count > judged_state_) {
     // Wrapped, as the rig judges it: a pendulum that went round is upright again.
-    const double angle = std::abs(std::remainder(s.state[judged_state_], 2.0 * std::numbers::pi));
+    const double angle = std::abs(rt::wrap_angle_rad(s.state[judged_state_]));
     window_max_abs_angle_rad_ =
         window_has_angle_ ? std::max(window_max_abs_angle_rad_, angle) : angle;
     window_has_angle_ = true;

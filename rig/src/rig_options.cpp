@@ -119,9 +119,7 @@ void add_overrun_policy_option(CLI::App& app, rt::OverrunPolicy& target,
 void add_rig_options(CLI::App& app, RigOptions& o) {
   app.option_defaults()->always_capture_default();
   app.add_option("--rig-name", o.rig_name, "name of this rig on the DDS domain");
-  std::vector<std::string> plants;
-  for (const auto name : plant::plant_names()) plants.emplace_back(name);
-  app.add_option("--plant", o.plant, "plant model")->check(CLI::IsMember(plants));
+  app.add_option("--plant", o.plant, "plant model")->check(CLI::IsMember(plant::plant_choices()));
   app.add_option("--plant-config", o.plant_config,
                  "plant TOML (default config/plants/<plant>.toml)")
       ->check(CLI::ExistingFile);

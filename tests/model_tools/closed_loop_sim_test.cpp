@@ -22,6 +22,7 @@
 #include "hil/link/frames.hpp"
 #include "hil/model/closed_loop_sim.hpp"
 #include "hil/plant/registry.hpp"
+#include "hil/rt/angle.hpp"
 
 namespace hil::model {
 namespace {
@@ -61,7 +62,7 @@ TEST(ClosedLoopSim, RwpSwingUpFromHangingIsUprightWithin15SecondsAndStays) {
   while (std::getline(rows, line)) {
     const double t = std::stod(line);
     const double theta = std::stod(line.substr(line.find(',') + 1));
-    const double wrapped = std::remainder(theta, 2.0 * 3.141592653589793);
+    const double wrapped = rt::wrap_angle_rad(theta);
     if (std::abs(wrapped) > 0.5 * 0.017453292519943295) last_above_s = t;
   }
   std::printf("rwp swing-up from hanging: last above 0.5 deg at %.3f s, final %.5f rad\n",
@@ -399,12 +400,8 @@ TEST(RobotMotor2Cause, AtThePapers6VNoControllerCatches5DegreesOnThePaperModel) 
   const auto max_psi = [](double limit_V, double psi0_rad) {
     auto plant =
         plant::make_plant("two_wheeled_robot", kPresets / "two_wheeled_robot_paper_motor2.toml");
-    const auto& ports = plant->sensor_ports();
-    fw::RobotLqrControllerConfig c;
+    fw::RobotLqrControllerConfig c = plant::robot_lqr_controller_config(*plant);
     c.max_voltage_V = limit_V;
-    c.wheel_rad_per_count = ports[0].scale;
-    c.filter.gyro_lsb_per_dps = 1.0 / (ports[6].scale * 180.0 / 3.141592653589793);
-    c.battery_V_at_full = ports[8].scale * 1023.0;
     fw::RobotLqrController lqr(c);
     return run_from(*plant, lqr, psi0_rad, 5.0);
   };

@@ -19,6 +19,7 @@
 #include "hil/plant/rwp_config.hpp"
 #include "hil/plant/two_wheeled_robot.hpp"
 #include "hil/plant/two_wheeled_robot_config.hpp"
+#include "hil/rt/angle.hpp"
 #include "hil/rt/config_error.hpp"
 
 namespace hil::plant {
@@ -80,9 +81,7 @@ std::unique_ptr<fw::Controller> rwp_swing_up_controller(const Plant& plant, doub
 }
 // theta wrapped to [-pi, pi): a pendulum that fell and came round is upright again.
 double rwp_angle_rad(const Plant& plant) noexcept {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  const double theta = plant.state()[ReactionWheelPendulum::kTheta];
-  return theta - kTwoPi * std::floor((theta + std::numbers::pi) / kTwoPi);
+  return rt::wrap_angle_rad(plant.state()[ReactionWheelPendulum::kTheta]);
 }
 
 // --- cart_pendulum -----------------------------------------------------------------------------
@@ -133,14 +132,7 @@ std::unique_ptr<fw::Controller> robot_paper_controller(const Plant& plant, doubl
 }
 // The corrected controller: discrete LQR on the filter, the gyro and the wheel encoders.
 std::unique_ptr<fw::Controller> robot_lqr_controller(const Plant& plant, double period_s) {
-  const auto& p = as<TwoWheeledRobot>(plant);
-  fw::RobotLqrControllerConfig c;
-  set_imu_and_battery(c, p);
-  if (period_s > 0.0) c.sample_time_s = period_s;
-  c.wheel_rad_per_count = p.sensor_ports()[TwoWheeledRobot::kLeftEncoder].scale;
-  c.left_wheel_port = TwoWheeledRobot::kLeftEncoder;
-  c.right_wheel_port = TwoWheeledRobot::kRightEncoder;
-  return std::make_unique<fw::RobotLqrController>(c);
+  return std::make_unique<fw::RobotLqrController>(robot_lqr_controller_config(plant, period_s));
 }
 // The wheels' travel over the floor: theta r.
 double robot_wheel_travel_m(const Plant& plant) noexcept {
@@ -254,6 +246,26 @@ std::span<const std::string_view> plant_names() noexcept {
 
 std::span<const std::string_view> controller_names() noexcept {
   return kControllerNames;
+}
+
+fw::RobotLqrControllerConfig robot_lqr_controller_config(const Plant& plant,
+                                                         double control_period_s) {
+  const auto& p = as<TwoWheeledRobot>(plant);
+  fw::RobotLqrControllerConfig c;
+  set_imu_and_battery(c, p);
+  if (control_period_s > 0.0) c.sample_time_s = control_period_s;
+  c.wheel_rad_per_count = p.sensor_ports()[TwoWheeledRobot::kLeftEncoder].scale;
+  c.left_wheel_port = TwoWheeledRobot::kLeftEncoder;
+  c.right_wheel_port = TwoWheeledRobot::kRightEncoder;
+  return c;
+}
+
+std::vector<std::string> plant_choices() {
+  return {kNames.begin(), kNames.end()};
+}
+
+std::vector<std::string> controller_choices() {
+  return {kControllerNames.begin(), kControllerNames.end()};
 }
 
 std::string describe_controllers() {

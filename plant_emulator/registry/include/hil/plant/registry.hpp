@@ -11,8 +11,10 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "hil/fw/controller.hpp"
+#include "hil/fw/robot_lqr_controller.hpp"
 #include "hil/link/ports.hpp"
 #include "hil/plant/config_error.hpp"
 #include "hil/plant/plant.hpp"
@@ -78,10 +80,19 @@ const ControllerEntry& find_controller(const PlantEntry& entry, std::string_view
 std::unique_ptr<fw::Controller> make_reference_controller(const Plant& plant,
                                                           double control_period_s = 0.0,
                                                           std::string_view controller = {});
+// The robot's corrected controller's configuration as `lqr` builds it from this robot's ports and
+// parameters (control_period_s 0: its own 10 ms), for a caller that changes one setting (e.g. the
+// voltage limit). Throws std::invalid_argument if plant is not a two_wheeled_robot.
+fw::RobotLqrControllerConfig robot_lqr_controller_config(const Plant& plant,
+                                                         double control_period_s = 0.0);
 // Every controller name of every plant, for CLI choices ("lqr", "paper", ...; no repeats).
 std::span<const std::string_view> controller_names() noexcept;
 // The --controller help text: each plant's controllers, the default first, with their summaries.
 std::string describe_controllers();
+// plant_names() and controller_names() as owning strings: the --plant and --controller choices
+// of every tool (CLI::IsMember takes owning strings), built in one place.
+std::vector<std::string> plant_choices();
+std::vector<std::string> controller_choices();
 
 // find_plant(name).make(toml_file), but an unknown name throws ConfigError(file, "plant", ...)
 // listing the allowed names.
