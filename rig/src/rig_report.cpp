@@ -148,11 +148,18 @@ std::string report_to_text(const nlohmann::json& r) {
   // Reports written before the judged quantity was named have only the *_deg keys.
   const std::string quantity = b.value("quantity", std::string("angle"));
   const std::string unit = b.value("unit", std::string("deg"));
+  // A run that ended (or was interrupted) before the settle window has no window figure.
+  const double window_start_s = b["window_start_s"].get<double>();
+  const std::string window =
+      b["plant_time_s"].get<double>() < window_start_s
+          ? std::string("not reached (the run ended before it)")
+          : fmt::format("{:.3f} {}",
+                        b.value("max_abs_window", b["max_abs_angle_window_deg"].get<double>()),
+                        unit);
   s += fmt::format(
-      "  balance     : start {:.2f} deg; max |{}| after t={:.1f} s: {:.3f} {}; "
+      "  balance     : start {:.2f} deg; max |{}| after t={:.1f} s: {}; "
       "last above {:.2f} {} at t={:.3f} s; plant time {:.3f} s\n",
-      r["rig"]["initial_angle_deg"].get<double>(), quantity, b["window_start_s"].get<double>(),
-      b.value("max_abs_window", b["max_abs_angle_window_deg"].get<double>()), unit,
+      r["rig"]["initial_angle_deg"].get<double>(), quantity, window_start_s, window,
       b.value("threshold", b["threshold_deg"].get<double>()), unit,
       b["last_time_above_threshold_s"].get<double>(), b["plant_time_s"].get<double>());
   if (r.contains("plant_quantities") && !r["plant_quantities"].empty()) {

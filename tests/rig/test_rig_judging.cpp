@@ -86,6 +86,7 @@ TEST(RigJudging, ReportNamesTheQuantityAndKeepsTheDegreeKeys) {
   hil::rig::RigLoopResults loop;
   loop.max_abs_angle_window_rad = 0.01;
   loop.max_abs_angle_rad = 0.1;
+  loop.plant_time_s = 6.0;  // past the settle window (5 s)
   hil::rig::RigLoopConfig cfg;
   cfg.judged = judged.value;
   cfg.judged_threshold = judged.default_threshold;
@@ -102,6 +103,13 @@ TEST(RigJudging, ReportNamesTheQuantityAndKeepsTheDegreeKeys) {
   const std::string text = hil::rig::report_to_text(j);
   EXPECT_NE(text.find("max |body pitch from upright| after t=5.0 s: 0.573 deg"), std::string::npos)
       << text;
+  // A run that ended (e.g. Ctrl-C) before the window has no window figure, not a 0.
+  loop.plant_time_s = 2.0;
+  const std::string early = hil::rig::report_to_text(
+      hil::rig::make_report(run, loop, hil::rt::LoopStats{}, hil::link::LinkStats{},
+                            hil::rig::TelemetryFigures{}, hil::rig::RigEventLog{}, cfg));
+  EXPECT_NE(early.find("after t=5.0 s: not reached (the run ended before it)"), std::string::npos)
+      << early;
 }
 
 double constant_minus_two(const hil::plant::Plant&) noexcept {
