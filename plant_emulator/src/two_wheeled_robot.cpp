@@ -28,17 +28,6 @@ double wheels(const TwoWheeledRobotParams& p) {
   return p.both_wheels_inertia ? 2.0 : 1.0;
 }
 
-// The yaw inertia Y(psi) = Y0 + k sin^2 psi (header comment of TwoWheeledRobot).
-double yaw_inertia_upright(const TwoWheeledRobotParams& p) {
-  const double w = p.track_width_m, r = p.wheel_radius_m;
-  return p.wheel_mass_kg * w * w / 2 + p.wheel_inertia_kgm2 * w * w / (2 * r * r) +
-         p.wheel_inertia_kgm2 + p.body_yaw_inertia_kgm2;
-}
-double yaw_inertia_tilt(const TwoWheeledRobotParams& p) {
-  return p.body_mass_kg * p.com_height_m * p.com_height_m + p.body_roll_inertia_kgm2 -
-         p.body_yaw_inertia_kgm2;
-}
-
 // Fastest decay rate of the linearised model: the pitch velocity block's trace (its damping,
 // dominated by the back-emf), the yaw's back-emf damping and, with inductance, R / L.
 double stiff_rate(const TwoWheeledRobotParams& p) {
@@ -49,9 +38,10 @@ double stiff_rate(const TwoWheeledRobotParams& p) {
       n * n * p.motor.torque_constant_Nm_A * p.motor.back_emf_V_s / p.motor.resistance_ohm +
       p.motor.viscous_friction_Nms;
   const double g = p.track_width_m / (2 * p.wheel_radius_m);
-  rate = std::max(
-      rate, 2 * g * g * k_w /
-                std::min(yaw_inertia_upright(p), yaw_inertia_upright(p) + yaw_inertia_tilt(p)));
+  rate = std::max(rate,
+                  2 * g * g * k_w /
+                      std::min(robot_yaw_inertia_upright_kgm2(p),
+                               robot_yaw_inertia_upright_kgm2(p) + robot_yaw_inertia_tilt_kgm2(p)));
   if (p.motor.inductance_H > 0.0) {
     rate = std::max(rate, p.motor.resistance_ohm / p.motor.inductance_H);
   }
@@ -60,6 +50,21 @@ double stiff_rate(const TwoWheeledRobotParams& p) {
 
 }  // namespace
 
+double robot_yaw_inertia_upright_kgm2(const TwoWheeledRobotParams& p) noexcept {
+  const double w = p.track_width_m, r = p.wheel_radius_m;
+  return p.wheel_mass_kg * w * w / 2 + p.wheel_inertia_kgm2 * w * w / (2 * r * r) +
+         p.wheel_inertia_kgm2 + p.body_yaw_inertia_kgm2;
+}
+
+double robot_yaw_inertia_tilt_kgm2(const TwoWheeledRobotParams& p) noexcept {
+  return p.body_mass_kg * p.com_height_m * p.com_height_m + p.body_roll_inertia_kgm2 -
+         p.body_yaw_inertia_kgm2;
+}
+
+inline double TwoWheeledRobot::yaw_inertia_kgm2(double sin_psi) const noexcept {
+  return model_->yaw_inertia_upright_kgm2 + model_->yaw_inertia_tilt_kgm2 * sin_psi * sin_psi;
+}
+
 TwoWheeledRobotModel::TwoWheeledRobotModel(const TwoWheeledRobotParams& p)
     : params(validated(p)),
       a((p.body_mass_kg + wheels(p) * p.wheel_mass_kg) * p.wheel_radius_m * p.wheel_radius_m +
@@ -67,8 +72,8 @@ TwoWheeledRobotModel::TwoWheeledRobotModel(const TwoWheeledRobotParams& p)
       b(p.body_mass_kg * p.wheel_radius_m * p.com_height_m),
       c(p.body_inertia_kgm2),
       mgl(p.body_mass_kg * p.gravity_m_s2 * p.com_height_m),
-      yaw_inertia_upright_kgm2(yaw_inertia_upright(p)),
-      yaw_inertia_tilt_kgm2(yaw_inertia_tilt(p)),
+      yaw_inertia_upright_kgm2(robot_yaw_inertia_upright_kgm2(p)),
+      yaw_inertia_tilt_kgm2(robot_yaw_inertia_tilt_kgm2(p)),
       half_track_per_radius(p.track_width_m / (2 * p.wheel_radius_m)),
       motor(p.motor),
       current_state(motor.has_inductance()),
@@ -159,7 +164,7 @@ inline TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(
   const double r2 = model_->mgl * s + k * s * c * yaw_rate * yaw_rate + tau_sum;
   const double bc = model_->b * c;
   const double det = model_->a * model_->c - bc * bc;
-  const double yaw_inertia = model_->yaw_inertia_upright_kgm2 + k * s * s;
+  const double yaw_inertia = yaw_inertia_kgm2(s);
   const double yaw_ddot = (model_->half_track_per_radius * (tau.right - tau.left) -
                            2.0 * k * s * c * psi_dot * yaw_rate) /
                           yaw_inertia;
@@ -336,9 +341,7 @@ double TwoWheeledRobot::total_energy_J() const noexcept {
   const double th_d = data_.x[kThetaDot];
   const double psi_d = data_.x[kPsiDot];
   const double yaw_d = data_.x[kYawRate];
-  const double s = std::sin(data_.x[kPsi]);
-  const double yaw_inertia =
-      model_->yaw_inertia_upright_kgm2 + model_->yaw_inertia_tilt_kgm2 * s * s;
+  const double yaw_inertia = yaw_inertia_kgm2(std::sin(data_.x[kPsi]));
   double energy = 0.5 * model_->a * th_d * th_d -
                   model_->b * std::cos(data_.x[kPsi]) * th_d * psi_d +
                   0.5 * model_->c * psi_d * psi_d + 0.5 * yaw_inertia * yaw_d * yaw_d +
@@ -351,9 +354,7 @@ double TwoWheeledRobot::total_energy_J() const noexcept {
 }
 
 double TwoWheeledRobot::yaw_momentum_Nms() const noexcept {
-  const double s = std::sin(data_.x[kPsi]);
-  return (model_->yaw_inertia_upright_kgm2 + model_->yaw_inertia_tilt_kgm2 * s * s) *
-         data_.x[kYawRate];
+  return yaw_inertia_kgm2(std::sin(data_.x[kPsi])) * data_.x[kYawRate];
 }
 
 double TwoWheeledRobot::wheel_momentum_Nms() const noexcept {

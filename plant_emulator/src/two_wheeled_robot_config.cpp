@@ -153,13 +153,8 @@ std::string cross_check(const P& p) {
   }
   // The yaw inertia Y0 + k sin^2(psi) (two_wheeled_robot.hpp) must stay positive at every pitch:
   // its two extremes are upright (wheels + I_z) and lying flat (wheels + I_x + m_p L^2).
-  const double wheels_yaw =
-      p.wheel_mass_kg * p.track_width_m * p.track_width_m / 2 +
-      p.wheel_inertia_kgm2 *
-          (1 + p.track_width_m * p.track_width_m / (2 * p.wheel_radius_m * p.wheel_radius_m));
-  if (!(wheels_yaw + p.body_yaw_inertia_kgm2 > 0.0) ||
-      !(wheels_yaw + p.body_roll_inertia_kgm2 + p.body_mass_kg * p.com_height_m * p.com_height_m >
-        0.0)) {
+  const double upright = robot_yaw_inertia_upright_kgm2(p);
+  if (!(upright > 0.0) || !(upright + robot_yaw_inertia_tilt_kgm2(p) > 0.0)) {
     return "body.yaw_inertia_kgm2 = " + format_number(p.body_yaw_inertia_kgm2) +
            ": the yaw inertia is zero (no wheel mass or inertia, no body inertia); allowed > 0 "
            "when wheel.mass_kg and wheel.inertia_kgm2 are 0";

@@ -177,6 +177,8 @@ class TwoWheeledRobot final : public Plant {
   inline Mechanical mechanical_derivative(const Mechanical& x, const MotorVoltages& voltage_V,
                                           const MotorOpen& open) const noexcept;
   MotorVoltages bridge_voltages_V() const noexcept;
+  // Y(psi) = Y0 + k sin^2(psi) (header comment), from sin(psi).
+  inline double yaw_inertia_kgm2(double sin_psi) const noexcept;
   MotorOpen bridges_open() const noexcept;
   void update_sensors() noexcept;
 

@@ -47,4 +47,9 @@ struct TwoWheeledRobotParams {
   std::array<double, 6> initial_state{};
 };
 
+// The yaw inertia Y(psi) = Y0 + k sin^2(psi) of these parameters (two_wheeled_robot.hpp): Y0, the
+// robot upright, and k. The model and the parameter check both use them.
+double robot_yaw_inertia_upright_kgm2(const TwoWheeledRobotParams& p) noexcept;
+double robot_yaw_inertia_tilt_kgm2(const TwoWheeledRobotParams& p) noexcept;
+
 }  // namespace hil::plant
