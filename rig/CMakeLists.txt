@@ -3,6 +3,13 @@ add_library(hil_rig_core
   src/rig_event.cpp
   src/event_log.cpp
   src/rig_loop.cpp
+  src/fault_timeline.cpp
+  src/faulty_link.cpp
+  src/criteria.cpp
+  src/run_trace.cpp
+  src/scenario.cpp
+  src/scenario_run.cpp
+  src/verdict.cpp
   src/dut_process.cpp
   src/telemetry_pump.cpp
   src/rig_report.cpp
@@ -17,7 +24,7 @@ add_library(hil_rig_core
   src/cycle_counter_task.cpp
   src/systemd_notifier.cpp)
 target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_plant_registry hil_link hil_monitor
+target_link_libraries(hil_rig_core PUBLIC hil_rt hil_rt_config hil_plant hil_plant_registry hil_link hil_monitor
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt CLI11::CLI11)
 # sd_notify (READY / WATCHDOG / STOPPING) for Type=notify units: see docs/deployment.md.
 find_package(PkgConfig REQUIRED)

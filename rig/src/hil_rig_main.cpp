@@ -3,6 +3,7 @@
 // parses the options, opens the outputs and turns the outcome into the exit code.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <spdlog/spdlog.h>
@@ -12,6 +13,8 @@
 #include "hil/rig/rig_app.hpp"
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
+#include "hil/rig/scenario.hpp"
+#include "hil/rig/verdict.hpp"
 #include "hil/rt/exit_codes.hpp"
 #include "hil/rt/exit_for_exception.hpp"
 #include "hil/rt/output_file.hpp"
@@ -38,35 +41,41 @@ std::string config_syntax_error(int argc, char** argv) {
   return "";
 }
 
-int exit_code(hil::rig::RunEnd end, const hil::rig::RigOptions& opt) {
-  switch (end) {
-    case hil::rig::RunEnd::kFinished:
-      return hil::rt::kExitOk;
-    case hil::rig::RunEnd::kInterrupted:
-      // --duration 0 runs until a signal (the systemd service): that is its normal end.
-      return opt.duration_s == 0 ? hil::rt::kExitOk : hil::rt::kExitInterrupted;
-    case hil::rig::RunEnd::kTimedOut:
-      return hil::rt::kExitRuntimeError;
+// The verdict line: what a person reads last, and what the exit code says.
+void print_verdict(const hil::rig::Verdict& v, const nlohmann::json& report) {
+  std::string text = "  verdict     : " + std::string(v.passed() ? "PASS" : "FAIL") + " (" +
+                     v.reason + ", exit " + std::to_string(v.exit_code) + "): " + v.detail + "\n";
+  for (const auto& c : report.value("criteria", nlohmann::json::array())) {
+    const char* mark = c["passed"].is_null() ? "not judged" : c["passed"].get<bool>() ? "pass" : "FAIL";
+    text += "  criterion   : " + c["name"].get<std::string>() + " " + mark + ": " +
+            c["message"].get<std::string>() + "\n";
   }
-  return hil::rt::kExitRuntimeError;
+  std::cout << text << std::flush;
 }
 
-int run(const hil::rig::RigOptions& opt) {
+int run(const hil::rig::RigOptions& opt, std::optional<hil::rig::Scenario> scenario) {
   // Before any thread: threads inherit the blocked mask; only the main thread takes the signals.
   hil::rt::StopSignals stop;
   // Outputs first: a bad path stops the rig before it starts (exit 2), not after the run.
   hil::rt::OutputFile report_json("--report-json", opt.report_json);
   hil::rt::OutputFile histogram("--histogram-file", opt.histogram_file);
-  hil::rig::RigApp app(opt, stop);
+  hil::rig::RigApp app(opt, stop, std::move(scenario));
   if (const std::string refused = app.start(); !refused.empty()) {
     spdlog::error("{}", refused);
     return hil::rt::kExitRtRefused;
   }
   const hil::rig::RunEnd end = app.wait();
-  const nlohmann::json report = app.stop(end);
+  nlohmann::json report = app.stop(end);
+  hil::rig::RunEndFacts facts;
+  facts.interrupted = end == hil::rig::RunEnd::kInterrupted;
+  facts.timed_out = end == hil::rig::RunEnd::kTimedOut;
+  facts.open_ended = opt.duration_s == 0;
+  const hil::rig::Verdict verdict = hil::rig::decide_verdict(report, facts);
+  report["verdict"] = hil::rig::to_json(verdict);
   if (!opt.quiet) {
     if (report.contains("can")) std::cout << hil::rig::can_report_text(report["can"]);
     std::cout << hil::rig::report_to_text(report) << std::flush;
+    print_verdict(verdict, report);
   }
   if (histogram.is_open()) {
     app.write_histogram(histogram.stream());
@@ -82,20 +91,8 @@ int run(const hil::rig::RigOptions& opt) {
         "were driven at 0)",
         n, report["dut_plant"]["actuator_channels"].get<std::size_t>());
   }
-  if (report["dut_plant"]["refused"].get<bool>()) {
-    spdlog::error(
-        "the DUT was built for another plant or port table (dut_wrong_plant): run failed");
-    return hil::rt::kExitFailed;
-  }
-  if (report["dut_peer"]["looped_back"].get<bool>()) {
-    spdlog::error("the rig heard its own heartbeats (link_looped_back): run failed");
-    return hil::rt::kExitFailed;
-  }
-  if (report["dut_peer"]["second_peer"].get<bool>()) {
-    spdlog::error("two DUTs answered on one link (dut_second_peer): run failed");
-    return hil::rt::kExitFailed;
-  }
-  return exit_code(end, opt);
+  if (!verdict.passed()) spdlog::error("run {}: {}", verdict.reason, verdict.detail);
+  return verdict.exit_code;
 }
 
 }  // namespace
@@ -132,12 +129,22 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;
   }
   if (*bench_cmd) return hil::rig::bench_timing_main(bench, opt.plant, opt.plant_config);
+  std::optional<hil::rig::Scenario> scenario;
+  try {
+    if (!opt.scenario.empty()) {
+      scenario = hil::rig::load_scenario(opt.scenario);
+      hil::rig::apply_scenario_options(*scenario, app, opt);
+    }
+  } catch (const hil::rt::ConfigError& e) {
+    std::cerr << "hil-rig: " << e.what() << "\n";
+    return hil::rt::kExitUsage;
+  }
   if (const std::string error = hil::rig::check_rig_options(opt); !error.empty()) {
     std::cerr << "hil-rig: " << error << "\n";
     return hil::rt::kExitUsage;
   }
   try {
-    return run(opt);
+    return run(opt, std::move(scenario));
   } catch (const hil::rig::InterruptedDuringSetUp& e) {
     spdlog::warn("{}", e.what());
     return hil::rt::kExitInterrupted;

@@ -59,7 +59,7 @@ std::string find_plant_config(const std::string& plant) {
   return plant::find_default_preset(plant::find_plant(plant)).string();
 }
 
-RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
+RigApp::RigApp(RigOptions options, rt::StopSignals& stop, std::optional<Scenario> scenario)
     : opt_(std::move(options)), stop_signals_(stop) {
   // Before DDS and the rig's threads start (threads keep the malloc arena they start on).
   reserve_heap(opt_.heap_reserve_mib, "");
@@ -81,7 +81,7 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
   }
   judged_ = &entry.judged;
   initial_angle_rad_ = plant_->state()[entry.initial_angle_state];
-  loop_rate_hz_ = 1.0 / plant_->nominal_step_s();
+  loop_rate_hz_ = opt_.plant_rate_hz.value_or(1.0 / plant_->nominal_step_s());
 
   link_ = link::make_link(opt_.link);
   link_path_ = std::string(link_.link->name());
@@ -115,8 +115,19 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop)
   loop_config_.max_plant_steps =
       static_cast<uint64_t>(std::llround(opt_.duration_s * loop_rate_hz_));
 
+  // Faults and criteria: compiled against the plant and the link before anything runs.
+  const bool byte_stream = opt_.link.kind != link::LinkKind::kCan;
+  const double threshold = loop_config_.judged_threshold * judged_->report_scale;
+  scenario_run_ = std::make_unique<ScenarioRun>(
+      std::move(scenario),
+      opt_.duration_s > 0 ? default_criteria(opt_.duration_s, threshold)
+                          : std::vector<CriterionSpec>{},
+      *plant_, *judged_, *link_.link, byte_stream, loop_config_.plant_step_s,
+      loop_config_.max_plant_steps);
+
   open_telemetry();
-  wiring_ = std::make_unique<RigLoopWiring>(loop_config_, *plant_, *link_.link);
+  wiring_ = std::make_unique<RigLoopWiring>(loop_config_, *plant_, scenario_run_->link());
+  wiring_->task().attach_scenario(scenario_run_->hooks());
   pump_ = wiring_->make_pump(publisher_.get());
   pump_->attach_rig_topics(rig_topics_.get());
   pump_->attach_port_table(monitor::make_port_table(
@@ -261,7 +272,10 @@ nlohmann::json RigApp::stop(RunEnd end) {
   stopped_ = true;
   publish_event("rig_stop", interrupted ? "stopped by a signal" : "run finished");
   publish_status("stopped");
-  if (!opt_.dut_cmd.empty()) spdlog::info("DUT {}", dut_.stop());
+  if (!opt_.dut_cmd.empty()) {
+    dut_status_ = dut_.stop();
+    spdlog::info("DUT {}", dut_status_);
+  }
   pty_link_.remove();
   return make_run_report(end);
 }
@@ -301,6 +315,8 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
   auto report = make_report(run, wiring_->task().results(), loop.stats(), link_.link->stats(), tf,
                             pump_->events(), loop_config_);
   report["interrupted"] = end == RunEnd::kInterrupted;
+  report["dut_process"] = {{"command", dut_.command()}, {"status", dut_status_}};
+  scenario_run_->add_to_report(report, wiring_->task().results());
   // Other rig processes seen with this rig's name on the DDS domain (docs/monitor.md).
   report["name_collisions"] = pump_->name_collisions();
   const rt::HeapFigures heap = rt::heap_figures();

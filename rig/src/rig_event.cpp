@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "hil/rig/fault_timeline.hpp"
+
 namespace hil::rig {
 
 const char* to_string(RigEventKind kind) {
@@ -28,6 +30,10 @@ const char* to_string(RigEventKind kind) {
       return "dut_restarted";
     case RigEventKind::kDutSecondPeer:
       return "dut_second_peer";
+    case RigEventKind::kFaultStart:
+      return "fault_start";
+    case RigEventKind::kFaultEnd:
+      return "fault_end";
   }
   return "unknown";
 }
@@ -59,6 +65,9 @@ std::string describe(const RigEvent& ev) {
         ": two interleaved DUT uptime sequences (at {:.3f} s and {:.3f} s): two DUTs on one link; "
         "the run fails (docs/protocol.md, heartbeat)",
         ms.hi / 1e3, ms.lo / 1e3);
+  } else if (ev.kind == RigEventKind::kFaultStart || ev.kind == RigEventKind::kFaultEnd) {
+    const ValueHalves v = unpack_value(ev.value);
+    s += fmt::format(": {} (scenario event {})", to_string(static_cast<FaultKind>(v.hi)), v.lo);
   }
   return s;
 }

@@ -80,17 +80,27 @@ void RigLoop::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept {
   // Lost actuator frames: forward jumps of dut_seq (a jump backwards is a restarted DUT).
   if (have_dut_seq_) {
     const uint32_t d = a->dut_seq - last_dut_seq_;
-    if (d > 1 && d < (1u << 31)) actuator_lost_ += d - 1;
+    if (d > 1 && d < (1u << 31)) {
+      results_.actuator_frames_lost += d - 1;
+      if (scenario_.criteria != nullptr) scenario_.criteria->on_frames_lost(plant_.time_s());
+    }
   }
   have_dut_seq_ = true;
   last_dut_seq_ = a->dut_seq;
   // The DUT's control period: time between consecutive actuator frames (rig receive times).
-  if (results_.actuator_frames > 1) interval_dut_period_.record(now_ns - last_actuator_ns_);
+  if (results_.actuator_frames > 1) {
+    interval_dut_period_.record(now_ns - last_actuator_ns_);
+    results_.dut_period.record(now_ns - last_actuator_ns_);
+    if (scenario_.criteria != nullptr && results_.plant_started)
+      scenario_.criteria->on_dut_period(plant_.time_s(), now_ns - last_actuator_ns_);
+  }
   const SentFrame& sent = sent_[a->sensor_seq % sent_.size()];
   if (sent.sent_ns >= 0 && sent.seq == a->sensor_seq) {
     last_dut_latency_ns_ = now_ns - sent.sent_ns;
     results_.dut_latency.record(last_dut_latency_ns_);
     interval_dut_latency_.record(last_dut_latency_ns_);
+    if (scenario_.criteria != nullptr)
+      scenario_.criteria->on_dut_latency(plant_.time_s(), last_dut_latency_ns_);
     // Computed from a sensor frame older than the silence timeout: a DUT working off a backlog.
     if (last_dut_latency_ns_ > cfg_.dut_timeout_ns) ++results_.stale_answers;
   } else {
@@ -115,6 +125,9 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   window_latency_max_ns_ = std::max(window_latency_max_ns_, info.latency_ns);
   last_latency_ns_ = info.latency_ns;
   wakeup_interval_.record(info.latency_ns);
+  // The plant step this cycle integrates: the scenario's timeline is in these steps.
+  const auto step_index = static_cast<int64_t>(results_.plant_steps);
+  if (scenario_.link != nullptr) scenario_.link->set_step(step_index, now);
 
   link_.receive(*this);
 
@@ -139,7 +152,12 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   // most every unheard_sensor_period_ns until the DUT is first heard: sensor_task).
   bool step = results_.plant_started;
   if (cfg_.max_plant_steps > 0 && results_.plant_steps >= cfg_.max_plant_steps) step = false;
-  plant_.set_actuators(std::span<const double>(duty_.data(), plant_.actuator_count()));
+  // What the plant receives: the DUT's duty through the scenario's actuator faults (the delay
+  // line advances with each plant step only).
+  std::array<double, monitor::kMaxActuators> applied = duty_;
+  const std::span<double> applied_span(applied.data(), plant_.actuator_count());
+  if (step && scenario_.timeline != nullptr) scenario_.timeline->apply_actuators(step_index, applied_span);
+  plant_.set_actuators(applied_span);
   if (step) {
     plant_.step(cfg_.plant_step_s);
     ++results_.plant_steps;
@@ -148,6 +166,7 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
     }
   }
   results_.plant_time_s = plant_.time_s();
+  if (step) scenario_after_step(step_index, now, applied_span);
 
   if (results_.plant_started && cfg_.judged != nullptr) {
     const double angle = std::abs(cfg_.judged(plant_));
@@ -166,6 +185,33 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   window_exec_max_ns_ = std::max(window_exec_max_ns_, clock_.now_ns() - now);
 }
 
+void RigLoop::scenario_after_step(int64_t step, int64_t now_ns,
+                                  std::span<const double> applied) noexcept {
+  if (scenario_.timeline != nullptr) {
+    const auto events = scenario_.timeline->events();
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const auto packed = pack_value(static_cast<uint32_t>(events[i].kind), static_cast<uint32_t>(i));
+      if (events[i].start_step == step) emit(RigEventKind::kFaultStart, now_ns, packed);
+      if (events[i].end_step == step + 1) emit(RigEventKind::kFaultEnd, now_ns, packed);
+    }
+  }
+  const double t = plant_.time_s();
+  const double judged = cfg_.judged != nullptr ? cfg_.judged(plant_) : 0.0;
+  const auto x = plant_.state();
+  if (scenario_.criteria != nullptr) {
+    // The DUT's own duties (not the faulted ones): must_trip asks whether the DUT switched off.
+    scenario_.criteria->on_plant_step(t, judged, x.data(), x.size(), duty_.data(),
+                                      plant_.actuator_count());
+    const uint64_t bad = link_.stats().decode.errors();
+    if (bad != last_frames_bad_) scenario_.criteria->on_link_error(t);
+    last_frames_bad_ = bad;
+    if (loop_stats_ != nullptr && loop_stats_->overruns > 0) scenario_.criteria->on_overrun(t);
+  }
+  if (scenario_.trace != nullptr) {
+    scenario_.trace->record(t, judged, applied.data(), applied.size(), x.data(), x.size());
+  }
+}
+
 void RigLoop::sensor_task(const rt::CycleInfo&) noexcept {
   const int64_t now = clock_.now_ns();
   if (!dut_heard_ && !results_.plant_started) {
@@ -179,6 +225,10 @@ void RigLoop::sensor_task(const rt::CycleInfo&) noexcept {
   s.rig_time_ns = now;
   s.channel_count = static_cast<uint8_t>(std::min(plant_.sensor_count(), link::kMaxChannels));
   plant_.read_sensors(std::span<int32_t>(s.counts.data(), s.channel_count));
+  if (scenario_.timeline != nullptr) {
+    scenario_.timeline->apply_sensors(static_cast<int64_t>(results_.plant_steps), plant_.time_s(),
+                                      std::span<int32_t>(s.counts.data(), s.channel_count));
+  }
   sent_[s.seq % sent_.size()] = SentFrame{s.seq, now};
   link_.send(s);
   ++results_.sensor_frames;
@@ -281,11 +331,11 @@ void RigLoop::stats_task(const rt::CycleInfo& info) noexcept {
     l.hangups = ls.hangups;
     l.sensor_frames_sent = results_.sensor_frames;
     l.actuator_frames = results_.actuator_frames;
-    l.actuator_frames_lost = actuator_lost_;
+    l.actuator_frames_lost = results_.actuator_frames_lost;
     l.unmatched_actuator_frames = results_.unmatched_actuator_frames;
     l.sensor_frames_interval = results_.sensor_frames - prev_sensor_frames_;
     l.actuator_frames_interval = results_.actuator_frames - prev_actuator_frames_;
-    l.actuator_lost_interval = actuator_lost_ - prev_actuator_lost_;
+    l.actuator_lost_interval = results_.actuator_frames_lost - prev_actuator_lost_;
     l.frames_bad_interval = l.frames_bad - prev_frames_bad_;
     const auto& lat = interval_dut_latency_;
     l.dut_latency_count = lat.count();
@@ -304,7 +354,7 @@ void RigLoop::stats_task(const rt::CycleInfo& info) noexcept {
     link_stats_->try_push(l);
     prev_sensor_frames_ = results_.sensor_frames;
     prev_actuator_frames_ = results_.actuator_frames;
-    prev_actuator_lost_ = actuator_lost_;
+    prev_actuator_lost_ = results_.actuator_frames_lost;
     prev_frames_bad_ = l.frames_bad;
   }
   interval_dut_latency_.reset();

@@ -1,6 +1,7 @@
 #include "hil/rig/rig_options.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -10,6 +11,8 @@
 #include "hil/link/link_cli.hpp"
 #include "hil/plant/registry.hpp"
 #include "hil/rig/pty_link.hpp"
+#include "hil/rig/scenario.hpp"
+#include "hil/rt/config_error.hpp"
 #include "hil/rt/cli_parse.hpp"
 
 namespace hil::rig {
@@ -123,6 +126,12 @@ void add_rig_options(CLI::App& app, RigOptions& o) {
   app.add_option("--plant-config", o.plant_config,
                  "plant TOML (default config/plants/<plant>.toml)")
       ->check(CLI::ExistingFile);
+  app.add_option("--scenario", o.scenario,
+                 "run this scenario file (docs/scenarios.md): plant, DUT, faults, criteria")
+      ->check(CLI::ExistingFile);
+  app.add_option("--plant-rate-hz", o.plant_rate_hz,
+                 "plant integration and loop rate, Hz (default: the preset's)")
+      ->check(finite_range(10.0, 100000.0));
   app.add_option("--initial-angle-deg", o.initial_angle_deg,
                  "override the initial angle from upright, deg")
       ->check(finite_range(-180.0, 180.0));
@@ -134,6 +143,32 @@ void add_rig_options(CLI::App& app, RigOptions& o) {
   add_run_options(app, o);
   add_rt_options(app, o);
   add_output_options(app, o);
+}
+
+void apply_scenario_options(const Scenario& s, const CLI::App& app, RigOptions& o) {
+  const auto unset = [&](const char* option) { return app.count(option) == 0; };
+  if (unset("--plant")) o.plant = s.plant;
+  if (unset("--plant-config") && !s.preset.empty()) o.plant_config = s.preset;
+  if (unset("--plant-rate-hz") && s.plant_rate_hz) o.plant_rate_hz = s.plant_rate_hz;
+  if (unset("--initial-angle-deg") && s.initial_angle_deg) o.initial_angle_deg = s.initial_angle_deg;
+  if (unset("--duration") && s.duration_s) o.duration_s = *s.duration_s;
+  // The DUT: any DUT option on the command line replaces the scenario's DUT as a whole.
+  const bool cli_dut = !unset("--dut-cmd") || !unset("--link") || !unset("--device") ||
+                       !unset("--can-iface") || !unset("--pty-link");
+  if (cli_dut) return;
+  if (s.dut_cmd) o.dut_cmd = *s.dut_cmd;
+  if (s.link) {
+    const auto names = link::link_kind_names();
+    const auto it = std::find(names.begin(), names.end(), *s.link);
+    if (it == names.end()) {
+      throw rt::ConfigError(s.file, "dut.link",
+                            s.file + ": dut.link = \"" + *s.link +
+                                "\": unknown link; allowed \"pty\" | \"serial\" | \"can\"");
+    }
+    o.link.kind = static_cast<link::LinkKind>(it - names.begin());
+  }
+  if (s.device) o.link.device = *s.device;
+  if (s.can_iface) o.link.can_iface = *s.can_iface;
 }
 
 std::string check_rig_options(const RigOptions& o) {

@@ -110,7 +110,8 @@ nlohmann::json make_report(const RunDescription& run, const RigLoopResults& loop
     // says what they are.
     const bool packed = e.kind == RigEventKind::kDutWrongPlant ||
                         e.kind == RigEventKind::kDutRestarted ||
-                        e.kind == RigEventKind::kDutSecondPeer;
+                        e.kind == RigEventKind::kDutSecondPeer ||
+                        e.kind == RigEventKind::kFaultStart || e.kind == RigEventKind::kFaultEnd;
     ev.push_back({{"kind", to_string(e.kind)},
                   {"sim_time_s", e.sim_time_s},
                   {"time_ns", e.time_ns},

@@ -29,6 +29,16 @@ bool FramedLink::send(const Frame& f) noexcept {
     ++stats_.tx_invalid;
     return false;
   }
+  return send_bytes(std::span<const uint8_t>(encoded.data(), size));
+}
+
+bool FramedLink::send_bytes(std::span<const uint8_t> bytes) noexcept {
+  const std::size_t size = bytes.size();
+  // At least the smallest frame's size: the frame-end ring is sized for that many frames.
+  if (size < kMinEncodedFrameSize || size > kTxBufferBytes) {
+    ++stats_.tx_invalid;
+    return false;
+  }
   if (state_ == LinkState::kDown) {
     ++stats_.tx_dropped;
     return false;
@@ -43,8 +53,8 @@ bool FramedLink::send(const Frame& f) noexcept {
   // Copy in at most two pieces (the ring may wrap).
   const std::size_t start = static_cast<std::size_t>(tx_head_ & kTxMask);
   const std::size_t first = std::min(size, kTxBufferBytes - start);
-  std::memcpy(tx_.data() + start, encoded.data(), first);
-  std::memcpy(tx_.data(), encoded.data() + first, size - first);
+  std::memcpy(tx_.data() + start, bytes.data(), first);
+  std::memcpy(tx_.data(), bytes.data() + first, size - first);
   tx_head_ += size;
   frame_ends_[frames_queued_ & (kMaxPendingFrames - 1)] = tx_head_;
   ++frames_queued_;

@@ -15,7 +15,7 @@ namespace hil::rig {
 class RigEventLog {
  public:
   static constexpr std::size_t kKeep = 64;
-  static constexpr std::size_t kKinds = static_cast<std::size_t>(RigEventKind::kDutSecondPeer) + 1;
+  static constexpr std::size_t kKinds = static_cast<std::size_t>(RigEventKind::kFaultEnd) + 1;
 
   void add(const RigEvent& e) noexcept;
 

@@ -17,6 +17,8 @@
 #include "hil/rig/pty_link.hpp"
 #include "hil/rig/rig_loop_wiring.hpp"
 #include "hil/rig/rig_options.hpp"
+#include "hil/rig/scenario.hpp"
+#include "hil/rig/scenario_run.hpp"
 #include "hil/rig/systemd_notifier.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/stop_signals.hpp"
@@ -40,7 +42,9 @@ class RigApp {
   // Set-up (nothing runs yet): the heap reserve, plant, link, DDS participant, queues and loop.
   // Throws on a bad configuration or an unavailable device, naming it, and
   // InterruptedDuringSetUp when `stop` is requested while it waits (--wait-for-monitor).
-  RigApp(RigOptions options, rt::StopSignals& stop);
+  // `scenario`: its faults and criteria (its settings are already in `options`); empty: a plain
+  // run judged on the plant's default criteria.
+  RigApp(RigOptions options, rt::StopSignals& stop, std::optional<Scenario> scenario = {});
   ~RigApp();
   RigApp(const RigApp&) = delete;
   RigApp& operator=(const RigApp&) = delete;
@@ -79,12 +83,14 @@ class RigApp {
   std::unique_ptr<monitor::TelemetryPublisher> publisher_;
   // Destroyed before the publisher that owns the participant.
   std::unique_ptr<monitor::RigTopicsWriter> rig_topics_;
+  std::unique_ptr<ScenarioRun> scenario_run_;  // before the loop that uses its parts
   std::unique_ptr<RigLoopWiring> wiring_;
   std::unique_ptr<TelemetryPump> pump_;
   std::unique_ptr<CycleCounterTask> counted_;
   std::unique_ptr<SystemdNotifier> notifier_;
   rt::CpuDmaLatencyHold dma_latency_;
   DutProcess dut_;
+  std::string dut_status_ = "not started";  // the DUT command's end, from stop()
   bool started_ = false, stopped_ = false;
 };
 

@@ -28,6 +28,10 @@ enum class RigEventKind : uint8_t {
   // Two DUT uptime sequences interleave: two DUTs (e.g. two firmware processes) on one link. One
   // event per episode. value: (uptime of the first, ms << 32) | uptime of the second, ms.
   kDutSecondPeer,
+  // A scenario's timeline event (FaultTimeline) began / ended at this plant step.
+  // value: (FaultKind << 32) | the event's index in the scenario.
+  kFaultStart,
+  kFaultEnd,
 };
 
 struct RigEvent {
@@ -37,7 +41,7 @@ struct RigEvent {
   int64_t value = 0;      // kind-specific: silence in ns (kDutSilent/kDutBack), the others above
 };
 
-// Two 32-bit numbers in one event value (kDutWrongPlant, kDutRestarted, kDutSecondPeer): the
+// Two 32-bit numbers in one event value (kDutWrongPlant, kDutRestarted, kDutSecondPeer, kFault*): the
 // queue's record stays one fixed size.
 struct ValueHalves {
   uint32_t hi = 0;

@@ -10,8 +10,12 @@
 #include "hil/monitor/rig_topics.hpp"
 #include "hil/monitor/telemetry_sample.hpp"
 #include "hil/plant/plant.hpp"
+#include "hil/rig/criteria.hpp"
+#include "hil/rig/fault_timeline.hpp"
+#include "hil/rig/faulty_link.hpp"
 #include "hil/rig/peer_uptime_tracker.hpp"
 #include "hil/rig/rig_event.hpp"
+#include "hil/rig/run_trace.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/cyclic_executor.hpp"
 #include "hil/rt/latency_histogram.hpp"
@@ -66,6 +70,8 @@ struct RigLoopConfig {
 // Results the loop accumulates; read by others only after the loop thread has been joined.
 struct RigLoopResults {
   rt::LatencyHistogram dut_latency;  // sensor frame sent -> actuator frame answering it
+  rt::LatencyHistogram dut_period;   // between consecutive actuator frames (rig receive times)
+  uint64_t actuator_frames_lost = 0;  // gaps in the DUT's dut_seq
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t refused_actuator_frames = 0;  // from a DUT that declared another plant
   // Actuator frames with fewer channels than the plant has actuators: the missing ones are 0, as
@@ -94,6 +100,15 @@ struct RigLoopResults {
   double plant_time_s = 0;
 };
 
+// A scenario's parts on the loop thread (all optional): the fault timeline, the link it drives
+// (the FaultyLink the loop was given as its link), the criteria tracker and the trace.
+struct ScenarioHooks {
+  FaultTimeline* timeline = nullptr;
+  FaultyLink* link = nullptr;
+  CriteriaTracker* criteria = nullptr;
+  RunTrace* trace = nullptr;
+};
+
 // The rig's tasks on one cyclic executor, each at its own rate:
 //   plant      every period : read the link, apply the newest duty, one RK4 step, DUT watchdog
 //   sensor     sensor rate  : sample the encoders, send a sensor frame
@@ -112,6 +127,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   void attach_rt_log(rt::RtLog* log) noexcept { log_ = log; }
   void attach_timing_queue(TimingQueue* queue) noexcept { timing_ = queue; }
   void attach_link_queue(LinkQueue* queue) noexcept { link_stats_ = queue; }
+  void attach_scenario(const ScenarioHooks& hooks) noexcept { scenario_ = hooks; }
 
   // Loop statistics are owned by the PeriodicLoop; the task reads them for telemetry.
   void attach_loop_stats(const rt::LoopStats* stats) noexcept { loop_stats_ = stats; }
@@ -126,6 +142,8 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   void on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept override;
   void on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) noexcept;
   void emit(RigEventKind kind, int64_t now_ns, int64_t value = 0) noexcept;
+  // The scenario's work after a plant step: fault start/end events, criteria, trace.
+  void scenario_after_step(int64_t step, int64_t now_ns, std::span<const double> applied) noexcept;
   // The tasks (RT-safe).
   void plant_task(const rt::CycleInfo& info) noexcept;
   void sensor_task(const rt::CycleInfo& info) noexcept;
@@ -143,9 +161,10 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   rt::RtLog* log_ = nullptr;
   TimingQueue* timing_ = nullptr;
   LinkQueue* link_stats_ = nullptr;
+  ScenarioHooks scenario_{};
+  uint64_t last_frames_bad_ = 0;  // for the link-errors criterion's first violation
   // Per stats interval (reset at every link snapshot): DUT response time and actuator period.
   rt::LatencyHistogram interval_dut_latency_, interval_dut_period_;
-  uint64_t actuator_lost_ = 0;  // gaps in the DUT's dut_seq
   uint32_t last_dut_seq_ = 0;
   bool have_dut_seq_ = false;
   int64_t last_stats_ns_ = 0;

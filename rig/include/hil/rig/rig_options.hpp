@@ -26,6 +26,8 @@ struct RigOptions {
   std::string rig_name = "rig";
   std::string plant = "rwp";
   std::string plant_config;  // default: config/plants/<plant>.toml found next to the binary
+  std::optional<double> plant_rate_hz;  // default: the preset's rate
+  std::string scenario;                 // a scenario file (docs/scenarios.md); "" = none
   std::optional<double> initial_angle_deg;
   // The balance threshold in the judged quantity's report unit (deg for the three plants);
   // unset: the plant's own (PlantEntry::judged.default_threshold: 0.5 deg, the robot 1 deg).
@@ -65,6 +67,10 @@ void add_rig_options(CLI::App& app, RigOptions& options);
 // --overrun-policy NAME: checked against the policies' names, stored as the policy.
 void add_overrun_policy_option(CLI::App& app, rt::OverrunPolicy& target,
                                const std::string& description);
+// A scenario's settings into `options`, except those given on the command line (`app` after
+// parsing): the command line wins, so one suite runs against hil-fw and against a board.
+struct Scenario;
+void apply_scenario_options(const Scenario& scenario, const CLI::App& app, RigOptions& options);
 // Cross-option checks CLI11 cannot express. Returns "" or the error (naming the options and the
 // allowed range).
 std::string check_rig_options(const RigOptions& options);

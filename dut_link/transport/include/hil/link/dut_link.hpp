@@ -4,6 +4,7 @@
 // its own extra statistics behind its concrete type.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 #include "hil/link/frames.hpp"
@@ -24,6 +25,9 @@ class DutLink {
   virtual ~DutLink() = default;
   // Queue and write one frame; false if it was dropped (counted). RT-safe, never blocks.
   virtual bool send(const Frame& frame) noexcept = 0;
+  // Queue and write raw bytes as they are (the rig's fault injection: corrupted frames, garbage);
+  // false if dropped or if the transport has no byte stream (CAN). RT-safe, never blocks.
+  virtual bool send_bytes(std::span<const uint8_t> /*bytes*/) noexcept { return false; }
   // Deliver every frame that has arrived (bounded work per call). Returns the number delivered.
   // RT-safe, never blocks.
   virtual std::size_t receive(FrameHandler& handler) noexcept = 0;

@@ -41,6 +41,9 @@ class FramedLink final : public DutLink {
   // Encodes into the TX ring (whole frames only) and writes what the fd takes. Returns false if
   // the frame was dropped: link down, ring full, invalid frame (all counted). RT-safe.
   bool send(const Frame& f) noexcept override;
+  // The same for bytes already framed (or not: fault injection). Counted as one frame queued;
+  // kMinEncodedFrameSize..kTxBufferBytes bytes, else refused (tx_invalid).
+  bool send_bytes(std::span<const uint8_t> bytes) noexcept override;
 
   // Writes queued TX bytes the fd takes now. RT-safe.
   void flush() noexcept;

@@ -1,0 +1,108 @@
+#pragma once
+// What a run must show to pass (a scenario's [[criterion]] tables, or the plant's defaults) and
+// the loop-side tracker that measures it at every plant step: the figure, and the plant time of
+// the first violation. Judged after the run by judge_criteria() (not RT).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace hil::rig {
+
+enum class CriterionKind : uint8_t {
+  kSettle,      // |q| <= limit from from_s to the end
+  kBound,       // |q| <= limit over the whole run
+  kEndState,    // |q| <= limit at the end
+  kMustFall,    // |q| >= limit at some time (a negative test: the plant must be lost)
+  kMustTrip,    // every duty |d| <= 1e-3 for hold_s before the end (the DUT switched off)
+  kDutLatency,  // DUT response time p99 <= limit ms
+  kDutPeriod,   // DUT period p1 and p99 within nominal_ms +- limit ms
+  kFrameLoss,   // actuator frames lost (dut_seq gaps) / (received + lost) <= limit
+  kLinkErrors,  // frames the rig could not decode <= limit (the rig injects none into its input)
+  kOverruns,    // loop overruns <= limit (judges the host: only when a scenario asks)
+  kCount
+};
+
+const char* to_string(CriterionKind kind) noexcept;
+
+struct CriterionSpec {
+  CriterionKind kind = CriterionKind::kSettle;
+  std::string name;         // unique in the scenario (default: the kind)
+  std::string description;  // a sentence for the reports (filled by describe_criteria)
+  // The quantity of settle/bound/end_state/must_fall: "" = the plant's judged quantity (in its
+  // report unit, deg), else a state name ("x_m") in that state's unit.
+  std::string quantity;
+  int state_index = -1;  // resolved from `quantity`; -1 = the judged quantity
+  double limit = 0;      // in the criterion's unit (see CriterionKind)
+  double from_s = 0;     // settle
+  double hold_s = 0.5;   // must_trip
+  double nominal_ms = 0;  // dut_period
+};
+
+// The unit the criterion's figures are in, given the judged quantity's unit.
+std::string criterion_unit(const CriterionSpec& c, const std::string& judged_unit);
+
+// RT side: per plant step and per DUT answer. Fixed storage, no allocation.
+class CriteriaTracker {
+ public:
+  static constexpr std::size_t kMax = 16;
+  struct Slot {
+    CriterionKind kind = CriterionKind::kSettle;
+    int state_index = -1;
+    double limit_internal = 0;  // limit in the quantity's internal unit (rad for deg)
+    double from_s = 0, hold_s = 0, nominal_ns = 0, limit_ns = 0;
+    double measured_internal = 0;  // max |q| (settle over the window, bound), |q| at the end...
+    double first_violation_s = -1;
+    double event_s = -1;  // must_fall: when it fell; must_trip: start of the last off stretch
+    bool reached = false;  // settle: the window began; must_fall: it fell
+  };
+
+  CriteriaTracker() = default;
+  // judged_scale: report unit per internal unit of the judged quantity (deg per rad).
+  CriteriaTracker(const std::vector<CriterionSpec>& specs, double judged_scale);
+
+  // RT-safe. After each plant step: the judged value, the state and the DUT's duties.
+  void on_plant_step(double t_s, double judged, const double* state, std::size_t state_count,
+                     const double* duty, std::size_t duty_count) noexcept;
+  void on_dut_latency(double t_s, int64_t latency_ns) noexcept;
+  void on_dut_period(double t_s, int64_t period_ns) noexcept;
+  void on_frames_lost(double t_s) noexcept { note_first(CriterionKind::kFrameLoss, t_s); }
+  void on_link_error(double t_s) noexcept { note_first(CriterionKind::kLinkErrors, t_s); }
+  void on_overrun(double t_s) noexcept { note_first(CriterionKind::kOverruns, t_s); }
+
+  std::size_t size() const noexcept { return count_; }
+  const Slot& slot(std::size_t i) const noexcept { return slots_[i]; }
+  double judged_scale() const noexcept { return judged_scale_; }
+
+ private:
+  void note_first(CriterionKind kind, double t_s) noexcept;
+  std::array<Slot, kMax> slots_{};
+  std::size_t count_ = 0;
+  double judged_scale_ = 1;
+  bool duty_off_ = false;
+  double duty_off_since_s_ = -1;
+};
+
+// The run's figures a post-run criterion needs (from the rig's report).
+struct RunFigures {
+  double plant_time_s = 0;
+  double dut_latency_p99_ms = 0;
+  uint64_t dut_latency_count = 0;
+  double dut_period_p01_ms = 0, dut_period_p99_ms = 0;
+  uint64_t dut_period_count = 0;
+  uint64_t actuator_frames = 0, actuator_frames_lost = 0;
+  uint64_t frames_bad = 0;
+  uint64_t overruns = 0;
+};
+
+// One JSON object per criterion, as docs/scenarios.md describes: name, kind, description,
+// judged, passed, measured, limit, unit, first_violation_s, message.
+nlohmann::json judge_criteria(const std::vector<CriterionSpec>& specs,
+                              const CriteriaTracker& tracker, const RunFigures& figures,
+                              const std::string& judged_name, const std::string& judged_unit,
+                              const std::vector<std::string>& state_names);
+
+}  // namespace hil::rig

@@ -1,0 +1,46 @@
+#pragma once
+// The run's trace for the HTML report: the judged quantity, the duties the plant received and
+// the state, every `every`-th plant step, in storage fixed at setup (kCapacity points; the
+// decimation is chosen from the planned number of steps). RT-safe record().
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "hil/monitor/telemetry_sample.hpp"
+
+namespace hil::rig {
+
+class RunTrace {
+ public:
+  static constexpr std::size_t kCapacity = 4000;
+  struct Point {
+    double t_s = 0, judged = 0;
+    std::array<double, monitor::kMaxActuators> duty{};
+    std::array<double, monitor::kMaxStates> state{};
+  };
+
+  // planned_steps: the run's plant steps (0 = open-ended: the first kCapacity * every steps).
+  explicit RunTrace(uint64_t planned_steps, uint32_t min_every = 1);
+
+  // RT-safe: keeps one point per `every` calls while there is room.
+  void record(double t_s, double judged, const double* duty, std::size_t duty_count,
+              const double* state, std::size_t state_count) noexcept;
+
+  std::size_t size() const noexcept { return size_; }
+  uint32_t every() const noexcept { return every_; }
+  // {"time_s": [...], "judged": {name, unit, values}, "duty": {names, values}, "state": {...}};
+  // judged values multiplied by judged_scale (the report unit).
+  nlohmann::json to_json(const std::string& judged_name, const std::string& judged_unit,
+                         double judged_scale, const std::vector<std::string>& duty_names,
+                         const std::vector<std::string>& state_names) const;
+
+ private:
+  std::unique_ptr<std::array<Point, kCapacity>> points_ = std::make_unique<std::array<Point, kCapacity>>();
+  std::size_t size_ = 0, duty_count_ = 0, state_count_ = 0;
+  uint32_t every_ = 1, countdown_ = 0;
+};
+
+}  // namespace hil::rig

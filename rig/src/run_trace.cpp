@@ -1,0 +1,56 @@
+#include "hil/rig/run_trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hil::rig {
+
+RunTrace::RunTrace(uint64_t planned_steps, uint32_t min_every) {
+  const uint64_t need = planned_steps == 0 ? 1 : (planned_steps + kCapacity - 1) / kCapacity;
+  every_ = static_cast<uint32_t>(std::max<uint64_t>({need, min_every, 1}));
+}
+
+void RunTrace::record(double t_s, double judged, const double* duty, std::size_t duty_count,
+                      const double* state, std::size_t state_count) noexcept {
+  if (countdown_ > 0) {
+    --countdown_;
+    return;
+  }
+  countdown_ = every_ - 1;
+  if (size_ >= kCapacity) return;
+  Point& p = (*points_)[size_++];
+  p.t_s = t_s;
+  p.judged = judged;
+  duty_count_ = std::min(duty_count, p.duty.size());
+  state_count_ = std::min(state_count, p.state.size());
+  std::copy_n(duty, duty_count_, p.duty.begin());
+  std::copy_n(state, state_count_, p.state.begin());
+}
+
+nlohmann::json RunTrace::to_json(const std::string& judged_name, const std::string& judged_unit,
+                                 double judged_scale, const std::vector<std::string>& duty_names,
+                                 const std::vector<std::string>& state_names) const {
+  // JSON has no NaN: a non-finite value is written as null.
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json t = nlohmann::json::array(), judged = nlohmann::json::array();
+  nlohmann::json duty(duty_count_, nlohmann::json::array()),
+      state(state_count_, nlohmann::json::array());
+  for (std::size_t i = 0; i < size_; ++i) {
+    const Point& p = (*points_)[i];
+    t.push_back(p.t_s);
+    judged.push_back(num(p.judged * judged_scale));
+    for (std::size_t c = 0; c < duty_count_; ++c) duty[c].push_back(num(p.duty[c]));
+    for (std::size_t c = 0; c < state_count_; ++c) state[c].push_back(num(p.state[c]));
+  }
+  const auto names = [](const std::vector<std::string>& all, std::size_t n) {
+    return std::vector<std::string>(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(
+                                                                   std::min(n, all.size())));
+  };
+  return {{"every_steps", every_},
+          {"time_s", t},
+          {"judged", {{"name", judged_name}, {"unit", judged_unit}, {"values", judged}}},
+          {"duty", {{"names", names(duty_names, duty_count_)}, {"values", duty}}},
+          {"state", {{"names", names(state_names, state_count_)}, {"values", state}}}};
+}
+
+}  // namespace hil::rig

@@ -1,0 +1,117 @@
+#include "hil/rig/scenario_run.hpp"
+
+#include <fmt/format.h>
+
+namespace hil::rig {
+namespace {
+
+PlantPorts ports_of(const plant::Plant& plant) {
+  PlantPorts p;
+  for (const auto& s : plant.sensor_ports()) p.sensors.emplace_back(s.name);
+  for (const auto& a : plant.actuator_ports()) p.actuators.emplace_back(a.name);
+  for (const auto& n : plant.state_names()) p.states.emplace_back(n);
+  return p;
+}
+
+// "sensor_offset on pendulum_angle: 40 counts", for the report's timeline.
+std::string describe_event(const ScenarioEvent& e) {
+  std::string s(to_string(e.kind));
+  if (!e.channel.empty()) s += " on " + e.channel;
+  if (e.value) s += fmt::format(": {:g}", *e.value);
+  if (e.kind == FaultKind::kLinkDrop) s += fmt::format(" of {}", e.of);
+  if (e.direction == LinkDirection::kToDut) s += " (to the DUT)";
+  if (e.direction == LinkDirection::kFromDut) s += " (from the DUT)";
+  if (!e.description.empty()) s += " - " + e.description;
+  return s;
+}
+
+}  // namespace
+
+ScenarioRun::ScenarioRun(std::optional<Scenario> scenario,
+                         std::vector<CriterionSpec> default_criteria, const plant::Plant& plant,
+                         const plant::JudgedQuantity& judged, link::DutLink& link,
+                         bool byte_stream_link, double plant_step_s, uint64_t planned_steps)
+    : scenario_(std::move(scenario)),
+      inner_(link),
+      judged_name_(judged.name),
+      judged_unit_(judged.report_unit),
+      judged_scale_(judged.report_scale),
+      plant_step_s_(plant_step_s) {
+  const PlantPorts ports = ports_of(plant);
+  state_names_ = ports.states;
+  actuator_names_ = ports.actuators;
+  if (scenario_) {
+    compiled_ = compile_events(*scenario_, ports, plant_step_s, byte_stream_link);
+    resolve_criteria(*scenario_, ports, judged_name_, judged_unit_);
+    criteria_ = scenario_->criteria;
+  } else {
+    criteria_ = std::move(default_criteria);
+    Scenario plain;
+    plain.criteria = criteria_;
+    resolve_criteria(plain, ports, judged_name_, judged_unit_);
+    criteria_ = plain.criteria;
+  }
+  timeline_ = std::make_unique<FaultTimeline>(compiled_, scenario_ ? scenario_->seed : 1);
+  bool link_faults = false;
+  for (const auto& e : compiled_) link_faults = link_faults || is_link_fault(e.kind);
+  if (link_faults) faulty_ = std::make_unique<FaultyLink>(inner_, *timeline_);
+  tracker_ = std::make_unique<CriteriaTracker>(criteria_, judged_scale_);
+  trace_ = std::make_unique<RunTrace>(planned_steps);
+}
+
+ScenarioHooks ScenarioRun::hooks() noexcept {
+  ScenarioHooks h;
+  h.timeline = compiled_.empty() ? nullptr : timeline_.get();
+  h.link = faulty_.get();
+  h.criteria = tracker_.get();
+  h.trace = trace_.get();
+  return h;
+}
+
+void ScenarioRun::add_to_report(nlohmann::json& report, const RigLoopResults& r) const {
+  if (scenario_) {
+    report["scenario"] = {{"name", scenario_->name},
+                          {"file", scenario_->file},
+                          {"description", scenario_->description},
+                          {"seed", scenario_->seed}};
+  }
+  RunFigures f;
+  f.plant_time_s = r.plant_time_s;
+  f.dut_latency_count = r.dut_latency.count();
+  f.dut_latency_p99_ms = static_cast<double>(r.dut_latency.percentile_ns(0.99)) / 1e6;
+  f.dut_period_count = r.dut_period.count();
+  f.dut_period_p01_ms = static_cast<double>(r.dut_period.percentile_ns(0.01)) / 1e6;
+  f.dut_period_p99_ms = static_cast<double>(r.dut_period.percentile_ns(0.99)) / 1e6;
+  f.actuator_frames = r.actuator_frames;
+  f.actuator_frames_lost = r.actuator_frames_lost;
+  f.frames_bad = report["link"]["frames_bad"].get<uint64_t>();
+  f.overruns = report["loop"]["overruns"].get<uint64_t>();
+  report["criteria"] =
+      judge_criteria(criteria_, *tracker_, f, judged_name_, judged_unit_, state_names_);
+  nlohmann::json timeline = nlohmann::json::array();
+  for (std::size_t i = 0; i < compiled_.size(); ++i) {
+    const FaultEvent& e = compiled_[i];
+    const bool open = e.end_step == std::numeric_limits<int64_t>::max();
+    timeline.push_back(
+        {{"time_s", static_cast<double>(e.start_step) * plant_step_s_},
+         {"end_time_s", open ? -1.0 : static_cast<double>(e.end_step) * plant_step_s_},
+         {"kind", to_string(e.kind)},
+         {"target", scenario_->events[i].channel},
+         {"description", describe_event(scenario_->events[i])}});
+  }
+  report["timeline"] = timeline;
+  if (faulty_) {
+    const InjectedLinkFaults& in = faulty_->injected();
+    report["injected_link_faults"] = {
+        {"dropped_to_dut", in.dropped_to_dut},     {"dropped_from_dut", in.dropped_from_dut},
+        {"delayed_to_dut", in.delayed_to_dut},     {"delayed_from_dut", in.delayed_from_dut},
+        {"duplicated", in.duplicated},             {"reordered", in.reordered},
+        {"corrupted", in.corrupted},               {"garbage_bytes", in.garbage_bytes},
+        {"down_to_dut", in.down_to_dut},           {"down_from_dut", in.down_from_dut},
+        {"delay_overflow", in.delay_overflow}};
+  }
+  report["trace"] = trace_->to_json(judged_name_, judged_unit_, judged_scale_, actuator_names_,
+                                    state_names_);
+}
+
+}  // namespace hil::rig
