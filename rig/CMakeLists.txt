@@ -10,6 +10,7 @@ add_library(hil_rig_core
   src/scenario.cpp
   src/scenario_run.cpp
   src/verdict.cpp
+  src/suite_runner.cpp
   src/dut_process.cpp
   src/telemetry_pump.cpp
   src/rig_report.cpp

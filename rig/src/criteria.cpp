@@ -171,7 +171,7 @@ Judgement judge_quantity(const CriterionSpec& c, const CriteriaTracker::Slot& s,
     case CriterionKind::kSettle:
       if (!s.reached) {
         j.judged = false;
-        j.message = fmt::format("not judged: the run ended at t={:.3f} s, before the window at "
+        j.message = fmt::format("the run ended at t={:.3f} s, before the window at "
                                 "t={:.3f} s",
                                 f.plant_time_s, c.from_s);
         return j;
@@ -262,7 +262,7 @@ Judgement judge_figure(const CriterionSpec& c, const CriteriaTracker::Slot& s,
     default: break;
   }
   if (!j.judged) {
-    j.message = "not judged: no samples (" + j.message + ")";
+    j.message = "no samples (" + j.message + ")";
     return j;
   }
   j.passed = j.measured <= c.limit;

@@ -1,9 +1,6 @@
 #include "hil/rig/dut_process.hpp"
 
-#include <cstdlib>
-
 #include <chrono>
-#include <filesystem>
 
 namespace hil::rig {
 
@@ -24,15 +21,6 @@ std::string DutProcess::substitute(const std::string& command_template,
 
 void DutProcess::start(const std::string& command_template, const std::string& tty_path) {
   command_ = substitute(command_template, tty_path);
-  // hil-rig's own directory first on the DUT's PATH: a scenario's "hil-fw ..." is the hil-fw
-  // installed (or built) beside this hil-rig, not whichever one the caller's PATH finds.
-  std::error_code ec;
-  const auto exe_dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
-  if (!ec && !exe_dir.empty()) {
-    const char* path = std::getenv("PATH");
-    const std::string joined = exe_dir.string() + ":" + (path != nullptr ? path : "/usr/bin:/bin");
-    ::setenv("PATH", joined.c_str(), 1);  // set-up time, before the child is forked
-  }
   // A process group of its own (ChildProcess), so stop() reaches the firmware even when the
   // shell does not exec it (dash forks for compound commands): an orphaned firmware on a pty
   // path keeps reopening /dev/pts/N, and the next rig that gets that number would be driven by it.

@@ -2,6 +2,8 @@
 // publishes telemetry over DDS and prints what the run showed. The work is in RigApp; this file
 // parses the options, opens the outputs and turns the outcome into the exit code.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -14,6 +16,7 @@
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
 #include "hil/rig/scenario.hpp"
+#include "hil/rig/suite_runner.hpp"
 #include "hil/rig/verdict.hpp"
 #include "hil/rt/exit_codes.hpp"
 #include "hil/rt/exit_for_exception.hpp"
@@ -97,13 +100,28 @@ int run(const hil::rig::RigOptions& opt, std::optional<hil::rig::Scenario> scena
 
 }  // namespace
 
+// hil-rig's own directory first on PATH, before any thread exists (setenv is not thread-safe):
+// a scenario's DUT command "hil-fw ..." is then the hil-fw installed or built beside this hil-rig,
+// not whichever one the caller's PATH finds first.
+static void put_own_directory_first_on_path() {
+  std::error_code ec;
+  const auto exe_dir = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+  if (ec || exe_dir.empty()) return;
+  const char* path = std::getenv("PATH");
+  const std::string joined = exe_dir.string() + ":" + (path != nullptr ? path : "/usr/bin:/bin");
+  ::setenv("PATH", joined.c_str(), 1);
+}
+
 int main(int argc, char** argv) {
+  put_own_directory_first_on_path();
   CLI::App app{"hil-rig: real-time plant emulator for hardware-in-the-loop tests"};
   app.footer(hil::rt::exit_code_table());
   hil::rig::RigOptions opt;
   hil::rig::add_rig_options(app, opt);
   hil::rig::BenchTimingOptions bench;
   CLI::App* bench_cmd = hil::rig::add_bench_timing_command(app, bench);
+  hil::rig::SuiteOptions suite;
+  CLI::App* suite_cmd = hil::rig::add_suite_command(app, suite);
   // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
   // keys are the long option names above, e.g. dut-cmd = "hil-fw --device {tty}". See
   // config/rig-example.toml.
@@ -129,6 +147,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? hil::rt::kExitOk : hil::rt::kExitUsage;
   }
   if (*bench_cmd) return hil::rig::bench_timing_main(bench, opt.plant, opt.plant_config);
+  if (*suite_cmd) return hil::rig::suite_main(suite);
   std::optional<hil::rig::Scenario> scenario;
   try {
     if (!opt.scenario.empty()) {

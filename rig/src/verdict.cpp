@@ -14,14 +14,6 @@ Verdict decide_verdict(const nlohmann::json& r, const RunEndFacts& end) {
     return {rt::kExitRuntimeError, "rig error",
             "the run did not finish in time (the plant stepped far slower than real time)"};
   }
-  const auto& dut = r["dut_latency"];
-  if (!end.open_ended && dut.value("actuator_frames", uint64_t{0}) == 0 &&
-      r["dut_plant"].value("refused_actuator_frames", uint64_t{0}) == 0) {
-    std::string why = "no actuator frame from the DUT in the whole run";
-    const std::string status = r.value("dut_process", nlohmann::json::object()).value("status", "");
-    if (!status.empty() && status != "not started") why += " (DUT command: " + status + ")";
-    return {rt::kExitPeerMissing, "dut never answered", why};
-  }
   if (r["dut_plant"].value("refused", false)) {
     return {rt::kExitFailed, "dut wrong plant",
             "the DUT was built for another plant or port table (dut_wrong_plant)"};
@@ -31,6 +23,14 @@ Verdict decide_verdict(const nlohmann::json& r, const RunEndFacts& end) {
   }
   if (r["dut_peer"].value("second_peer", false)) {
     return {rt::kExitFailed, "dut second peer", "two DUTs answered on one link"};
+  }
+  const auto& dut = r["dut_latency"];
+  if (!end.open_ended && dut.value("actuator_frames", uint64_t{0}) == 0 &&
+      r["dut_plant"].value("refused_actuator_frames", uint64_t{0}) == 0) {
+    std::string why = "no actuator frame from the DUT in the whole run";
+    const std::string status = r.value("dut_process", nlohmann::json::object()).value("status", "");
+    if (!status.empty() && status != "not started") why += " (DUT command: " + status + ")";
+    return {rt::kExitPeerMissing, "dut never answered", why};
   }
   std::string failed;
   bool any_judged = false;

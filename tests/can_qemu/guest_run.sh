@@ -130,11 +130,12 @@ $S/hil-rig --link can --can-iface vcan2 --can-bitrate 500000 --duration 12 $cfg 
 rc=$?
 wait $inj
 grep -E "warn|bus-off|down|up" $out/s5_rig.log | head -20
-[ $rc -eq 0 ] && $S/hil-can-check json $out/s5.json interrupted==0 balance.plant_time_s\>=11.99 \
+# Exit 1 is the fall (the rig's default criterion); what is judged here is the recovery.
+[ $rc -le 1 ] && $S/hil-can-check json $out/s5.json interrupted==0 balance.plant_time_s\>=11.99 \
   can.bus_off==1 can.restarts==1 can.error_frames==2 can.netdown\>=1 link.hangups\>=2 \
   link.reconnects\>=2 dut_latency.count\>1500
 r5=$?
-[ $rc -eq 0 ] || cat $out/s5_rig.log
+[ $rc -le 1 ] || cat $out/s5_rig.log
 result "bus-off + interface down/up (vcan2)" $r5
 
 # 6. the cart-pendulum (cart_qemu.toml, 1 kHz) over vcan3, classic CAN, from 3 deg. Its firmware

@@ -91,7 +91,8 @@ TEST(ClosedLoop, SilentFirmwareIsDetectedAndAReconnectingOneIsServed) {
   // 2000.
   std::this_thread::sleep_for(2500ms);
   Process fw2({HIL_FW, "--link", tty}, dir + "/fw2.log");
-  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  // The pendulum fell while the firmware was away: the run's verdict fails (exit 1).
+  ASSERT_EQ(rig.wait(30s), 1) << hil::test::read_file(dir + "/rig.log");
   fw2.wait(5s);  // exits when the rig hangs up
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
@@ -213,7 +214,8 @@ TEST(ClosedLoop, DutForThisPlantIsAcceptedAndDeclaresTheSamePortTable) {
   const std::string dir = hil::test::make_temp_dir();
   Process rig({HIL_RIG, "--rig-name", unique_rig_name("rightplant"), "--plant", "rwp", "--link",
                "pty", "--dut-cmd", std::string(HIL_FW) + " --plant rwp --device {tty}",
-               "--duration", "1", "--no-telemetry", "--report-json", dir + "/rig.json"},
+               // 3 s: settled from 5 deg by the default criterion's window (from 1.5 s)
+               "--duration", "3", "--no-telemetry", "--report-json", dir + "/rig.json"},
               dir + "/rig.log");
   ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
   const json r = load_json(dir + "/rig.json");

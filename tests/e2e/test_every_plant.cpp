@@ -27,9 +27,11 @@ struct PlantRun {
   double initial_deg = 0;
   double duration_s = 10;
   std::string balance_threshold;  // hil-rig --balance-threshold; empty: the plant's default
+  int expected_exit = 0;          // hil-rig's verdict: 1 for a run that must fall
 };
 
-// Runs the rig with the firmware over a pty; returns the rig's JSON report (exit 0 asserted).
+// Runs the rig with the firmware over a pty; returns the rig's JSON report (its exit code, the
+// verdict of the plant's default criterion, asserted).
 json run_plant(const PlantRun& p) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string preset = kPresets + p.preset;
@@ -58,7 +60,7 @@ json run_plant(const PlantRun& p) {
   }
   Process rig(argv, dir + "/rig.log");
   const int rc = rig.wait(120s);
-  EXPECT_EQ(rc, 0) << hil::test::read_file(dir + "/rig.log");
+  EXPECT_EQ(rc, p.expected_exit) << hil::test::read_file(dir + "/rig.log");
   return load_json(dir + "/rig.json");
 }
 
@@ -126,7 +128,7 @@ TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2WithANoisyBiasedImu) {
 // (docs/models.md "Why the motor-2 robot falls").
 TEST(PlantsInTheLoop, RobotWithThePapersControllerFallsOnMotor2AsTheAnalysisSays) {
   const json r =
-      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "paper", 5.0, 5.0, ""});
+      run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "paper", 5.0, 5.0, "", 1});
   SCOPED_TRACE(r.dump(2));
   const double max_deg = r["balance"]["max_abs"].get<double>();
   std::printf("reproduced: the paper's PID on motor 2 from 5 deg falls (max |pitch| %.0f deg)\n",

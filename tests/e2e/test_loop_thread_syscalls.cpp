@@ -63,15 +63,24 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
                "--report-json",
                dir + "/rig.json",
                "--histogram-file",
-               dir + "/wakeup.hist"},
+               dir + "/wakeup.hist",
+               // Every fault kind of a scenario and a criterion of every kind, applied on the loop
+               // thread (issue 14).
+               "--scenario",
+               HIL_SOURCE_DIR "/tests/e2e/data/every_fault_kind.toml"},
               dir + "/rig.log");
-  ASSERT_EQ(rig.wait(120s), 0) << hil::test::read_file(dir + "/rig.log");
+  // Under strace the loop overruns and the pendulum may fall: the verdict (exit 1) is not what
+  // this test judges; anything else (a rig error, a silent DUT) is.
+  const int rc = rig.wait(120s);
+  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n" << hil::test::read_file(dir + "/rig.log");
   std::ifstream report_in(dir + "/rig.json");
   const json r = json::parse(report_in);
   const long tid = r["rig"]["loop_thread_id"].get<long>();
   ASSERT_GT(tid, 0);
   ASSERT_GT(r["telemetry"]["published"].get<uint64_t>(), 0u) << "telemetry must be on";
   ASSERT_GT(r["dut_latency"]["actuator_frames"].get<uint64_t>(), 0u) << "the DUT must answer";
+  ASSERT_EQ(r["event_counts"]["fault_start"].get<uint64_t>(), 22u) << "every fault kind ran";
+  ASSERT_GT(r["injected_link_faults"]["corrupted"].get<uint64_t>(), 0u);
 
   // strace -ff: one file per thread, named by TID.
   std::ifstream trace(dir + "/trace." + std::to_string(tid));

@@ -162,7 +162,7 @@ TEST(Unattended, RigConfigWithAnUnterminatedStringIsRefusedNamingLineAndColumn) 
 TEST(Unattended, RigExampleConfigRunsFromTheBuildTree) {
   const std::string dir = hil::test::make_temp_dir();
   Process rig({HIL_RIG, "--config", HIL_BINARY_DIR "/config/rig-example.toml", "--rig-name",
-               "unattended-example", "--duration", "1", "--report-json", dir + "/rig.json"},
+               "unattended-example", "--duration", "3", "--report-json", dir + "/rig.json"},
               dir + "/rig.log");
   EXPECT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
   // The reference firmware the example names (build/bin/hil-fw) ran and answered.

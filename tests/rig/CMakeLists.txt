@@ -34,3 +34,15 @@ add_dependencies(test_pty_link hil-rig)
 target_link_libraries(test_pty_link PRIVATE hil_rig_core hil_test_process GTest::gtest_main)
 hil_warnings(test_pty_link)
 gtest_discover_tests(test_pty_link DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# Each rig-side fault kind, bit for bit on a fake link and plain arrays (issue 14).
+add_executable(test_fault_injection test_fault_injection.cpp)
+target_link_libraries(test_fault_injection PRIVATE hil_rig_core hil_test_fakes GTest::gtest_main)
+hil_warnings(test_fault_injection)
+gtest_discover_tests(test_fault_injection DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# Scenario files, criteria and verdicts (issue 14).
+add_executable(test_scenario test_scenario.cpp)
+target_link_libraries(test_scenario PRIVATE hil_rig_core GTest::gtest_main)
+hil_warnings(test_scenario)
+gtest_discover_tests(test_scenario DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

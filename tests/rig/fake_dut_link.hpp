@@ -49,6 +49,12 @@ class FakeDutLink final : public link::DutLink {
     ++stats_.frames_sent;
     return true;
   }
+  // Raw bytes (the rig's fault injection) are recorded apart from the frames.
+  bool send_bytes(std::span<const uint8_t> bytes) noexcept override {
+    raw_.emplace_back(bytes.begin(), bytes.end());
+    return true;
+  }
+  const std::vector<std::vector<uint8_t>>& raw() const noexcept { return raw_; }
   std::size_t receive(link::FrameHandler& handler) noexcept override {
     std::size_t n = 0;
     while (n < scripted_.size() && scripted_[n].rx_time_ns <= clock_.now_ns()) {
@@ -71,6 +77,7 @@ class FakeDutLink final : public link::DutLink {
   const FakeClock& clock_;
   std::vector<Scripted> scripted_;  // by rx time; equal times keep their scripting order
   std::vector<Sent> sent_;
+  std::vector<std::vector<uint8_t>> raw_;
   link::LinkState state_ = link::LinkState::kUp;
   link::LinkStats stats_{};
 };

@@ -23,6 +23,7 @@
 #include "hil/plant/registry.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/rig_loop_wiring.hpp"
+#include "hil/rig/scenario_run.hpp"
 #include "hil/rig/telemetry_pump.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/periodic_loop.hpp"
@@ -80,6 +81,91 @@ void run_fake_dut(const std::string& tty, std::atomic<bool>& stop) {
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
+}
+
+// Every fault kind of a scenario, each active for 0.3 s somewhere in the 2 s run (two garbage
+// bursts and a spike are instantaneous), and a criterion of every kind.
+hil::rig::Scenario every_fault_kind(const hil::plant::Plant& plant) {
+  hil::rig::Scenario s;
+  s.file = "every-kind.toml";
+  s.plant = "rwp";
+  s.duration_s = 2.0;
+  for (int k = 0; k < static_cast<int>(hil::rig::FaultKind::kCount); ++k) {
+    hil::rig::ScenarioEvent e;
+    e.kind = static_cast<hil::rig::FaultKind>(k);
+    e.key = "event[" + std::to_string(k) + "]";
+    e.at_s = 0.05 + 0.07 * k;
+    const bool instant = e.kind == hil::rig::FaultKind::kLinkGarbage ||
+                         e.kind == hil::rig::FaultKind::kSensorSpike;
+    e.duration_s = instant ? -1 : 0.3;
+    e.value = 3.0;
+    if (hil::rig::is_sensor_fault(e.kind)) e.channel = std::string(plant.sensor_ports()[0].name);
+    if (e.kind == hil::rig::FaultKind::kDutyClamp || e.kind == hil::rig::FaultKind::kDutyDeadZone ||
+        e.kind == hil::rig::FaultKind::kDutyStuck)
+      e.value = 0.2;
+    e.count = e.kind == hil::rig::FaultKind::kLinkGarbage ? 300u : 3u;
+    e.of = 5;
+    e.delay_ms = 2.0;
+    s.events.push_back(e);
+  }
+  for (int k = 0; k < static_cast<int>(hil::rig::CriterionKind::kCount); ++k) {
+    hil::rig::CriterionSpec c;
+    c.kind = static_cast<hil::rig::CriterionKind>(k);
+    c.name = std::string(hil::rig::to_string(c.kind));
+    c.limit = 1.0;
+    c.from_s = 1.0;
+    c.nominal_ms = 5.0;
+    s.criteria.push_back(c);
+  }
+  return s;
+}
+
+TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFaultKindOn) {
+  hil::test::reset_counted_allocations();
+  hil::test::reset_counted_locks();
+  hil::plant::RwpParams params;
+  params.initial_state = {0.0872665, 0, 0, 0};
+  hil::plant::ReactionWheelPendulum plant(params);
+  hil::link::FramedLink link(hil::link::SerialPort::create_pty_master(115200));
+  hil::rig::RigLoopConfig cfg;
+  cfg.wait_for_dut_ns = 0;
+  cfg.judged = hil::plant::find_plant("rwp").judged.value;
+  const auto& judged = hil::plant::find_plant("rwp").judged;
+  hil::rig::ScenarioRun scenario(every_fault_kind(plant), {}, plant, judged, link, true, 1e-4,
+                                 20'000);
+  hil::rig::RigLoopWiring wiring(cfg, plant, scenario.link());
+  wiring.task().attach_scenario(scenario.hooks());
+  auto pump = wiring.make_pump(nullptr);
+  CountingTask counting(wiring.task());
+  hil::rt::LoopConfig lc;
+  lc.period_ns = 100'000;
+  hil::rt::PeriodicLoop* loop = &wiring.make_loop(lc, counting);
+  std::atomic<bool> stop_dut{false};
+  pump->start();
+  loop->start();
+  std::thread dut([&] { run_fake_dut(link.port().path(), stop_dut); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(2200));
+  loop->stop();
+  stop_dut.store(true);
+  dut.join();
+  pump->stop();
+  EXPECT_EQ(hil::test::counted_allocations(), 0u);
+  if (hil::test::counts_locks()) {
+    EXPECT_EQ(hil::test::counted_locks(), 0u);
+  }
+  // Every event started (the plant reached t = 2 s) and the faults did something.
+  EXPECT_EQ(pump->events().count(hil::rig::RigEventKind::kFaultStart),
+            static_cast<uint64_t>(hil::rig::FaultKind::kCount));
+  EXPECT_GT(wiring.task().results().plant_steps, 17'000u);
+  nlohmann::json report = {{"link", {{"frames_bad", 0}}}, {"loop", {{"overruns", 0}}}};
+  scenario.add_to_report(report, wiring.task().results());
+  EXPECT_GT(report["injected_link_faults"]["dropped_to_dut"].get<uint64_t>() +
+                report["injected_link_faults"]["dropped_from_dut"].get<uint64_t>(),
+            0u);
+  EXPECT_EQ(report["injected_link_faults"]["garbage_bytes"].get<uint64_t>(), 300u);
+  EXPECT_GT(report["injected_link_faults"]["corrupted"].get<uint64_t>(), 0u);
+  EXPECT_EQ(report["criteria"].size(), static_cast<std::size_t>(hil::rig::CriterionKind::kCount));
+  EXPECT_GT(report["trace"]["time_s"].size(), 1000u);
 }
 
 TEST(RigLoop, NoHeapAllocationAndNoLockOnTheLoopThreadWithEveryFeatureOn) {

@@ -20,8 +20,9 @@ struct RunEndFacts {
   bool open_ended = false;  // --duration 0: a service run, whose normal end is a signal
 };
 
-// Precedence: interrupted (130), rig error (6), the DUT never answered (5), the DUT refused or a
-// wrong link peer (1), a failed criterion (1), nothing judged (3), passed (0).
+// Precedence: interrupted (130), rig error (6), the DUT refused or a wrong link peer (1: the more
+// specific diagnosis of a run without answers), the DUT never answered (5), a failed criterion
+// (1), nothing judged (3), passed (0).
 Verdict decide_verdict(const nlohmann::json& report, const RunEndFacts& end);
 
 nlohmann::json to_json(const Verdict& v);
