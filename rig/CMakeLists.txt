@@ -15,7 +15,13 @@ add_library(hil_rig_core
   src/rig_options.cpp
   src/pty_link.cpp
   src/cycle_counter_task.cpp
-  src/systemd_notifier.cpp)
+  src/systemd_notifier.cpp
+  src/markup_escape.cpp
+  src/run_report_view.cpp
+  src/histogram_json.cpp
+  src/svg_plot.cpp
+  src/junit_report.cpp
+  src/html_report.cpp)
 target_include_directories(hil_rig_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rig_core PUBLIC hil_rt hil_plant hil_plant_registry hil_link hil_monitor
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt CLI11::CLI11)

@@ -11,6 +11,8 @@ packages=(
   qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio
   # the fuzzers (tests/fuzz, scripts/build-fuzz.sh): clang with libFuzzer and the sanitizers
   clang libclang-rt-14-dev
+  # the report tests (tests/rig): JUnit schema check and the headless render of the HTML report
+  libxml2-utils chromium fonts-dejavu-core
 )
 missing=()
 for p in "${packages[@]}"; do

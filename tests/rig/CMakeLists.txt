@@ -34,3 +34,31 @@ add_dependencies(test_pty_link hil-rig)
 target_link_libraries(test_pty_link PRIVATE hil_rig_core hil_test_process GTest::gtest_main)
 hil_warnings(test_pty_link)
 gtest_discover_tests(test_pty_link DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# The report renderers (issue 14): JUnit XML, the HTML pages and their SVG plots.
+add_library(hil_test_run_reports STATIC example_run_reports.cpp)
+target_link_libraries(hil_test_run_reports PUBLIC hil_rig_core)
+hil_warnings(hil_test_run_reports)
+
+add_executable(test_run_report test_run_report.cpp)
+target_link_libraries(test_run_report PRIVATE hil_test_run_reports GTest::gtest_main)
+hil_warnings(test_run_report)
+gtest_discover_tests(test_run_report DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# The example report as files, for the checks that need them.
+add_executable(write_example_report write_example_report.cpp)
+target_link_libraries(write_example_report PRIVATE hil_test_run_reports)
+hil_warnings(write_example_report)
+
+# The JUnit file against the vendored schema (xmllint), and the HTML page in headless Chromium
+# (screenshot in build/test-artifacts/run-report.png). Both fail, never skip, without the tools
+# (scripts/install-deps.sh installs them).
+add_test(NAME RunReport.JunitSchema
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_junit_schema.sh
+                 $<TARGET_FILE:write_example_report> ${CMAKE_CURRENT_SOURCE_DIR}/data/junit.xsd
+                 ${CMAKE_BINARY_DIR}/test-artifacts)
+add_test(NAME RunReport.HeadlessChromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_html_render.sh
+                 $<TARGET_FILE:write_example_report> ${CMAKE_BINARY_DIR}/test-artifacts)
+set_tests_properties(RunReport.JunitSchema PROPERTIES TIMEOUT 60)
+set_tests_properties(RunReport.HeadlessChromium PROPERTIES TIMEOUT 300)
