@@ -168,8 +168,8 @@ std::vector<svg::Limit> judged_limits(const json& r, const std::string& unit, bo
     if (string_at(c, "unit") != unit || !std::isfinite(limit)) continue;
     const std::string name = string_at(c, "name", "limit");
     const bool mirrored = signed_trace && limit > 0;
-    out.push_back({limit, fmt::format("{} {}{} {}", name, mirrored ? "±" : "",
-                                      format_figure(limit), unit)});
+    out.push_back(
+        {limit, fmt::format("{} {}{} {}", name, mirrored ? "±" : "", format_figure(limit), unit)});
     if (mirrored) out.push_back({-limit, ""});  // one label for the pair
   }
   return out;

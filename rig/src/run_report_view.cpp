@@ -71,7 +71,8 @@ std::string verdict_reason(const nlohmann::json& report) {
 }
 
 std::string scenario_name(const nlohmann::json& report) {
-  return string_at(member(report, "scenario"), "name", "unnamed run");
+  const std::string name = string_at(member(report, "scenario"), "name");
+  return name.empty() ? "unnamed run" : name;
 }
 
 std::string plant_name(const nlohmann::json& report) {

@@ -345,13 +345,22 @@ Axis log_axis(double lo, double hi) {
   a.lo = std::floor(std::log10(lo));
   a.hi = std::max(a.lo + 1, std::ceil(std::log10(hi)));
   a.step = a.hi - a.lo > 6 ? 2 : 1;
-  for (double t = a.lo; t <= a.hi + 1e-9; t += a.step) a.ticks.push_back(t);
+  const bool few = a.hi - a.lo <= 2;  // over one or two decades 2 and 5 get ticks too
+  for (double t = a.lo; t <= a.hi + 1e-9; t += a.step) {
+    a.ticks.push_back(t);
+    if (few && t < a.hi) {
+      a.ticks.push_back(t + std::log10(2.0));
+      a.ticks.push_back(t + std::log10(5.0));
+    }
+  }
   return a;
 }
 
 // A bucket from 0 (it holds the values <= 0) has no place on a log axis: a narrow bar at its
 // upper edge.
-double bar_lo(const Bar& b) { return b.lo > 0 ? b.lo : b.hi / 1.25; }
+double bar_lo(const Bar& b) {
+  return b.lo > 0 ? b.lo : b.hi / 1.25;
+}
 
 std::vector<Bar> drawable_bars(const std::vector<Bar>& bars) {
   std::vector<Bar> out;

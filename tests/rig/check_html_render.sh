@@ -18,7 +18,8 @@ rm -f "$png"
 profile=$(mktemp -d)  # a fresh profile: no state from another run, none left in $HOME
 trap 'rm -rf "$profile"' EXIT
 chrome=(timeout 120 chromium --headless=new --no-sandbox --disable-gpu --user-data-dir="$profile"
-        --no-first-run --hide-scrollbars)
+        --no-first-run --hide-scrollbars --run-all-compositor-stages-before-draw
+        --virtual-time-budget=5000)
 
 "${chrome[@]}" --screenshot="$png" --window-size=1280,2400 "file://$html" \
   >"$out/chromium-screenshot.log" 2>&1 || { cat "$out/chromium-screenshot.log" >&2; exit 1; }
