@@ -10,17 +10,28 @@ namespace hil::rig {
 
 const char* to_string(CriterionKind kind) noexcept {
   switch (kind) {
-    case CriterionKind::kSettle: return "settle";
-    case CriterionKind::kBound: return "bound";
-    case CriterionKind::kEndState: return "end_state";
-    case CriterionKind::kMustFall: return "must_fall";
-    case CriterionKind::kMustTrip: return "must_trip";
-    case CriterionKind::kDutLatency: return "dut_latency";
-    case CriterionKind::kDutPeriod: return "dut_period";
-    case CriterionKind::kFrameLoss: return "frame_loss";
-    case CriterionKind::kLinkErrors: return "link_errors";
-    case CriterionKind::kOverruns: return "overruns";
-    case CriterionKind::kCount: break;
+    case CriterionKind::kSettle:
+      return "settle";
+    case CriterionKind::kBound:
+      return "bound";
+    case CriterionKind::kEndState:
+      return "end_state";
+    case CriterionKind::kMustFall:
+      return "must_fall";
+    case CriterionKind::kMustTrip:
+      return "must_trip";
+    case CriterionKind::kDutLatency:
+      return "dut_latency";
+    case CriterionKind::kDutPeriod:
+      return "dut_period";
+    case CriterionKind::kFrameLoss:
+      return "frame_loss";
+    case CriterionKind::kLinkErrors:
+      return "link_errors";
+    case CriterionKind::kOverruns:
+      return "overruns";
+    case CriterionKind::kCount:
+      break;
   }
   return "?";
 }
@@ -52,12 +63,18 @@ std::string state_unit(const std::string& state_name) {
 std::string criterion_unit(const CriterionSpec& c, const std::string& judged_unit) {
   switch (c.kind) {
     case CriterionKind::kDutLatency:
-    case CriterionKind::kDutPeriod: return "ms";
-    case CriterionKind::kMustTrip: return "s";
-    case CriterionKind::kFrameLoss: return "ratio";
-    case CriterionKind::kLinkErrors: return "frames";
-    case CriterionKind::kOverruns: return "cycles";
-    default: return c.state_index < 0 ? judged_unit : state_unit(c.quantity);
+    case CriterionKind::kDutPeriod:
+      return "ms";
+    case CriterionKind::kMustTrip:
+      return "s";
+    case CriterionKind::kFrameLoss:
+      return "ratio";
+    case CriterionKind::kLinkErrors:
+      return "frames";
+    case CriterionKind::kOverruns:
+      return "cycles";
+    default:
+      return c.state_index < 0 ? judged_unit : state_unit(c.quantity);
   }
 }
 
@@ -91,7 +108,7 @@ void CriteriaTracker::on_plant_step(double t_s, double judged, const double* sta
     double q = std::abs(judged);
     if (s.state_index >= 0) {
       q = static_cast<std::size_t>(s.state_index) < state_count ? std::abs(state[s.state_index])
-                                                                 : 0.0;
+                                                                : 0.0;
     }
     switch (s.kind) {
       case CriterionKind::kSettle:
@@ -101,6 +118,7 @@ void CriteriaTracker::on_plant_step(double t_s, double judged, const double* sta
         if (q > s.limit_internal && s.first_violation_s < 0) s.first_violation_s = t_s;
         break;
       case CriterionKind::kBound:
+        if (t_s < s.from_s) break;
         s.measured_internal = std::max(s.measured_internal, q);
         if (q > s.limit_internal && s.first_violation_s < 0) s.first_violation_s = t_s;
         break;
@@ -120,7 +138,8 @@ void CriteriaTracker::on_plant_step(double t_s, double judged, const double* sta
         s.event_s = duty_off_ ? duty_off_since_s_ : -1;
         s.measured_internal = duty_off_ ? t_s - duty_off_since_s_ : 0.0;
         break;
-      default: break;
+      default:
+        break;
     }
   }
 }
@@ -171,9 +190,10 @@ Judgement judge_quantity(const CriterionSpec& c, const CriteriaTracker::Slot& s,
     case CriterionKind::kSettle:
       if (!s.reached) {
         j.judged = false;
-        j.message = fmt::format("the run ended at t={:.3f} s, before the window at "
-                                "t={:.3f} s",
-                                f.plant_time_s, c.from_s);
+        j.message = fmt::format(
+            "the run ended at t={:.3f} s, before the window at "
+            "t={:.3f} s",
+            f.plant_time_s, c.from_s);
         return j;
       }
       j.passed = j.measured <= c.limit;
@@ -182,27 +202,30 @@ Judgement judge_quantity(const CriterionSpec& c, const CriteriaTracker::Slot& s,
       break;
     case CriterionKind::kBound:
       j.passed = j.measured <= c.limit;
-      j.message = fmt::format("max |{}|: {:.4g} {} {} {:.4g} {}", q, j.measured, unit,
-                              j.passed ? "<=" : ">", c.limit, unit);
+      j.message = fmt::format("max |{}|{}: {:.4g} {} {} {:.4g} {}", q,
+                              c.from_s > 0 ? fmt::format(" from t={:.3f} s", c.from_s) : "",
+                              j.measured, unit, j.passed ? "<=" : ">", c.limit, unit);
       break;
     case CriterionKind::kEndState:
       j.judged = s.reached;
       j.passed = j.measured <= c.limit;
       if (!j.passed) j.first_violation_s = f.plant_time_s;
-      j.message = fmt::format("|{}| at the end (t={:.3f} s): {:.4g} {} {} {:.4g} {}", q,
-                              f.plant_time_s, j.measured, unit, j.passed ? "<=" : ">", c.limit,
-                              unit);
+      j.message =
+          fmt::format("|{}| at the end (t={:.3f} s): {:.4g} {} {} {:.4g} {}", q, f.plant_time_s,
+                      j.measured, unit, j.passed ? "<=" : ">", c.limit, unit);
       break;
     case CriterionKind::kMustFall:
       j.passed = s.reached;
       j.first_violation_s = s.reached ? -1 : f.plant_time_s;
-      j.message = s.reached ? fmt::format("|{}| reached {:.4g} {} at t={:.3f} s (max {:.4g} {})",
-                                          q, c.limit, unit, s.event_s, j.measured, unit)
-                            : fmt::format("|{}| never reached {:.4g} {} (max {:.4g} {}): the "
-                                          "plant was not lost",
-                                          q, c.limit, unit, j.measured, unit);
+      j.message = s.reached ? fmt::format("|{}| reached {:.4g} {} at t={:.3f} s (max {:.4g} {})", q,
+                                          c.limit, unit, s.event_s, j.measured, unit)
+                            : fmt::format(
+                                  "|{}| never reached {:.4g} {} (max {:.4g} {}): the "
+                                  "plant was not lost",
+                                  q, c.limit, unit, j.measured, unit);
       break;
-    default: break;
+    default:
+      break;
   }
   return j;
 }
@@ -212,12 +235,14 @@ Judgement judge_trip(const CriterionSpec& c, const CriteriaTracker::Slot& s, con
   j.measured = s.measured_internal;
   j.passed = s.reached && j.measured >= c.hold_s;
   if (!j.passed) j.first_violation_s = f.plant_time_s;
-  j.message = j.passed ? fmt::format("every duty off from t={:.3f} s to the end ({:.3f} s >= "
-                                     "{:.3f} s)",
-                                     s.event_s, j.measured, c.hold_s)
-                       : fmt::format("the duties were not off for the last {:.3f} s (off for "
-                                     "{:.3f} s at the end)",
-                                     c.hold_s, j.measured);
+  j.message = j.passed ? fmt::format(
+                             "every duty off from t={:.3f} s to the end ({:.3f} s >= "
+                             "{:.3f} s)",
+                             s.event_s, j.measured, c.hold_s)
+                       : fmt::format(
+                             "the duties were not off for the last {:.3f} s (off for "
+                             "{:.3f} s at the end)",
+                             c.hold_s, j.measured);
   return j;
 }
 
@@ -236,10 +261,10 @@ Judgement judge_figure(const CriterionSpec& c, const CriteriaTracker::Slot& s,
       j.judged = f.dut_period_count > 1;
       j.measured = std::max(std::abs(f.dut_period_p01_ms - c.nominal_ms),
                             std::abs(f.dut_period_p99_ms - c.nominal_ms));
-      j.message = fmt::format("DUT period p1 {:.3f} ms, p99 {:.3f} ms: {:.3f} ms from the nominal "
-                              "{:.3f} ms (limit {:.3f} ms)",
-                              f.dut_period_p01_ms, f.dut_period_p99_ms, j.measured, c.nominal_ms,
-                              c.limit);
+      j.message = fmt::format(
+          "DUT period p1 {:.3f} ms, p99 {:.3f} ms: {:.3f} ms from the nominal "
+          "{:.3f} ms (limit {:.3f} ms)",
+          f.dut_period_p01_ms, f.dut_period_p99_ms, j.measured, c.nominal_ms, c.limit);
       break;
     case CriterionKind::kFrameLoss: {
       const uint64_t total = f.actuator_frames + f.actuator_frames_lost;
@@ -256,10 +281,11 @@ Judgement judge_figure(const CriterionSpec& c, const CriteriaTracker::Slot& s,
       break;
     case CriterionKind::kOverruns:
       j.measured = static_cast<double>(f.overruns);
-      j.message = fmt::format("{} loop overruns (limit {:.0f}; this judges the host)", f.overruns,
-                              c.limit);
+      j.message =
+          fmt::format("{} loop overruns (limit {:.0f}; this judges the host)", f.overruns, c.limit);
       break;
-    default: break;
+    default:
+      break;
   }
   if (!j.judged) {
     j.message = "no samples (" + j.message + ")";
@@ -294,6 +320,7 @@ nlohmann::json judge_criteria(const std::vector<CriterionSpec>& specs,
     }
     nlohmann::json r = {{"name", c.name},
                         {"kind", to_string(c.kind)},
+                        {"quantity", on_quantity(c.kind) ? q : std::string()},
                         {"description", c.description},
                         {"judged", j.judged},
                         {"measured", j.measured},

@@ -9,29 +9,52 @@ namespace hil::rig {
 
 std::string_view to_string(FaultKind kind) noexcept {
   switch (kind) {
-    case FaultKind::kSensorStuck: return "sensor_stuck";
-    case FaultKind::kSensorOffset: return "sensor_offset";
-    case FaultKind::kSensorGain: return "sensor_gain";
-    case FaultKind::kSensorNoise: return "sensor_noise";
-    case FaultKind::kSensorSpike: return "sensor_spike";
-    case FaultKind::kSensorDropout: return "sensor_dropout";
-    case FaultKind::kEncoderLostCounts: return "encoder_lost_counts";
-    case FaultKind::kSensorSaturation: return "sensor_saturation";
-    case FaultKind::kSensorBiasDrift: return "sensor_bias_drift";
-    case FaultKind::kDutyClamp: return "duty_clamp";
-    case FaultKind::kDutyDeadZone: return "duty_dead_zone";
-    case FaultKind::kDutyStuck: return "duty_stuck";
-    case FaultKind::kDutyInverted: return "duty_inverted";
-    case FaultKind::kDutyDelay: return "duty_delay";
-    case FaultKind::kMotorDisconnected: return "motor_disconnected";
-    case FaultKind::kLinkDrop: return "link_drop";
-    case FaultKind::kLinkDelay: return "link_delay";
-    case FaultKind::kLinkCorrupt: return "link_corrupt";
-    case FaultKind::kLinkDuplicate: return "link_duplicate";
-    case FaultKind::kLinkReorder: return "link_reorder";
-    case FaultKind::kLinkGarbage: return "link_garbage";
-    case FaultKind::kLinkDown: return "link_down";
-    case FaultKind::kCount: break;
+    case FaultKind::kSensorStuck:
+      return "sensor_stuck";
+    case FaultKind::kSensorOffset:
+      return "sensor_offset";
+    case FaultKind::kSensorGain:
+      return "sensor_gain";
+    case FaultKind::kSensorNoise:
+      return "sensor_noise";
+    case FaultKind::kSensorSpike:
+      return "sensor_spike";
+    case FaultKind::kSensorDropout:
+      return "sensor_dropout";
+    case FaultKind::kEncoderLostCounts:
+      return "encoder_lost_counts";
+    case FaultKind::kSensorSaturation:
+      return "sensor_saturation";
+    case FaultKind::kSensorBiasDrift:
+      return "sensor_bias_drift";
+    case FaultKind::kDutyClamp:
+      return "duty_clamp";
+    case FaultKind::kDutyDeadZone:
+      return "duty_dead_zone";
+    case FaultKind::kDutyStuck:
+      return "duty_stuck";
+    case FaultKind::kDutyInverted:
+      return "duty_inverted";
+    case FaultKind::kDutyDelay:
+      return "duty_delay";
+    case FaultKind::kMotorDisconnected:
+      return "motor_disconnected";
+    case FaultKind::kLinkDrop:
+      return "link_drop";
+    case FaultKind::kLinkDelay:
+      return "link_delay";
+    case FaultKind::kLinkCorrupt:
+      return "link_corrupt";
+    case FaultKind::kLinkDuplicate:
+      return "link_duplicate";
+    case FaultKind::kLinkReorder:
+      return "link_reorder";
+    case FaultKind::kLinkGarbage:
+      return "link_garbage";
+    case FaultKind::kLinkDown:
+      return "link_down";
+    case FaultKind::kCount:
+      break;
   }
   return "?";
 }
@@ -81,20 +104,27 @@ int32_t FaultTimeline::apply_sensor(std::size_t i, int64_t step, double t_s,
     start_time_s_[i] = t_s;
   }
   switch (e.kind) {
-    case FaultKind::kSensorStuck: return e.has_value ? saturate(e.value) : saturate(captured_[i]);
-    case FaultKind::kSensorOffset: return saturate(code + e.value);
-    case FaultKind::kSensorGain: return saturate(code * e.value);
-    case FaultKind::kSensorNoise: return saturate(code + e.value * random_.gaussian());
+    case FaultKind::kSensorStuck:
+      return e.has_value ? saturate(e.value) : saturate(captured_[i]);
+    case FaultKind::kSensorOffset:
+      return saturate(code + e.value);
+    case FaultKind::kSensorGain:
+      return saturate(code * e.value);
+    case FaultKind::kSensorNoise:
+      return saturate(code + e.value * random_.gaussian());
     case FaultKind::kSensorSpike:
       // Only in the event's first frame: captured_ holds the code, the time says which frame.
       return start_time_s_[i] == t_s ? saturate(code + e.value) : code;
-    case FaultKind::kSensorDropout: return 0;
-    case FaultKind::kEncoderLostCounts: return saturate(code - e.value);
+    case FaultKind::kSensorDropout:
+      return 0;
+    case FaultKind::kEncoderLostCounts:
+      return saturate(code - e.value);
     case FaultKind::kSensorSaturation:
       return static_cast<int32_t>(std::clamp<double>(code, -e.value, e.value));
     case FaultKind::kSensorBiasDrift:
       return saturate(code + e.value * (t_s - start_time_s_[i]));
-    default: break;
+    default:
+      break;
   }
   (void)step;
   return code;
@@ -103,7 +133,8 @@ int32_t FaultTimeline::apply_sensor(std::size_t i, int64_t step, double t_s,
 void FaultTimeline::apply_sensors(int64_t step, double t_s, std::span<int32_t> codes) noexcept {
   for (std::size_t i = 0; i < count_; ++i) {
     const FaultEvent& e = events_[i];
-    if (!is_sensor_fault(e.kind) || e.channel < 0 || static_cast<std::size_t>(e.channel) >= codes.size())
+    if (!is_sensor_fault(e.kind) || e.channel < 0 ||
+        static_cast<std::size_t>(e.channel) >= codes.size())
       continue;
     // Lost counts stay lost after the event's window: the encoder's count is off for good.
     const bool lasting = e.kind == FaultKind::kEncoderLostCounts && step >= e.start_step;
@@ -126,8 +157,12 @@ void FaultTimeline::apply_actuators(int64_t step, std::span<double> duty) noexce
       if (e.channel >= 0 && static_cast<std::size_t>(e.channel) != c) continue;
       double& d = duty[c];
       switch (e.kind) {
-        case FaultKind::kDutyClamp: d = std::clamp(d, -e.value, e.value); break;
-        case FaultKind::kDutyDeadZone: d = std::abs(d) < e.value ? 0.0 : d; break;
+        case FaultKind::kDutyClamp:
+          d = std::clamp(d, -e.value, e.value);
+          break;
+        case FaultKind::kDutyDeadZone:
+          d = std::abs(d) < e.value ? 0.0 : d;
+          break;
         case FaultKind::kDutyStuck:
           if (!captured_set_[i]) {
             captured_set_[i] = true;
@@ -135,7 +170,9 @@ void FaultTimeline::apply_actuators(int64_t step, std::span<double> duty) noexce
           }
           d = e.has_value ? e.value : captured_[i];
           break;
-        case FaultKind::kDutyInverted: d = -d; break;
+        case FaultKind::kDutyInverted:
+          d = -d;
+          break;
         case FaultKind::kDutyDelay: {
           // Before the history is that long, the plant sees 0 (the bridge before the first duty).
           const uint64_t back = e.count;
@@ -144,8 +181,11 @@ void FaultTimeline::apply_actuators(int64_t step, std::span<double> duty) noexce
                   : 0.0;
           break;
         }
-        case FaultKind::kMotorDisconnected: d = 0.0; break;
-        default: break;
+        case FaultKind::kMotorDisconnected:
+          d = 0.0;
+          break;
+        default:
+          break;
       }
     }
   }
@@ -163,9 +203,15 @@ FaultTimeline::LinkFaults FaultTimeline::link_faults(int64_t step) const noexcep
     }
     if (!active(e, step)) continue;
     switch (e.kind) {
-      case FaultKind::kLinkDrop: f.drop = &e; break;
-      case FaultKind::kLinkDelay: f.delay = &e; break;
-      case FaultKind::kLinkCorrupt: f.corrupt = &e; break;
+      case FaultKind::kLinkDrop:
+        f.drop = &e;
+        break;
+      case FaultKind::kLinkDelay:
+        f.delay = &e;
+        break;
+      case FaultKind::kLinkCorrupt:
+        f.corrupt = &e;
+        break;
       case FaultKind::kLinkDuplicate:
         f.duplicate = true;
         f.duplicate_dir = e.direction;
@@ -178,7 +224,8 @@ FaultTimeline::LinkFaults FaultTimeline::link_faults(int64_t step) const noexcep
         f.down = true;
         f.down_dir = e.direction;
         break;
-      default: break;
+      default:
+        break;
     }
   }
   return f;

@@ -17,7 +17,8 @@ void FaultyLink::set_step(int64_t step, int64_t now_ns) noexcept {
     for (uint32_t left = faults_.garbage->count; left > 0;) {
       const uint32_t n = left < chunk.size() ? left : 256u;
       for (uint32_t i = 0; i < n; ++i) chunk[i] = static_cast<uint8_t>(timeline_.random().next());
-      if (inner_.send_bytes(std::span<const uint8_t>(chunk.data(), n))) injected_.garbage_bytes += n;
+      if (inner_.send_bytes(std::span<const uint8_t>(chunk.data(), n)))
+        injected_.garbage_bytes += n;
       left -= n;
     }
   }
@@ -66,8 +67,7 @@ void FaultyLink::on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept
       ++injected_.delay_overflow;
       return;
     }
-    q.slots[q.head % kDelaySlots] = {frame,
-                                     rx_time_ns + (delaying ? faults_.delay->delay_ns : 0)};
+    q.slots[q.head % kDelaySlots] = {frame, rx_time_ns + (delaying ? faults_.delay->delay_ns : 0)};
     ++q.head;
     if (delaying) ++injected_.delayed_from_dut;
     return;

@@ -49,7 +49,9 @@ void print_verdict(const hil::rig::Verdict& v, const nlohmann::json& report) {
   std::string text = "  verdict     : " + std::string(v.passed() ? "PASS" : "FAIL") + " (" +
                      v.reason + ", exit " + std::to_string(v.exit_code) + "): " + v.detail + "\n";
   for (const auto& c : report.value("criteria", nlohmann::json::array())) {
-    const char* mark = c["passed"].is_null() ? "not judged" : c["passed"].get<bool>() ? "pass" : "FAIL";
+    const char* mark = c["passed"].is_null()     ? "not judged"
+                       : c["passed"].get<bool>() ? "pass"
+                                                 : "FAIL";
     text += "  criterion   : " + c["name"].get<std::string>() + " " + mark + ": " +
             c["message"].get<std::string>() + "\n";
   }

@@ -17,6 +17,7 @@
 #include "hil/monitor/telemetry_topic.hpp"
 #include "hil/plant/registry.hpp"
 #include "hil/rig/can_report.hpp"
+#include "hil/rig/histogram_json.hpp"
 #include "hil/rig/link_load.hpp"
 #include "hil/rig/rig_report.hpp"
 #include "hil/rt/clock.hpp"
@@ -209,7 +210,7 @@ std::string RigApp::start() {
         "real-time configuration not fully granted: timing figures of this run are not real-time");
   }
   if (!opt_.dut_cmd.empty()) {
-    dut_.start(opt_.dut_cmd, link_path_);
+    dut_.start(opt_.dut_cmd, link_path_, plant_config_);
     spdlog::info("DUT started: {} (pid {})", dut_.command(), dut_.pid());
   } else {
     spdlog::info("waiting for a DUT on {}", opt_.pty_link.empty() ? link_path_ : opt_.pty_link);
@@ -315,8 +316,13 @@ nlohmann::json RigApp::make_run_report(RunEnd end) {
   auto report = make_report(run, wiring_->task().results(), loop.stats(), link_.link->stats(), tf,
                             pump_->events(), loop_config_);
   report["interrupted"] = end == RunEnd::kInterrupted;
+  const RigLoopResults& r_all = wiring_->task().results();
   report["dut_process"] = {{"command", dut_.command()}, {"status", dut_status_}};
   scenario_run_->add_to_report(report, wiring_->task().results());
+  // Bucket counts for the HTML report's histograms (the percentiles are above).
+  report["histograms"] = {{"dut_latency", histogram_buckets_json(r_all.dut_latency)},
+                          {"dut_period", histogram_buckets_json(r_all.dut_period)},
+                          {"wakeup_latency", histogram_buckets_json(loop.stats().wakeup_latency)}};
   // Other rig processes seen with this rig's name on the DDS domain (docs/monitor.md).
   report["name_collisions"] = pump_->name_collisions();
   const rt::HeapFigures heap = rt::heap_figures();

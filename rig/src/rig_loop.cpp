@@ -156,7 +156,8 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   // line advances with each plant step only).
   std::array<double, monitor::kMaxActuators> applied = duty_;
   const std::span<double> applied_span(applied.data(), plant_.actuator_count());
-  if (step && scenario_.timeline != nullptr) scenario_.timeline->apply_actuators(step_index, applied_span);
+  if (step && scenario_.timeline != nullptr)
+    scenario_.timeline->apply_actuators(step_index, applied_span);
   plant_.set_actuators(applied_span);
   if (step) {
     plant_.step(cfg_.plant_step_s);
@@ -190,7 +191,8 @@ void RigLoop::scenario_after_step(int64_t step, int64_t now_ns,
   if (scenario_.timeline != nullptr) {
     const auto events = scenario_.timeline->events();
     for (std::size_t i = 0; i < events.size(); ++i) {
-      const auto packed = pack_value(static_cast<uint32_t>(events[i].kind), static_cast<uint32_t>(i));
+      const auto packed =
+          pack_value(static_cast<uint32_t>(events[i].kind), static_cast<uint32_t>(i));
       if (events[i].start_step == step) emit(RigEventKind::kFaultStart, now_ns, packed);
       if (events[i].end_step == step + 1) emit(RigEventKind::kFaultEnd, now_ns, packed);
     }

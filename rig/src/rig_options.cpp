@@ -12,8 +12,8 @@
 #include "hil/plant/registry.hpp"
 #include "hil/rig/pty_link.hpp"
 #include "hil/rig/scenario.hpp"
-#include "hil/rt/config_error.hpp"
 #include "hil/rt/cli_parse.hpp"
+#include "hil/rt/config_error.hpp"
 
 namespace hil::rig {
 namespace {
@@ -34,7 +34,8 @@ void add_link_and_can_options(CLI::App& app, RigOptions& o) {
       ->check(finite_range(0.0, 100000.0));
   app.add_option("--dut-cmd", o.dut_cmd,
                  "command that starts the DUT; {tty} becomes the link path (--link can: the "
-                 "interface name)");
+                 "interface name), {preset} the plant preset; hil-rig's folder is first on its "
+                 "PATH");
   app.add_option("--pty-link", o.pty_link,
                  "create this symlink to the pty slave (for a DUT started elsewhere)");
 }
@@ -150,7 +151,8 @@ void apply_scenario_options(const Scenario& s, const CLI::App& app, RigOptions& 
   if (unset("--plant")) o.plant = s.plant;
   if (unset("--plant-config") && !s.preset.empty()) o.plant_config = s.preset;
   if (unset("--plant-rate-hz") && s.plant_rate_hz) o.plant_rate_hz = s.plant_rate_hz;
-  if (unset("--initial-angle-deg") && s.initial_angle_deg) o.initial_angle_deg = s.initial_angle_deg;
+  if (unset("--initial-angle-deg") && s.initial_angle_deg)
+    o.initial_angle_deg = s.initial_angle_deg;
   if (unset("--duration") && s.duration_s) o.duration_s = *s.duration_s;
   // The DUT: any DUT option on the command line replaces the scenario's DUT as a whole.
   const bool cli_dut = !unset("--dut-cmd") || !unset("--link") || !unset("--device") ||

@@ -43,8 +43,8 @@ nlohmann::json RunTrace::to_json(const std::string& judged_name, const std::stri
     for (std::size_t c = 0; c < state_count_; ++c) state[c].push_back(num(p.state[c]));
   }
   const auto names = [](const std::vector<std::string>& all, std::size_t n) {
-    return std::vector<std::string>(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(
-                                                                   std::min(n, all.size())));
+    return std::vector<std::string>(
+        all.begin(), all.begin() + static_cast<std::ptrdiff_t>(std::min(n, all.size())));
   };
   return {{"every_steps", every_},
           {"time_s", t},

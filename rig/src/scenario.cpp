@@ -43,8 +43,8 @@ constexpr std::array kEventKinds = {
                   "sensor"},
     EventKindSpec{FaultKind::kSensorSaturation, "limit_counts", Range::left_open(0, kBig), true,
                   "sensor"},
-    EventKindSpec{FaultKind::kSensorBiasDrift, "drift_counts_per_s", Range::closed(-1e9, 1e9),
-                  true, "sensor"},
+    EventKindSpec{FaultKind::kSensorBiasDrift, "drift_counts_per_s", Range::closed(-1e9, 1e9), true,
+                  "sensor"},
     EventKindSpec{FaultKind::kDutyClamp, "limit_duty", Range::closed(0, 1), true, "actuator"},
     EventKindSpec{FaultKind::kDutyDeadZone, "dead_zone_duty", Range::left_open(0, 1), true,
                   "actuator"},
@@ -112,12 +112,12 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
   if (spec.channel == "sensor") e.channel = *r.string(e.key + ".channel", true);
   if (spec.channel == "actuator") e.channel = r.string(e.key + ".channel").value_or("");
   if (is_link_fault(spec.kind)) {
-    e.direction = static_cast<LinkDirection>(r.choice(e.key + ".direction", kDirections).value_or(0));
+    e.direction =
+        static_cast<LinkDirection>(r.choice(e.key + ".direction", kDirections).value_or(0));
   }
   if (spec.kind == FaultKind::kLinkDrop) {
     e.count = static_cast<uint32_t>(*e.value);
-    e.of = static_cast<uint32_t>(
-        *r.number(e.key + ".of", Range::closed(*e.value, 1e6), true));
+    e.of = static_cast<uint32_t>(*r.number(e.key + ".of", Range::closed(*e.value, 1e6), true));
   }
   if (spec.kind == FaultKind::kLinkCorrupt) {
     e.count = static_cast<uint32_t>(e.value.value_or(1));
@@ -146,8 +146,7 @@ constexpr std::array kCriterionKinds = {
     CriterionKindSpec{CriterionKind::kMustFall, "threshold", Range::left_open(0, 1e9), true, 0},
     CriterionKindSpec{CriterionKind::kMustTrip, "hold_s", Range::left_open(0, 1e6), false, 0.5},
     CriterionKindSpec{CriterionKind::kDutLatency, "p99_ms", Range::left_open(0, 1e6), true, 0},
-    CriterionKindSpec{CriterionKind::kDutPeriod, "tolerance_ms", Range::left_open(0, 1e6), true,
-                      0},
+    CriterionKindSpec{CriterionKind::kDutPeriod, "tolerance_ms", Range::left_open(0, 1e6), true, 0},
     CriterionKindSpec{CriterionKind::kFrameLoss, "max_ratio", Range::closed(0, 1), true, 0},
     CriterionKindSpec{CriterionKind::kLinkErrors, "max_frames", Range::closed(0, 1e12), false, 0},
     CriterionKindSpec{CriterionKind::kOverruns, "max_overruns", Range::closed(0, 1e12), true, 0},
@@ -165,7 +164,8 @@ CriterionSpec read_criterion(const TomlReader& r, std::size_t index, double dura
   std::vector<std::string_view> allowed = {"kind", "name", spec.limit_key};
   const bool on_quantity = c.kind <= CriterionKind::kMustFall;
   if (on_quantity) allowed.push_back("quantity");
-  if (c.kind == CriterionKind::kSettle) allowed.push_back("from_s");
+  if (c.kind == CriterionKind::kSettle || c.kind == CriterionKind::kBound)
+    allowed.push_back("from_s");
   if (c.kind == CriterionKind::kDutPeriod) allowed.push_back("nominal_ms");
   reject_unknown_keys(r, *table, key, allowed);
   c.name = r.string(key + ".name").value_or(to_string(c.kind));
@@ -178,7 +178,9 @@ CriterionSpec read_criterion(const TomlReader& r, std::size_t index, double dura
     c.limit = limit;
   }
   const double end = duration_s > 0 ? duration_s : 1e6;
-  c.from_s = r.number(key + ".from_s", Range::closed(0, end)).value_or(end / 2);
+  // settle: from the second half by default; bound: the whole run.
+  c.from_s = r.number(key + ".from_s", Range::closed(0, end))
+                 .value_or(c.kind == CriterionKind::kSettle ? end / 2 : 0.0);
   if (c.kind == CriterionKind::kDutPeriod) {
     c.nominal_ms = *r.number(key + ".nominal_ms", Range::left_open(0, 1e6), true);
   }
@@ -201,7 +203,8 @@ void read_header(const TomlReader& r, Scenario& s) {
   s.plant = r.string("scenario.plant", true).value();
   if (auto p = r.string("scenario.preset")) {
     const std::filesystem::path preset(*p);
-    s.preset = preset.is_absolute() ? *p : (std::filesystem::path(s.file).parent_path() / preset).string();
+    s.preset =
+        preset.is_absolute() ? *p : (std::filesystem::path(s.file).parent_path() / preset).string();
   }
   s.duration_s = r.number("scenario.duration_s", Range::left_open(0, 1e6), true);
   s.plant_rate_hz = r.number("scenario.plant_rate_hz", Range::closed(10, 100000));
@@ -228,8 +231,8 @@ Scenario load_scenario(const std::string& file) {
     r.fail(key, nullptr, "unknown section", "[scenario], [dut], [[event]], [[criterion]]");
   }
   static constexpr std::array<std::string_view, 8> kScenarioKeys = {
-      "name", "description", "plant", "preset", "duration_s", "plant_rate_hz",
-      "initial_angle_deg", "seed"};
+      "name",          "description",       "plant", "preset", "duration_s",
+      "plant_rate_hz", "initial_angle_deg", "seed"};
   static constexpr std::array<std::string_view, 4> kDutKeys = {"cmd", "link", "device",
                                                                "can_iface"};
   if (const auto* t = r.section("scenario"))
@@ -272,7 +275,8 @@ std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& port
     FaultEvent f;
     f.kind = e.kind;
     f.start_step = std::llround(e.at_s / plant_step_s);
-    if (e.duration_s > 0) f.end_step = f.start_step + std::max<int64_t>(1, std::llround(e.duration_s / plant_step_s));
+    if (e.duration_s > 0)
+      f.end_step = f.start_step + std::max<int64_t>(1, std::llround(e.duration_s / plant_step_s));
     f.has_value = e.value.has_value();
     f.value = e.value.value_or(0);
     f.count = e.count;
@@ -290,7 +294,8 @@ std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& port
       return static_cast<int>(it - names.begin());
     };
     if (is_sensor_fault(e.kind)) f.channel = find(ports.sensors, "sensor");
-    if (is_actuator_fault(e.kind)) f.channel = e.channel.empty() ? -1 : find(ports.actuators, "actuator");
+    if (is_actuator_fault(e.kind))
+      f.channel = e.channel.empty() ? -1 : find(ports.actuators, "actuator");
     const bool bytes = e.kind == FaultKind::kLinkCorrupt || e.kind == FaultKind::kLinkGarbage;
     if (bytes && !byte_stream_link) {
       r.fail(e.key + ".kind", nullptr,
@@ -324,18 +329,42 @@ void resolve_criteria(Scenario& s, const PlantPorts& ports, const std::string& j
     const std::string u = criterion_unit(c, judged_unit);
     switch (c.kind) {
       case CriterionKind::kSettle:
-        c.description = fmt::format("|{}| <= {:.4g} {} from t={:.3f} s to the end", q, c.limit, u, c.from_s);
+        c.description =
+            fmt::format("|{}| <= {:.4g} {} from t={:.3f} s to the end", q, c.limit, u, c.from_s);
         break;
-      case CriterionKind::kBound: c.description = fmt::format("|{}| <= {:.4g} {} at all times", q, c.limit, u); break;
-      case CriterionKind::kEndState: c.description = fmt::format("|{}| <= {:.4g} {} at the end", q, c.limit, u); break;
-      case CriterionKind::kMustFall: c.description = fmt::format("|{}| reaches {:.4g} {} (the plant must be lost)", q, c.limit, u); break;
-      case CriterionKind::kMustTrip: c.description = fmt::format("every duty off for the last {:.3f} s", c.hold_s); break;
-      case CriterionKind::kDutLatency: c.description = fmt::format("DUT response p99 <= {:.3f} ms", c.limit); break;
-      case CriterionKind::kDutPeriod: c.description = fmt::format("DUT period p1..p99 within {:.3f} +- {:.3f} ms", c.nominal_ms, c.limit); break;
-      case CriterionKind::kFrameLoss: c.description = fmt::format("actuator frames lost <= {:.4g}", c.limit); break;
-      case CriterionKind::kLinkErrors: c.description = fmt::format("undecodable frames from the DUT <= {:.0f}", c.limit); break;
-      case CriterionKind::kOverruns: c.description = fmt::format("loop overruns <= {:.0f}", c.limit); break;
-      case CriterionKind::kCount: break;
+      case CriterionKind::kBound:
+        c.description = c.from_s > 0 ? fmt::format("|{}| <= {:.4g} {} from t={:.3f} s on", q,
+                                                   c.limit, u, c.from_s)
+                                     : fmt::format("|{}| <= {:.4g} {} at all times", q, c.limit, u);
+        break;
+      case CriterionKind::kEndState:
+        c.description = fmt::format("|{}| <= {:.4g} {} at the end", q, c.limit, u);
+        break;
+      case CriterionKind::kMustFall:
+        c.description =
+            fmt::format("|{}| reaches {:.4g} {} (the plant must be lost)", q, c.limit, u);
+        break;
+      case CriterionKind::kMustTrip:
+        c.description = fmt::format("every duty off for the last {:.3f} s", c.hold_s);
+        break;
+      case CriterionKind::kDutLatency:
+        c.description = fmt::format("DUT response p99 <= {:.3f} ms", c.limit);
+        break;
+      case CriterionKind::kDutPeriod:
+        c.description =
+            fmt::format("DUT period p1..p99 within {:.3f} +- {:.3f} ms", c.nominal_ms, c.limit);
+        break;
+      case CriterionKind::kFrameLoss:
+        c.description = fmt::format("actuator frames lost <= {:.4g}", c.limit);
+        break;
+      case CriterionKind::kLinkErrors:
+        c.description = fmt::format("undecodable frames from the DUT <= {:.0f}", c.limit);
+        break;
+      case CriterionKind::kOverruns:
+        c.description = fmt::format("loop overruns <= {:.0f}", c.limit);
+        break;
+      case CriterionKind::kCount:
+        break;
     }
   }
 }

@@ -103,15 +103,15 @@ void ScenarioRun::add_to_report(nlohmann::json& report, const RigLoopResults& r)
   if (faulty_) {
     const InjectedLinkFaults& in = faulty_->injected();
     report["injected_link_faults"] = {
-        {"dropped_to_dut", in.dropped_to_dut},     {"dropped_from_dut", in.dropped_from_dut},
-        {"delayed_to_dut", in.delayed_to_dut},     {"delayed_from_dut", in.delayed_from_dut},
-        {"duplicated", in.duplicated},             {"reordered", in.reordered},
-        {"corrupted", in.corrupted},               {"garbage_bytes", in.garbage_bytes},
-        {"down_to_dut", in.down_to_dut},           {"down_from_dut", in.down_from_dut},
+        {"dropped_to_dut", in.dropped_to_dut}, {"dropped_from_dut", in.dropped_from_dut},
+        {"delayed_to_dut", in.delayed_to_dut}, {"delayed_from_dut", in.delayed_from_dut},
+        {"duplicated", in.duplicated},         {"reordered", in.reordered},
+        {"corrupted", in.corrupted},           {"garbage_bytes", in.garbage_bytes},
+        {"down_to_dut", in.down_to_dut},       {"down_from_dut", in.down_from_dut},
         {"delay_overflow", in.delay_overflow}};
   }
-  report["trace"] = trace_->to_json(judged_name_, judged_unit_, judged_scale_, actuator_names_,
-                                    state_names_);
+  report["trace"] =
+      trace_->to_json(judged_name_, judged_unit_, judged_scale_, actuator_names_, state_names_);
 }
 
 }  // namespace hil::rig

@@ -11,8 +11,8 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "hil/rig/html_report.hpp"
 #include "hil/rig/junit_report.hpp"
@@ -118,15 +118,22 @@ nlohmann::json run_one(const SuiteOptions& o, const Scenario& s, std::size_t ind
 
 int severity(int code) {
   switch (code) {
-    case rt::kExitOk: return 0;
-    case rt::kExitNotJudged: return 1;
-    case rt::kExitFailed: return 2;
-    case rt::kExitPeerMissing: return 3;
+    case rt::kExitOk:
+      return 0;
+    case rt::kExitNotJudged:
+      return 1;
+    case rt::kExitFailed:
+      return 2;
+    case rt::kExitPeerMissing:
+      return 3;
     case rt::kExitUsage:
     case rt::kExitRtRefused:
-    case rt::kExitRuntimeError: return 4;
-    case rt::kExitInterrupted: return 5;
-    default: return 4;
+    case rt::kExitRuntimeError:
+      return 4;
+    case rt::kExitInterrupted:
+      return 5;
+    default:
+      return 4;
   }
 }
 
@@ -140,7 +147,8 @@ void write_suite_reports(const SuiteOptions& o, const std::string& name,
                          std::vector<nlohmann::json>& runs) {
   std::vector<std::string> hrefs;
   for (auto& r : runs) {
-    const std::string html = fs::path(r["report_file"].get<std::string>()).stem().string() + ".html";
+    const std::string html =
+        fs::path(r["report_file"].get<std::string>()).stem().string() + ".html";
     write_text(fs::path(o.out_dir) / html, html_run_report(r));
     hrefs.push_back(html);
   }
@@ -172,7 +180,8 @@ std::vector<std::string> expand_suite_inputs(const std::vector<std::string>& inp
     if (!fs::is_directory(in)) throw std::runtime_error(in + ": no such scenario file or folder");
     std::vector<std::string> found;
     for (const auto& e : fs::recursive_directory_iterator(in)) {
-      if (e.is_regular_file() && e.path().extension() == ".toml") found.push_back(e.path().string());
+      if (e.is_regular_file() && e.path().extension() == ".toml")
+        found.push_back(e.path().string());
     }
     if (found.empty()) throw std::runtime_error(in + ": no *.toml scenario in this folder");
     std::sort(found.begin(), found.end());
@@ -204,14 +213,14 @@ int suite_main(const SuiteOptions& o) {
   rt::StopSignals stop;
   std::vector<Scenario> scenarios;
   try {
-    for (const std::string& f : expand_suite_inputs(o.inputs)) scenarios.push_back(load_scenario(f));
+    for (const std::string& f : expand_suite_inputs(o.inputs))
+      scenarios.push_back(load_scenario(f));
     prepare_out_dir(o.out_dir);
   } catch (const std::exception& e) {
     std::cerr << "hil-rig test: " << e.what() << "\n";  // every file checked: nothing has run
     return rt::kExitUsage;
   }
-  const std::string name =
-      !o.name.empty() ? o.name : fs::path(o.inputs.front()).stem().string();
+  const std::string name = !o.name.empty() ? o.name : fs::path(o.inputs.front()).stem().string();
   std::vector<nlohmann::json> runs;
   bool interrupted = false;
   int worst = rt::kExitOk;
@@ -222,8 +231,7 @@ int suite_main(const SuiteOptions& o) {
     const auto& v = runs.back()["verdict"];
     const int code = v["exit_code"].get<int>();
     std::cout << fmt::format(" {} ({}, exit {}, {:.1f} s)\n", code == 0 ? "PASS" : "FAIL",
-                             v["reason"].get<std::string>(), code,
-                             v["wall_time_s"].get<double>());
+                             v["reason"].get<std::string>(), code, v["wall_time_s"].get<double>());
     if (code != 0) std::cout << "      " << v["detail"].get<std::string>() << "\n";
     if (severity(code) > severity(worst)) worst = code;
   }
@@ -231,10 +239,10 @@ int suite_main(const SuiteOptions& o) {
   write_suite_reports(o, name, runs);
   int passed = 0;
   for (const auto& r : runs) passed += r["verdict"]["exit_code"].get<int>() == 0 ? 1 : 0;
-  std::cout << fmt::format("suite {}: {} of {} scenarios passed{}; reports in {}/ (index.html, "
-                           "junit.xml, suite.json)\n",
-                           name, passed, scenarios.size(),
-                           interrupted ? " (interrupted)" : "", o.out_dir);
+  std::cout << fmt::format(
+      "suite {}: {} of {} scenarios passed{}; reports in {}/ (index.html, "
+      "junit.xml, suite.json)\n",
+      name, passed, scenarios.size(), interrupted ? " (interrupted)" : "", o.out_dir);
   return worst;
 }
 

@@ -41,7 +41,8 @@ Verdict decide_verdict(const nlohmann::json& r, const RunEndFacts& end) {
     if (!failed.empty()) failed += "; ";
     failed += c["name"].get<std::string>() + ": " + c["message"].get<std::string>();
     if (c["first_violation_s"].get<double>() >= 0)
-      failed += fmt::format(", first violation at t={:.3f} s", c["first_violation_s"].get<double>());
+      failed +=
+          fmt::format(", first violation at t={:.3f} s", c["first_violation_s"].get<double>());
   }
   if (!failed.empty()) return {rt::kExitFailed, "criterion failed", failed};
   const bool has_criteria = !r.value("criteria", nlohmann::json::array()).empty();
@@ -52,7 +53,9 @@ Verdict decide_verdict(const nlohmann::json& r, const RunEndFacts& end) {
 }
 
 nlohmann::json to_json(const Verdict& v) {
-  return {{"passed", v.passed()}, {"exit_code", v.exit_code}, {"reason", v.reason},
+  return {{"passed", v.passed()},
+          {"exit_code", v.exit_code},
+          {"reason", v.reason},
           {"detail", v.detail}};
 }
 

@@ -129,7 +129,8 @@ TEST(LinkPeers, StoppedFirmwareAnswersTheNewestSensorFrameSoonAfterItContinues) 
   fw.signal(SIGCONT);
   // 0 or 1: the pendulum may fall during the stop (see the end of the test); not judged here.
   const int rc = rig.wait(30s);
-  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n" << hil::test::read_file(dir + "/rig.log");
+  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n"
+                                  << hil::test::read_file(dir + "/rig.log");
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
   EXPECT_EQ(count_events(r, "dut_silent"), 1u);  // the stop was seen

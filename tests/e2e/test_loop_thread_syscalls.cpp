@@ -39,40 +39,20 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
   // log paths too (no timing is asserted here).
   // LeakSanitizer cannot run under ptrace: off for the traced processes in ASan builds (harmless
   // otherwise); the untraced e2e tests keep it.
-  Process rig({strace,
-               "-E",
-               "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1",
-               "-f",
-               "-qq",
-               "-ff",
-               "-o",
-               dir + "/trace",
-               HIL_RIG,
-               "--rig-name",
-               rig_name,
-               "--link",
-               "pty",
-               "--dut-cmd",
-               std::string(HIL_FW) + " --link {tty}",
-               "--duration",
-               "2",
-               "--wait-for-dut",
-               "10",
-               "--dds-config",
-               HIL_SOURCE_DIR "/config/dds-loopback.xml",
-               "--report-json",
-               dir + "/rig.json",
-               "--histogram-file",
-               dir + "/wakeup.hist",
+  Process rig({strace, "-E", "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1", "-f", "-qq", "-ff",
+               "-o", dir + "/trace", HIL_RIG, "--rig-name", rig_name, "--link", "pty", "--dut-cmd",
+               std::string(HIL_FW) + " --link {tty}", "--duration", "2", "--wait-for-dut", "10",
+               "--dds-config", HIL_SOURCE_DIR "/config/dds-loopback.xml", "--report-json",
+               dir + "/rig.json", "--histogram-file", dir + "/wakeup.hist",
                // Every fault kind of a scenario and a criterion of every kind, applied on the loop
                // thread (issue 14).
-               "--scenario",
-               HIL_SOURCE_DIR "/tests/e2e/data/every_fault_kind.toml"},
+               "--scenario", HIL_SOURCE_DIR "/tests/e2e/data/every_fault_kind.toml"},
               dir + "/rig.log");
   // Under strace the loop overruns and the pendulum may fall: the verdict (exit 1) is not what
   // this test judges; anything else (a rig error, a silent DUT) is.
   const int rc = rig.wait(120s);
-  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n" << hil::test::read_file(dir + "/rig.log");
+  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n"
+                                  << hil::test::read_file(dir + "/rig.log");
   std::ifstream report_in(dir + "/rig.json");
   const json r = json::parse(report_in);
   const long tid = r["rig"]["loop_thread_id"].get<long>();

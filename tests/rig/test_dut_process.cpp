@@ -22,6 +22,9 @@ using hil::test::read_pid_file;
 TEST(DutProcess, SubstitutesEveryTtyPlaceholder) {
   EXPECT_EQ(hil::rig::DutProcess::substitute("fw --link {tty} --log {tty}.log", "/dev/pts/3"),
             "fw --link /dev/pts/3 --log /dev/pts/3.log");
+  EXPECT_EQ(hil::rig::DutProcess::substitute("fw --plant-config {preset} --device {tty}",
+                                             "/dev/pts/3", "/etc/hil/cart.toml"),
+            "fw --plant-config /etc/hil/cart.toml --device /dev/pts/3");
 }
 
 // A compound command makes /bin/sh fork instead of exec: the firmware is a grandchild. Stopping

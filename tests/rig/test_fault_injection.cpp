@@ -95,7 +95,7 @@ TEST(SensorFaults, NoiseIsReproducibleFromTheSeedAndHasTheAskedSigma) {
     sum2 += static_cast<double>(v) * v;
   }
   const double mean = sum / a.size(), sigma = std::sqrt(sum2 / a.size() - mean * mean);
-  EXPECT_NEAR(mean, 0.0, 0.6);   // 4 standard errors of 20 / sqrt(20000)
+  EXPECT_NEAR(mean, 0.0, 0.6);    // 4 standard errors of 20 / sqrt(20000)
   EXPECT_NEAR(sigma, 20.0, 0.5);  // rounding adds 1/12 count^2
 }
 
@@ -160,8 +160,9 @@ TEST(FaultTimelineSetup, RefusesWhatDoesNotFitTheStorage) {
   FaultEvent d = event(FaultKind::kDutyDelay, 0, 1, 0);
   d.count = FaultTimeline::kMaxDelayCycles;
   EXPECT_THROW(FaultTimeline(std::vector<FaultEvent>{d}, 1), std::invalid_argument);
-  EXPECT_THROW(FaultTimeline(std::vector<FaultEvent>{event(FaultKind::kSensorOffset, 0, 1, 1, 12)}, 1),
-               std::invalid_argument);
+  EXPECT_THROW(
+      FaultTimeline(std::vector<FaultEvent>{event(FaultKind::kSensorOffset, 0, 1, 1, 12)}, 1),
+      std::invalid_argument);
 }
 
 // ---- link faults on a fake link

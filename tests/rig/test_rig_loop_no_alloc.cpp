@@ -95,8 +95,8 @@ hil::rig::Scenario every_fault_kind(const hil::plant::Plant& plant) {
     e.kind = static_cast<hil::rig::FaultKind>(k);
     e.key = "event[" + std::to_string(k) + "]";
     e.at_s = 0.05 + 0.07 * k;
-    const bool instant = e.kind == hil::rig::FaultKind::kLinkGarbage ||
-                         e.kind == hil::rig::FaultKind::kSensorSpike;
+    const bool instant =
+        e.kind == hil::rig::FaultKind::kLinkGarbage || e.kind == hil::rig::FaultKind::kSensorSpike;
     e.duration_s = instant ? -1 : 0.3;
     e.value = 3.0;
     if (hil::rig::is_sensor_fault(e.kind)) e.channel = std::string(plant.sensor_ports()[0].name);

@@ -67,8 +67,9 @@ TEST(ScenarioFile, EachErrorNamesTheKeyAndWhatIsAllowed) {
   };
   const std::vector<Case> cases = {
       {"unknown_section", "[faults]\nx = 1\n", "faults", "[scenario]"},
-      {"unknown_key", "[[event]]\nkind = \"sensor_offset\"\nat_s = 1\nchannel = \"a\"\n"
-                      "offset_counts = 1\nofset = 2\n",
+      {"unknown_key",
+       "[[event]]\nkind = \"sensor_offset\"\nat_s = 1\nchannel = \"a\"\n"
+       "offset_counts = 1\nofset = 2\n",
        "event[0].ofset", "offset_counts"},
       {"bad_kind", "[[event]]\nkind = \"sensor_melt\"\nat_s = 1\n", "event[0].kind",
        "\"sensor_offset\""},
@@ -106,10 +107,11 @@ TEST(ScenarioFile, EachErrorNamesTheKeyAndWhatIsAllowed) {
 }
 
 TEST(ScenarioFile, ChannelsAndLinkKindsAreCheckedAgainstThePlantAndTheLink) {
-  const std::string file = write_scenario(
-      "channels", kHeader + "[[event]]\nkind = \"sensor_offset\"\nat_s = 1\nchannel = "
-                            "\"wheel_speed\"\noffset_counts = 1\n[[event]]\nkind = "
-                            "\"link_garbage\"\nat_s = 1\nbytes = 100\n");
+  const std::string file =
+      write_scenario("channels", kHeader +
+                                     "[[event]]\nkind = \"sensor_offset\"\nat_s = 1\nchannel = "
+                                     "\"wheel_speed\"\noffset_counts = 1\n[[event]]\nkind = "
+                                     "\"link_garbage\"\nat_s = 1\nbytes = 100\n");
   hil::rig::Scenario s = hil::rig::load_scenario(file);
   hil::rig::PlantPorts ports;
   ports.sensors = {"pendulum_angle", "motor_shaft_angle"};

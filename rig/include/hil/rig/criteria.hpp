@@ -14,7 +14,7 @@ namespace hil::rig {
 
 enum class CriterionKind : uint8_t {
   kSettle,      // |q| <= limit from from_s to the end
-  kBound,       // |q| <= limit over the whole run
+  kBound,       // |q| <= limit from from_s (default 0: the whole run) to the end
   kEndState,    // |q| <= limit at the end
   kMustFall,    // |q| >= limit at some time (a negative test: the plant must be lost)
   kMustTrip,    // every duty |d| <= 1e-3 for hold_s before the end (the DUT switched off)
@@ -35,10 +35,10 @@ struct CriterionSpec {
   // The quantity of settle/bound/end_state/must_fall: "" = the plant's judged quantity (in its
   // report unit, deg), else a state name ("x_m") in that state's unit.
   std::string quantity;
-  int state_index = -1;  // resolved from `quantity`; -1 = the judged quantity
-  double limit = 0;      // in the criterion's unit (see CriterionKind)
-  double from_s = 0;     // settle
-  double hold_s = 0.5;   // must_trip
+  int state_index = -1;   // resolved from `quantity`; -1 = the judged quantity
+  double limit = 0;       // in the criterion's unit (see CriterionKind)
+  double from_s = 0;      // settle, bound
+  double hold_s = 0.5;    // must_trip
   double nominal_ms = 0;  // dut_period
 };
 
@@ -56,7 +56,7 @@ class CriteriaTracker {
     double from_s = 0, hold_s = 0, nominal_ns = 0, limit_ns = 0;
     double measured_internal = 0;  // max |q| (settle over the window, bound), |q| at the end...
     double first_violation_s = -1;
-    double event_s = -1;  // must_fall: when it fell; must_trip: start of the last off stretch
+    double event_s = -1;   // must_fall: when it fell; must_trip: start of the last off stretch
     bool reached = false;  // settle: the window began; must_fall: it fell
   };
 

@@ -14,30 +14,30 @@ namespace hil::rig {
 
 enum class FaultKind : uint8_t {
   // Sensor faults: what the DUT reads on one sensor channel (codes, as on the wire).
-  kSensorStuck,         // the channel reads `value` (or, without one, its code at the start)
-  kSensorOffset,        // code + value
-  kSensorGain,          // round(code * value)
-  kSensorNoise,         // code + round(N(0, value^2)), reproducible from the scenario's seed
-  kSensorSpike,         // code + value in the first sensor frame at or after the start only
-  kSensorDropout,       // the channel reads 0 (a sensor that went dead or reset)
-  kEncoderLostCounts,   // from the start on, code - value: the counts are lost for good
-  kSensorSaturation,    // code clamped to [-value, value]
-  kSensorBiasDrift,     // code + round(value * (t - start)), value in counts per second
+  kSensorStuck,        // the channel reads `value` (or, without one, its code at the start)
+  kSensorOffset,       // code + value
+  kSensorGain,         // round(code * value)
+  kSensorNoise,        // code + round(N(0, value^2)), reproducible from the scenario's seed
+  kSensorSpike,        // code + value in the first sensor frame at or after the start only
+  kSensorDropout,      // the channel reads 0 (a sensor that went dead or reset)
+  kEncoderLostCounts,  // from the start on, code - value: the counts are lost for good
+  kSensorSaturation,   // code clamped to [-value, value]
+  kSensorBiasDrift,    // code + round(value * (t - start)), value in counts per second
   // Actuator faults: what the plant receives of the DUT's duty on one channel (or all).
-  kDutyClamp,           // duty clamped to [-value, value]
-  kDutyDeadZone,        // |duty| < value -> 0
-  kDutyStuck,           // duty = value (or, without one, the duty at the start)
-  kDutyInverted,        // duty = -duty
-  kDutyDelay,           // the duty of `cycles` plant steps ago
-  kMotorDisconnected,   // duty 0 (the bridge output off: the motor brakes through its low side)
+  kDutyClamp,          // duty clamped to [-value, value]
+  kDutyDeadZone,       // |duty| < value -> 0
+  kDutyStuck,          // duty = value (or, without one, the duty at the start)
+  kDutyInverted,       // duty = -duty
+  kDutyDelay,          // the duty of `cycles` plant steps ago
+  kMotorDisconnected,  // duty 0 (the bridge output off: the motor brakes through its low side)
   // Link faults: frames between the rig and the DUT (FaultyLink).
-  kLinkDrop,            // in every block of `of` frames, the first `drop` are lost
-  kLinkDelay,           // frames held for `delay_ns` (FIFO, order kept)
-  kLinkCorrupt,         // every `every`-th frame to the DUT sent with one byte flipped (bad CRC)
-  kLinkDuplicate,       // every frame twice
-  kLinkReorder,         // consecutive frames swapped in pairs
-  kLinkGarbage,         // `count` pseudo-random bytes to the DUT at the start (serial only)
-  kLinkDown,            // nothing sent, everything received discarded (a cut cable)
+  kLinkDrop,       // in every block of `of` frames, the first `drop` are lost
+  kLinkDelay,      // frames held for `delay_ns` (FIFO, order kept)
+  kLinkCorrupt,    // every `every`-th frame to the DUT sent with one byte flipped (bad CRC)
+  kLinkDuplicate,  // every frame twice
+  kLinkReorder,    // consecutive frames swapped in pairs
+  kLinkGarbage,    // `count` pseudo-random bytes to the DUT at the start (serial only)
+  kLinkDown,       // nothing sent, everything received discarded (a cut cable)
   kCount
 };
 

@@ -41,8 +41,8 @@ struct RigEvent {
   int64_t value = 0;      // kind-specific: silence in ns (kDutSilent/kDutBack), the others above
 };
 
-// Two 32-bit numbers in one event value (kDutWrongPlant, kDutRestarted, kDutSecondPeer, kFault*): the
-// queue's record stays one fixed size.
+// Two 32-bit numbers in one event value (kDutWrongPlant, kDutRestarted, kDutSecondPeer, kFault*):
+// the queue's record stays one fixed size.
 struct ValueHalves {
   uint32_t hi = 0;
   uint32_t lo = 0;

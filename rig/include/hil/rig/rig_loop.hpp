@@ -69,8 +69,8 @@ struct RigLoopConfig {
 
 // Results the loop accumulates; read by others only after the loop thread has been joined.
 struct RigLoopResults {
-  rt::LatencyHistogram dut_latency;  // sensor frame sent -> actuator frame answering it
-  rt::LatencyHistogram dut_period;   // between consecutive actuator frames (rig receive times)
+  rt::LatencyHistogram dut_latency;   // sensor frame sent -> actuator frame answering it
+  rt::LatencyHistogram dut_period;    // between consecutive actuator frames (rig receive times)
   uint64_t actuator_frames_lost = 0;  // gaps in the DUT's dut_seq
   uint64_t actuator_frames = 0, heartbeats_received = 0, unmatched_actuator_frames = 0;
   uint64_t refused_actuator_frames = 0;  // from a DUT that declared another plant

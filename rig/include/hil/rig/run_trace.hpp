@@ -38,7 +38,8 @@ class RunTrace {
                          const std::vector<std::string>& state_names) const;
 
  private:
-  std::unique_ptr<std::array<Point, kCapacity>> points_ = std::make_unique<std::array<Point, kCapacity>>();
+  std::unique_ptr<std::array<Point, kCapacity>> points_ =
+      std::make_unique<std::array<Point, kCapacity>>();
   std::size_t size_ = 0, duty_count_ = 0, state_count_ = 0;
   uint32_t every_ = 1, countdown_ = 0;
 };

@@ -31,7 +31,9 @@ class ScenarioRun {
               bool byte_stream_link, double plant_step_s, uint64_t planned_steps);
 
   // The link the loop must use: the faulty link when the timeline has link faults.
-  link::DutLink& link() noexcept { return faulty_ ? static_cast<link::DutLink&>(*faulty_) : inner_; }
+  link::DutLink& link() noexcept {
+    return faulty_ ? static_cast<link::DutLink&>(*faulty_) : inner_;
+  }
   ScenarioHooks hooks() noexcept;
   bool has_scenario() const noexcept { return scenario_.has_value(); }
   const std::vector<CriterionSpec>& criteria() const noexcept { return criteria_; }
