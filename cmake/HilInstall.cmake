@@ -30,6 +30,9 @@ endforeach()
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/plants/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hil-rig/plants
         FILES_MATCHING PATTERN "*.toml")
 install(FILES ${CMAKE_SOURCE_DIR}/config/dds-loopback.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/hil-rig)
+# The validation scenario library (docs/scenarios.md); its presets are named ../../plants/...
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hil-rig/scenarios
+        FILES_MATCHING PATTERN "*.toml")
 
 # Units and the example configurations carry the install paths.
 set(hil_units hil-rig@.service hil-monitor@.service hil-soak@.service)

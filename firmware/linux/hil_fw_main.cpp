@@ -51,8 +51,11 @@ struct Options {
   std::string controller;     // one of the plant's reference controllers; empty = its default
   double rate_hz = 0.0;       // control rate; 0 = the controller's own (rwp: 200 Hz)
   double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
-  uint32_t inject_delay_us = 0;   // fault: send each output this long after computing it
-  uint32_t skip_every = 0;        // fault: every Nth control period sends nothing (0 = never)
+  uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
+  uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
+  // A deliberate defect (mutation testing of the scenario library, docs/scenarios.md): "sign"
+  // sends -duty, "half_gain" 0.5 duty; "none" is the reference firmware.
+  std::string defect = "none";
   double rig_timeout_s = 2.0;     // exit when the rig has been silent this long after it spoke
   double start_timeout_s = 30.0;  // exit 5 when the rig never spoke this long after start; 0: wait
   // timer: control runs on the DUT's own clock (the control rate), on the newest sensor frame (as
@@ -285,7 +288,10 @@ class FirmwareLoop final : public hil::link::FrameHandler {
     a.sensor_seq = controller_.sensor_seq_used();
     unused_sensor_ = false;
     a.channel_count = static_cast<uint8_t>(n);
-    for (std::size_t i = 0; i < n; ++i) a.duty_q15[i] = hil::link::duty_to_q15(duty[i]);
+    const double mutation = opt_.defect == "sign" ? -1.0 : opt_.defect == "half_gain" ? 0.5 : 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      a.duty_q15[i] = hil::link::duty_to_q15(mutation * duty[i]);
+    }
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
     // phase; a delay of a whole period or more also makes periods be skipped.
     if (opt_.inject_delay_us > 0) {
@@ -401,6 +407,10 @@ void add_options(CLI::App& app, Options& opt) {
                  "fault injection: send every actuator frame this many microseconds after "
                  "computing it (a DUT that answers late; 0 = off)")
       ->check(CLI::Range(0u, 1000000u));
+  app.add_option("--defect", opt.defect,
+                 "a deliberate defect, to check that a scenario suite catches it: sign (the duty's "
+                 "sign flipped), half_gain (the duty halved); none = the reference firmware")
+      ->check(CLI::IsMember({"none", "sign", "half_gain"}));
   app.add_option("--skip-every", opt.skip_every,
                  "fault injection: every Nth control period sends no actuator frame (a DUT that "
                  "skips periods; 0 = off, N >= 2)")

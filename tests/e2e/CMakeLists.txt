@@ -43,3 +43,15 @@ target_compile_definitions(test_e2e_unattended PRIVATE
 add_dependencies(test_e2e_unattended hil-rig hil-fw hil-monitor hil-soak hil-model)
 hil_warnings(test_e2e_unattended)
 gtest_discover_tests(test_e2e_unattended DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS "process")
+
+# The scenario library against the reference firmware in one suite (JUnit validated, pages in
+# headless Chromium, a bad file runs nothing), and the mutation matrix (issue 14).
+add_test(NAME Scenarios.LibraryPassesAgainstTheReferenceFirmware
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario_library.sh
+                 $<TARGET_FILE:hil-rig> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts)
+add_test(NAME Scenarios.MutantFirmwaresFailExactlyTheScenariosMeantToCatchThem
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations.sh
+                 $<TARGET_FILE:hil-rig> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts)
+set_tests_properties(Scenarios.LibraryPassesAgainstTheReferenceFirmware
+                     Scenarios.MutantFirmwaresFailExactlyTheScenariosMeantToCatchThem
+                     PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -19,6 +19,7 @@ set(HIL_FUZZ_HARNESSES
   fuzz_dds_deadline_checks
   fuzz_toml_soak
   fuzz_toml_rig
+  fuzz_toml_scenario
   fuzz_cyclictest
   fuzz_soak_record
   fuzz_monitor_log_line
@@ -42,6 +43,7 @@ if(HIL_FUZZ)
   target_link_libraries(fuzz_dds_deadline_checks PRIVATE hil_monitor)
   target_link_libraries(fuzz_toml_soak PRIVATE hil_soak_core)
   target_link_libraries(fuzz_toml_rig PRIVATE hil_rig_core hil_rt_config CLI11::CLI11)
+  target_link_libraries(fuzz_toml_scenario PRIVATE hil_rig_core hil_rt_config)
   target_link_libraries(fuzz_cyclictest PRIVATE hil_rt)
   target_link_libraries(fuzz_soak_record PRIVATE hil_soak_core)
   target_link_libraries(fuzz_monitor_log_line PRIVATE hil_soak_core)

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The shipped scenario library (config/scenarios) against the reference firmware, as one suite:
+# every scenario passes (the negative ones by their must_fall criterion), the JUnit file validates
+# against the vendored schema, the suite and a run page render in headless Chromium (screenshots
+# kept under ARTIFACT_DIR/scenario-library). Then a suite with one bad file runs nothing (exit 2).
+#   check_scenario_library.sh HIL_RIG SOURCE_DIR ARTIFACT_DIR
+set -euo pipefail
+rig=$1 src=$2 art=$3/scenario-library
+command -v xmllint >/dev/null || { echo "FAIL: xmllint not found (scripts/install-deps.sh)" >&2; exit 1; }
+rm -rf "$art"  # this test's own artefacts from an earlier run
+mkdir -p "$art"
+out=$art/suite
+rc=0
+"$rig" test "$src/config/scenarios" --out "$out" --name scenario-library || rc=$?
+[ "$rc" -eq 0 ] || { echo "FAIL: the library suite exited $rc (want 0)" >&2; exit 1; }
+files=$(find "$src/config/scenarios" -name '*.toml' | wc -l)
+total=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['total'])" "$out/suite.json")
+[ "$files" -eq "$total" ] || { echo "FAIL: $total runs for $files scenario files" >&2; exit 1; }
+# Every negative scenario passed by its must_fall criterion, not by having none.
+python3 - "$out" <<'PY'
+import json, pathlib, sys
+out = pathlib.Path(sys.argv[1])
+negatives = 0
+for run in json.load(open(out / "suite.json"))["runs"]:
+    r = json.load(open(out / run["report"]))
+    kinds = {c["kind"]: c for c in r["criteria"]}
+    assert r["criteria"], f"{run['scenario']}: no criteria"
+    assert all(c["passed"] is not False for c in r["criteria"]), run["scenario"]
+    if "must_fall" in kinds:
+        negatives += 1
+        assert kinds["must_fall"]["passed"] is True, run["scenario"]
+assert negatives >= 3, f"only {negatives} negative scenarios"
+print(f"{negatives} negative scenarios failed as intended (must_fall passed)")
+PY
+xmllint --noout --schema "$src/tests/rig/data/junit.xsd" "$out/junit.xml"
+[ "$(grep -c '<testcase ' "$out/junit.xml")" -eq "$files" ] ||
+  { echo "FAIL: junit.xml has not one testcase per scenario" >&2; exit 1; }
+check=$src/tests/support/check_page_in_chromium.sh
+bash "$check" "$out/index.html" "$art/suite-index.png" 0
+page=$(ls "$out"/*fault_sensor_offset*.html | head -1)
+bash "$check" "$page" "$art/run-sensor-offset.png" 9 events
+
+# A suite with a bad file: refused before anything runs.
+bad=$art/bad-input
+mkdir -p "$bad"
+cp "$src/config/scenarios/rwp/lqr_5deg.toml" "$bad/a_good.toml"
+printf '[scenario]\nplant = "rwp"\nduration_s = 5\n[[event]]\nkind = "sensor_gain"\nat_s = 1\nchannel = "pendulum_angle"\ngain = nan\n' >"$bad/b_bad.toml"
+rc=0
+"$rig" test "$bad" --out "$art/bad-out" 2>"$art/bad.log" || rc=$?
+[ "$rc" -eq 2 ] || { echo "FAIL: a suite with a bad file exited $rc (want 2)" >&2; exit 1; }
+grep -q "b_bad.toml: event\[0\].gain = nan: out of range; allowed \[-100, 100\]" "$art/bad.log" ||
+  { cat "$art/bad.log" >&2; echo "FAIL: the error does not name file, key and range" >&2; exit 1; }
+[ ! -e "$art/bad-out" ] || { echo "FAIL: something ran or was written for a bad suite" >&2; exit 1; }
+echo "scenario library: $files scenarios passed; junit.xml valid; pages render; a bad file runs nothing"
