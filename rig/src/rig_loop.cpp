@@ -167,10 +167,12 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
     }
   }
   results_.plant_time_s = plant_.time_s();
-  if (step) scenario_after_step(step_index, now, applied_span);
+  // Evaluated once per cycle: the verdict's figures and the scenario's criteria and trace.
+  const double judged = cfg_.judged != nullptr ? cfg_.judged(plant_) : 0.0;
+  if (step) scenario_after_step(step_index, now, judged, applied_span);
 
   if (results_.plant_started && cfg_.judged != nullptr) {
-    const double angle = std::abs(cfg_.judged(plant_));
+    const double angle = std::abs(judged);
     results_.max_abs_angle_rad = std::max(results_.max_abs_angle_rad, angle);
     if (angle > cfg_.judged_threshold) results_.last_time_above_threshold_s = plant_.time_s();
     if (plant_.time_s() >= cfg_.settle_window_start_s) {
@@ -186,7 +188,7 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   window_exec_max_ns_ = std::max(window_exec_max_ns_, clock_.now_ns() - now);
 }
 
-void RigLoop::scenario_after_step(int64_t step, int64_t now_ns,
+void RigLoop::scenario_after_step(int64_t step, int64_t now_ns, double judged,
                                   std::span<const double> applied) noexcept {
   if (scenario_.timeline != nullptr) {
     const auto events = scenario_.timeline->events();
@@ -198,7 +200,6 @@ void RigLoop::scenario_after_step(int64_t step, int64_t now_ns,
     }
   }
   const double t = plant_.time_s();
-  const double judged = cfg_.judged != nullptr ? cfg_.judged(plant_) : 0.0;
   const auto x = plant_.state();
   if (scenario_.criteria != nullptr) {
     // The DUT's own duties (not the faulted ones): must_trip asks whether the DUT switched off.

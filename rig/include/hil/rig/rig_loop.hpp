@@ -142,8 +142,10 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   void on_frame(const link::Frame& frame, int64_t rx_time_ns) noexcept override;
   void on_dut_heartbeat(const link::Heartbeat& hb, int64_t rx_time_ns) noexcept;
   void emit(RigEventKind kind, int64_t now_ns, int64_t value = 0) noexcept;
-  // The scenario's work after a plant step: fault start/end events, criteria, trace.
-  void scenario_after_step(int64_t step, int64_t now_ns, std::span<const double> applied) noexcept;
+  // The scenario's work after a plant step (judged: the judged quantity's value now): fault
+  // start/end events, criteria, trace.
+  void scenario_after_step(int64_t step, int64_t now_ns, double judged,
+                           std::span<const double> applied) noexcept;
   // The tasks (RT-safe).
   void plant_task(const rt::CycleInfo& info) noexcept;
   void sensor_task(const rt::CycleInfo& info) noexcept;
