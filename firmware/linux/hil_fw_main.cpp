@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <span>
 #include <string>
 #include <utility>
@@ -53,8 +54,12 @@ struct Options {
   double exit_after_s = 0.0;  // fault: exit this long after the first control output; 0 = never
   uint32_t inject_delay_us = 0;  // fault: send each output this long after computing it
   uint32_t skip_every = 0;       // fault: every Nth control period sends nothing (0 = never)
+  // A fall cut-off, as a real firmware has: once the controller's tilt estimate exceeds this,
+  // every duty is 0 until hil-fw restarts (the scenario library's must_trip). 0 = no cut-off.
+  double trip_deg = 0.0;
   // A deliberate defect (mutation testing of the scenario library, docs/scenarios.md): "sign"
-  // sends -duty, "half_gain" 0.5 duty; "none" is the reference firmware.
+  // sends -duty, "half_gain" 0.5 duty, "no_trip" ignores --trip-deg; "none" is the reference
+  // firmware.
   std::string defect = "none";
   double rig_timeout_s = 2.0;     // exit when the rig has been silent this long after it spoke
   double start_timeout_s = 30.0;  // exit 5 when the rig never spoke this long after start; 0: wait
@@ -143,6 +148,7 @@ class FirmwareLoop final : public hil::link::FrameHandler {
         plant_id_(pc.entry.id),
         port_table_hash_(pc.port_table_hash),
         sensor_trigger_(opt.trigger == "sensor"),
+        trip_limit_rad_(opt.defect == "no_trip" ? 0.0 : opt.trip_deg * std::numbers::pi / 180.0),
         period_ns_(static_cast<int64_t>(std::llround(1e9 * controller_.control_period_s()))),
         start_ns_(hil::rt::monotonic_ns()),
         next_tick_ns_(start_ns_ + period_ns_),
@@ -194,6 +200,10 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   // Sensor frames that a newer one replaced before a control period used them.
   uint64_t superseded_sensor_frames() const noexcept { return superseded_; }
   uint64_t stalls() const noexcept { return stalls_; }
+  // Seconds from start-up to the fall cut-off; negative when it did not trip.
+  double tripped_after_s() const noexcept {
+    return tripped_at_ns_ == 0 ? -1.0 : static_cast<double>(tripped_at_ns_ - start_ns_) / 1e9;
+  }
 
   void on_frame(const hil::link::Frame& frame, int64_t) noexcept override {
     hil::link::visit_frame(frame, hil::link::Overloaded{
@@ -289,8 +299,13 @@ class FirmwareLoop final : public hil::link::FrameHandler {
     unused_sensor_ = false;
     a.channel_count = static_cast<uint8_t>(n);
     const double mutation = opt_.defect == "sign" ? -1.0 : opt_.defect == "half_gain" ? 0.5 : 1.0;
+    if (trip_limit_rad_ > 0 && tripped_at_ns_ == 0 &&
+        std::abs(controller_.tilt_rad()) > trip_limit_rad_) {
+      tripped_at_ns_ = hil::rt::monotonic_ns();
+    }
+    const double cut = tripped_at_ns_ != 0 ? 0.0 : 1.0;  // latched until restart
     for (std::size_t i = 0; i < n; ++i) {
-      a.duty_q15[i] = hil::link::duty_to_q15(mutation * duty[i]);
+      a.duty_q15[i] = hil::link::duty_to_q15(cut * mutation * duty[i]);
     }
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
     // phase; a delay of a whole period or more also makes periods be skipped.
@@ -346,6 +361,7 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   const hil::link::PlantId plant_id_;
   const uint32_t port_table_hash_;
   const bool sensor_trigger_;
+  const double trip_limit_rad_;  // 0: no fall cut-off
   const int64_t period_ns_;
   const int64_t start_ns_;
   int64_t next_tick_ns_;
@@ -363,18 +379,30 @@ class FirmwareLoop final : public hil::link::FrameHandler {
   bool have_rig_uptime_ = false;
   uint32_t rig_uptime_ms_ = 0;
   uint64_t rig_restarts_ = 0;
-  uint64_t stalls_ = 0;  // controller restarts after a stall
+  uint64_t stalls_ = 0;        // controller restarts after a stall
+  int64_t tripped_at_ns_ = 0;  // when the fall cut-off latched; 0: not tripped
 };
 
 int run(const Options& opt, hil::rt::StopSignals& stop) {
   if (opt.priority > 0) apply_rt_priority(opt.priority);
   // The preset first: a bad one is reported before the link is opened.
   const PlantController pc = make_plant_controller(opt);
+  if (opt.trip_deg > 0 && std::isnan(pc.controller->tilt_rad())) {
+    std::fprintf(stderr,
+                 "hil-fw: --trip-deg: %.*s has no tilt estimate (it starts hanging): nothing to "
+                 "cut off; allowed 0 with it\n",
+                 static_cast<int>(pc.controller->name().size()), pc.controller->name().data());
+    return hil::rt::kExitUsage;
+  }
   hil::link::OpenLink open = hil::link::make_link(opt.link);
   FirmwareLoop loop(opt, open, pc);
   const int rc = loop.run(stop);
   // Superseded frames are the normal case (1 kHz sensor frames, 200 Hz control): said only with
   // the stalls that made a backlog worth mentioning.
+  if (!opt.quiet && loop.tripped_after_s() >= 0) {
+    std::fprintf(stderr, "hil-fw: fall cut-off (--trip-deg %.1f) tripped %.3f s after start\n",
+                 opt.trip_deg, loop.tripped_after_s());
+  }
   if (!opt.quiet && loop.stalls() > 0) {
     std::fprintf(stderr,
                  "hil-fw: controller restarts after a stall of its timer: %llu (sensor frames "
@@ -409,8 +437,13 @@ void add_options(CLI::App& app, Options& opt) {
       ->check(CLI::Range(0u, 1000000u));
   app.add_option("--defect", opt.defect,
                  "a deliberate defect, to check that a scenario suite catches it: sign (the duty's "
-                 "sign flipped), half_gain (the duty halved); none = the reference firmware")
-      ->check(CLI::IsMember({"none", "sign", "half_gain"}));
+                 "sign flipped), half_gain (the duty halved), no_trip (no fall cut-off); none = "
+                 "the reference firmware")
+      ->check(CLI::IsMember({"none", "sign", "half_gain", "no_trip"}));
+  app.add_option("--trip-deg", opt.trip_deg,
+                 "fall cut-off: once |tilt| (the controller's estimate) exceeds this, every duty "
+                 "is 0 until restart (0 = none; not with the swing-up controller)")
+      ->check(hil::rt::finite_range(0, 180.0, "deg"));
   app.add_option("--skip-every", opt.skip_every,
                  "fault injection: every Nth control period sends no actuator frame (a DUT that "
                  "skips periods; 0 = off, N >= 2)")

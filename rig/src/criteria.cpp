@@ -99,6 +99,7 @@ CriteriaTracker::CriteriaTracker(const std::vector<CriterionSpec>& specs, double
 void CriteriaTracker::on_plant_step(double t_s, double judged, const double* state,
                                     std::size_t state_count, const double* duty,
                                     std::size_t duty_count) noexcept {
+  ++plant_steps_;
   bool off = duty_count > 0;
   for (std::size_t i = 0; i < duty_count; ++i) off = off && std::abs(duty[i]) <= 1e-3;
   if (off && !duty_off_) duty_off_since_s_ = t_s;
@@ -160,6 +161,21 @@ void CriteriaTracker::on_dut_period(double t_s, int64_t period_ns) noexcept {
     if (s.kind == CriterionKind::kDutPeriod &&
         std::abs(static_cast<double>(period_ns) - s.nominal_ns) > s.limit_ns &&
         s.first_violation_s < 0) {
+      s.first_violation_s = t_s;
+    }
+  }
+}
+
+void CriteriaTracker::on_loop_cycle(double t_s, int64_t wakeup_latency_ns, uint64_t overruns_total,
+                                    uint64_t skipped_total) noexcept {
+  const auto skipped = static_cast<int64_t>(skipped_total);
+  if (skipped_before_ >= 0) late_cycles_ += static_cast<uint64_t>(skipped - skipped_before_);
+  skipped_before_ = skipped;
+  if (wakeup_latency_ns >= kLateCycleNs) ++late_cycles_;
+  for (std::size_t i = 0; i < count_; ++i) {
+    Slot& s = slots_[i];
+    if (s.kind == CriterionKind::kOverruns &&
+        static_cast<double>(overruns_total) > s.limit_internal && s.first_violation_s < 0) {
       s.first_violation_s = t_s;
     }
   }
@@ -296,6 +312,25 @@ Judgement judge_figure(const CriterionSpec& c, const CriteriaTracker::Slot& s,
   return j;
 }
 
+// Whether the criterion needs the closed loop in real time (every one but the two that judge
+// the host and the link's bytes).
+bool needs_real_time(CriterionKind kind) {
+  return kind != CriterionKind::kOverruns && kind != CriterionKind::kLinkErrors;
+}
+
+// Empty when the loop kept real time while the plant ran; else why nothing that needs it is
+// judged.
+std::string overload_reason(const CriteriaTracker& t) {
+  const uint64_t steps = t.plant_steps(), late = t.late_cycles();
+  if (steps == 0) return {};
+  const double fraction = static_cast<double>(late) / static_cast<double>(steps);
+  if (fraction <= kMaxLateCycleFractionForJudging) return {};
+  return fmt::format(
+      "the rig was overloaded ({} of its {} cycles while the plant ran woke 1 ms "
+      "late or more, {:.2f} % > {:.0f} %): the DUT did not see the plant in real time",
+      late, steps, fraction * 100, kMaxLateCycleFractionForJudging * 100);
+}
+
 }  // namespace
 
 nlohmann::json judge_criteria(const std::vector<CriterionSpec>& specs,
@@ -303,6 +338,7 @@ nlohmann::json judge_criteria(const std::vector<CriterionSpec>& specs,
                               const std::string& judged_name, const std::string& judged_unit,
                               const std::vector<std::string>& state_names) {
   nlohmann::json out = nlohmann::json::array();
+  const std::string overloaded = overload_reason(tracker);
   for (std::size_t i = 0; i < specs.size() && i < tracker.size(); ++i) {
     const CriterionSpec& c = specs[i];
     const CriteriaTracker::Slot& s = tracker.slot(i);
@@ -317,6 +353,10 @@ nlohmann::json judge_criteria(const std::vector<CriterionSpec>& specs,
       j = judge_trip(c, s, figures);
     } else {
       j = judge_figure(c, s, figures);
+    }
+    if (!overloaded.empty() && needs_real_time(c.kind) && j.judged) {
+      j.judged = false;
+      j.message = overloaded + " (" + j.message + ")";
     }
     nlohmann::json r = {{"name", c.name},
                         {"kind", to_string(c.kind)},

@@ -169,7 +169,7 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   results_.plant_time_s = plant_.time_s();
   // Evaluated once per cycle: the verdict's figures and the scenario's criteria and trace.
   const double judged = cfg_.judged != nullptr ? cfg_.judged(plant_) : 0.0;
-  if (step) scenario_after_step(step_index, now, judged, applied_span);
+  if (step) scenario_after_step(step_index, now, info.latency_ns, judged, applied_span);
 
   if (results_.plant_started && cfg_.judged != nullptr) {
     const double angle = std::abs(judged);
@@ -188,8 +188,8 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   window_exec_max_ns_ = std::max(window_exec_max_ns_, clock_.now_ns() - now);
 }
 
-void RigLoop::scenario_after_step(int64_t step, int64_t now_ns, double judged,
-                                  std::span<const double> applied) noexcept {
+void RigLoop::scenario_after_step(int64_t step, int64_t now_ns, int64_t wakeup_latency_ns,
+                                  double judged, std::span<const double> applied) noexcept {
   if (scenario_.timeline != nullptr) {
     const auto events = scenario_.timeline->events();
     for (std::size_t i = 0; i < events.size(); ++i) {
@@ -208,7 +208,10 @@ void RigLoop::scenario_after_step(int64_t step, int64_t now_ns, double judged,
     const uint64_t bad = link_.stats().decode.errors();
     if (bad != last_frames_bad_) scenario_.criteria->on_link_error(t);
     last_frames_bad_ = bad;
-    if (loop_stats_ != nullptr && loop_stats_->overruns > 0) scenario_.criteria->on_overrun(t);
+    if (loop_stats_ != nullptr) {
+      scenario_.criteria->on_loop_cycle(t, wakeup_latency_ns, loop_stats_->overruns,
+                                        loop_stats_->skipped_periods);
+    }
   }
   if (scenario_.trace != nullptr) {
     scenario_.trace->record(t, judged, applied.data(), applied.size(), x.data(), x.size());

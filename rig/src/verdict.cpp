@@ -32,23 +32,19 @@ Verdict decide_verdict(const nlohmann::json& r, const RunEndFacts& end) {
     if (!status.empty() && status != "not started") why += " (DUT command: " + status + ")";
     return {rt::kExitPeerMissing, "dut never answered", why};
   }
-  std::string failed;
-  bool any_judged = false;
+  // A criterion failed: the DUT failed. One not judged: no pass (the run could not show it).
+  std::string failed, unjudged;
   for (const auto& c : r.value("criteria", nlohmann::json::array())) {
-    if (!c["judged"].get<bool>()) continue;
-    any_judged = true;
-    if (c["passed"].get<bool>()) continue;
-    if (!failed.empty()) failed += "; ";
-    failed += c["name"].get<std::string>() + ": " + c["message"].get<std::string>();
-    if (c["first_violation_s"].get<double>() >= 0)
-      failed +=
-          fmt::format(", first violation at t={:.3f} s", c["first_violation_s"].get<double>());
+    std::string& list = c["judged"].get<bool>() ? failed : unjudged;
+    if (c["judged"].get<bool>() && c["passed"].get<bool>()) continue;
+    if (!list.empty()) list += "; ";
+    list += c["name"].get<std::string>() + ": " + c["message"].get<std::string>();
+    if (c["judged"].get<bool>() && c["first_violation_s"].get<double>() >= 0)
+      list += fmt::format(", first violation at t={:.3f} s", c["first_violation_s"].get<double>());
   }
   if (!failed.empty()) return {rt::kExitFailed, "criterion failed", failed};
+  if (!unjudged.empty()) return {rt::kExitNotJudged, "not judged", unjudged};
   const bool has_criteria = !r.value("criteria", nlohmann::json::array()).empty();
-  if (has_criteria && !any_judged) {
-    return {rt::kExitNotJudged, "not judged", "no criterion could be judged"};
-  }
   return {rt::kExitOk, "passed", has_criteria ? "every criterion passed" : "no criteria"};
 }
 

@@ -31,7 +31,8 @@ gtest_discover_tests(test_e2e_monitor DISCOVERY_TIMEOUT 30
 # Every float option of every binary refuses NaN and +-inf naming the option; no program waits
 # forever for a missing peer; a bad output path stops a program at start-up (issue 15).
 add_executable(test_e2e_unattended test_float_options.cpp test_unattended.cpp)
-target_link_libraries(test_e2e_unattended PRIVATE hil_test_process GTest::gtest_main)
+target_link_libraries(test_e2e_unattended PRIVATE hil_test_process nlohmann_json::nlohmann_json
+                                          GTest::gtest_main)
 target_compile_definitions(test_e2e_unattended PRIVATE
   HIL_BINARY_DIR="${CMAKE_BINARY_DIR}"
   HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -1,31 +1,36 @@
 #!/usr/bin/env bash
 # Mutation check: hil-fw with a deliberate defect must fail exactly the scenarios meant to catch
-# it (docs/scenarios.md, "Mutation matrix"). Six scenarios of the rwp library, three mutants:
+# it (docs/scenarios.md, "Mutation matrix"). Seven scenarios of the rwp library, four mutants of
+# the firmware with its 30 deg fall cut-off:
 #   sign       the duty's sign flipped      -> every balance scenario fails; the timing one and the
-#                                               negative one (which must fall anyway) pass
+#                                               negative ones (which must fall anyway) pass
 #   half_gain  the duty halved              -> only the noisy-encoder scenario (bound 3 deg) fails
 #   late       answers 3 ms late            -> only the timing scenario (response p99 2.5 ms) fails
+#   no_trip    the cut-off left out         -> only the fall scenario (motor off for 2 s) fails
 #   check_mutations.sh HIL_RIG SOURCE_DIR ARTIFACT_DIR
 set -euo pipefail
 rig=$1 src=$2 art=$3/mutations
 rm -rf "$art"
 mkdir -p "$art/suite"
-for s in lqr_5deg dut_timing fault_sensor_noise fault_duty_clamp fault_link_delay fault_duty_inverted; do
+for s in lqr_5deg dut_timing fault_sensor_noise fault_duty_clamp fault_link_delay fault_duty_inverted \
+  trip_on_fall; do
   cp "$src/config/scenarios/rwp/$s.toml" "$art/suite/"
 done
-fw="hil-fw --device {tty} --plant rwp"
+fw="hil-fw --device {tty} --plant rwp --trip-deg 30"
 declare -A expect=(
   [sign]="fault_duty_clamp fault_link_delay fault_sensor_noise lqr_5deg"
   [half_gain]="fault_sensor_noise"
   [late]="dut_timing"
+  [no_trip]="trip_on_fall"
 )
 declare -A cmd=(
   [sign]="$fw --defect sign"
   [half_gain]="$fw --defect half_gain"
   [late]="$fw --inject-delay-us 3000"
+  [no_trip]="$fw --defect no_trip"
 )
 status=0
-for m in sign half_gain late; do
+for m in sign half_gain late no_trip; do
   rc=0
   "$rig" test "$art/suite" --out "$art/$m" --name "mutant-$m" --dut-cmd "${cmd[$m]}" >"$art/$m.log" 2>&1 || rc=$?
   failed=$(python3 -c "

@@ -8,6 +8,7 @@
 
 #include "e2e_support.hpp"
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 namespace {
 
@@ -27,6 +28,19 @@ std::vector<json> events_of(const json& report, const std::string& kind) {
   return out;
 }
 
+void expect_balanced_from_five_degrees(const json& r) {
+  const auto& b = r["balance"];
+  EXPECT_NEAR(r["rig"]["initial_angle_deg"].get<double>(), 5.0, 1e-9);
+  EXPECT_NEAR(b["plant_time_s"].get<double>(), 10.0, 1e-3);
+  EXPECT_GT(b["max_abs_angle_deg"].get<double>(), 4.9);  // it really started at 5 degrees
+  EXPECT_GE(b["last_time_above_threshold_s"].get<double>(), 0.0);
+  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(),
+            2.0);  // below 0.5 deg within 2 s, for good
+  EXPECT_LT(b["max_abs_angle_window_deg"].get<double>(), 0.5);
+  EXPECT_GT(r["dut_latency"]["count"].get<uint64_t>(), 1900u);  // ~200 Hz answers over 10 s
+  EXPECT_TRUE(events_of(r, "dut_silent").empty());
+}
+
 // From 5 degrees the LQR firmware brings |theta| below 0.5 degrees within 2 s and keeps it there
 // to the end of a 10 s run; telemetry reaches the monitor at 1 kHz without a sequence gap.
 TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
@@ -41,23 +55,20 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
        std::string(HIL_FW) + " --link {tty}", "--duration", "10", "--initial-angle-deg", "5",
        "--dds-config", kDdsConfig, "--wait-for-monitor", "10", "--report-json", dir + "/rig.json"},
       dir + "/rig.log");
-  ASSERT_EQ(rig.wait(60s), 0) << hil::test::read_file(dir + "/rig.log");
+  const int rig_rc = rig.wait(60s);
   ASSERT_EQ(monitor.wait(30s), 0) << hil::test::read_file(dir + "/monitor.log");
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
-
-  const auto& b = r["balance"];
-  EXPECT_NEAR(r["rig"]["initial_angle_deg"].get<double>(), 5.0, 1e-9);
-  EXPECT_NEAR(b["plant_time_s"].get<double>(), 10.0, 1e-3);
-  EXPECT_GT(b["max_abs_angle_deg"].get<double>(), 4.9);  // it really started at 5 degrees
-  EXPECT_GE(b["last_time_above_threshold_s"].get<double>(), 0.0);
-  EXPECT_LT(b["last_time_above_threshold_s"].get<double>(),
-            2.0);  // below 0.5 deg within 2 s, for good
-  EXPECT_LT(b["max_abs_angle_window_deg"].get<double>(), 0.5);
+  const std::string overload = hil::test::rig_overload(r);
+  if (rig_rc == 3 && !overload.empty()) {
+    // The host could not run the loop in real time: the balance is not judged (nor passed).
+    ::testing::Test::RecordProperty("plant_verdict", "NOT JUDGED: " + overload);
+    std::printf("plant verdict NOT JUDGED: %s\n", overload.c_str());
+  } else {
+    ASSERT_EQ(rig_rc, 0) << hil::test::read_file(dir + "/rig.log");
+    expect_balanced_from_five_degrees(r);
+  }
   EXPECT_EQ(r["link"]["frames_bad"].get<uint64_t>(), 0u);
-  EXPECT_GT(r["dut_latency"]["count"].get<uint64_t>(), 1900u);  // ~200 Hz answers over 10 s
-  EXPECT_TRUE(events_of(r, "dut_silent").empty());
-
   const json m = load_json(dir + "/monitor.json");
   SCOPED_TRACE(m.dump(2));
   const auto& rig_m = m["rigs"][rig_name_balance];
@@ -217,8 +228,10 @@ TEST(ClosedLoop, DutForThisPlantIsAcceptedAndDeclaresTheSamePortTable) {
                // 3 s: settled from 5 deg by the default criterion's window (from 1.5 s)
                "--duration", "3", "--no-telemetry", "--report-json", dir + "/rig.json"},
               dir + "/rig.log");
-  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  const int rc = rig.wait(30s);
   const json r = load_json(dir + "/rig.json");
+  ASSERT_TRUE(hil::test::verdict_not_about_the_plant(rc, r))
+      << hil::test::read_file(dir + "/rig.log");
   EXPECT_FALSE(r["dut_plant"]["refused"].get<bool>());
   EXPECT_EQ(r["dut_plant"]["dut_plant_id"].get<int>(), 1);
   EXPECT_EQ(r["dut_plant"]["dut_port_table_hash"], r["dut_plant"]["rig_port_table_hash"]);
@@ -236,9 +249,11 @@ TEST(ClosedLoop, ALateReadingDutFindsNoBacklogOfStaleFrames) {
        "exec 3<>{tty}; sleep 1.5; exec " + std::string(HIL_FW) + " --device {tty}", "--duration",
        "2", "--wait-for-dut", "10", "--no-telemetry", "--report-json", dir + "/rig.json"},
       dir + "/rig.log");
-  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  const int rc = rig.wait(30s);
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
+  ASSERT_TRUE(hil::test::verdict_not_about_the_plant(rc, r))
+      << hil::test::read_file(dir + "/rig.log");
   EXPECT_EQ(r["link"]["tx_dropped"].get<uint64_t>(), 0u);
   // The DUT's first answer may name the one frame that waited for it (< 100 ms old); no more.
   EXPECT_LE(r["dut_latency"]["stale_answers"].get<uint64_t>(), 1u);

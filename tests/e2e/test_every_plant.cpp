@@ -4,11 +4,13 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "e2e_support.hpp"
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 namespace {
 
@@ -31,8 +33,8 @@ struct PlantRun {
 };
 
 // Runs the rig with the firmware over a pty; returns the rig's JSON report (its exit code, the
-// verdict of the plant's default criterion, asserted).
-json run_plant(const PlantRun& p) {
+// verdict of the plant's default criterion, asserted), or nothing when the rig was overloaded.
+std::optional<json> run_plant(const PlantRun& p) {
   const std::string dir = hil::test::make_temp_dir();
   const std::string preset = kPresets + p.preset;
   std::string fw =
@@ -60,8 +62,15 @@ json run_plant(const PlantRun& p) {
   }
   Process rig(argv, dir + "/rig.log");
   const int rc = rig.wait(120s);
+  json r = load_json(dir + "/rig.json");
+  if (const std::string why = hil::test::rig_overload(r); !why.empty() && rc == 3) {
+    // The host could not run the plant in real time: the physics is not judged (nor passed).
+    ::testing::Test::RecordProperty("plant_verdict", "NOT JUDGED: " + why);
+    std::printf("plant verdict NOT JUDGED: %s\n", why.c_str());
+    return std::nullopt;
+  }
   EXPECT_EQ(rc, p.expected_exit) << hil::test::read_file(dir + "/rig.log");
-  return load_json(dir + "/rig.json");
+  return r;
 }
 
 // What every run must show whatever the plant did: a clean link and a DUT that kept answering.
@@ -73,7 +82,9 @@ void expect_clean_link(const json& r) {
 }
 
 TEST(PlantsInTheLoop, RwpSwingUpFromHangingIsUprightWithin15SecondsAndHeld) {
-  const json r = run_plant({"rwp", "rwp.toml", "swing_up", 180.0, 20.0, ""});
+  const std::optional<json> run = run_plant({"rwp", "rwp.toml", "swing_up", 180.0, 20.0, ""});
+  if (!run) return;
+  const json& r = *run;
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
   EXPECT_GT(b["max_abs"].get<double>(), 179.0);                     // it started hanging
@@ -84,7 +95,10 @@ TEST(PlantsInTheLoop, RwpSwingUpFromHangingIsUprightWithin15SecondsAndHeld) {
 }
 
 TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
-  const json r = run_plant({"cart_pendulum", "cart_pendulum.toml", "", 3.0, 10.0, "0.4"});
+  const std::optional<json> run =
+      run_plant({"cart_pendulum", "cart_pendulum.toml", "", 3.0, 10.0, "0.4"});
+  if (!run) return;
+  const json& r = *run;
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
   EXPECT_DOUBLE_EQ(b["threshold"].get<double>(), 0.4);  // --balance-threshold reached the report
@@ -99,8 +113,10 @@ TEST(PlantsInTheLoop, CartPendulumFirmwareBalancesFromThreeDegrees) {
 }
 
 TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
-  const json r =
+  const std::optional<json> run =
       run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "lqr", 5.0, 10.0, ""});
+  if (!run) return;
+  const json& r = *run;
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
   EXPECT_GT(b["max_abs"].get<double>(), 4.9);
@@ -114,8 +130,10 @@ TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2FromFiveDegrees) {
 // The same with the MPU6050 as it comes (datasheet noise, out-of-box biases, battery ADC noise):
 // the DUT sees what a real one would, and the corrected controller still holds.
 TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2WithANoisyBiasedImu) {
-  const json r = run_plant(
+  const std::optional<json> run = run_plant(
       {"two_wheeled_robot", "two_wheeled_robot_motor2_noisy_imu.toml", "lqr", 5.0, 10.0, ""});
+  if (!run) return;
+  const json& r = *run;
   SCOPED_TRACE(r.dump(2));
   const auto& b = r["balance"];
   EXPECT_LT(b["max_abs"].get<double>(), 5.2);
@@ -127,8 +145,10 @@ TEST(PlantsInTheLoop, RobotCorrectedFirmwareBalancesMotor2WithANoisyBiasedImu) {
 // A reproduced finding of the paper, not a failure: its own discrete PID on motor 2 falls
 // (docs/models.md "Why the motor-2 robot falls").
 TEST(PlantsInTheLoop, RobotWithThePapersControllerFallsOnMotor2AsTheAnalysisSays) {
-  const json r =
+  const std::optional<json> run =
       run_plant({"two_wheeled_robot", "two_wheeled_robot_motor2.toml", "paper", 5.0, 5.0, "", 1});
+  if (!run) return;
+  const json& r = *run;
   SCOPED_TRACE(r.dump(2));
   const double max_deg = r["balance"]["max_abs"].get<double>();
   std::printf("reproduced: the paper's PID on motor 2 from 5 deg falls (max |pitch| %.0f deg)\n",

@@ -9,6 +9,7 @@
 
 #include "e2e_support.hpp"
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 namespace {
 
@@ -90,9 +91,13 @@ TEST(LinkPeers, KilledAndRestartedFirmwareIsReportedAsRestarted) {
     ASSERT_EQ(fw1.wait(5s), 128 + SIGKILL);
   }
   Process fw2({HIL_FW, "--device", tty, "--priority", "0"}, dir + "/fw2.log");
-  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  // The pendulum is uncontrolled between the kill and fw2's first answer: it may miss the
+  // default criterion (from 1.5 s); this test judges the restart.
+  const int rc = rig.wait(30s);
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
+  ASSERT_TRUE(hil::test::verdict_not_about_the_plant(rc, r))
+      << hil::test::read_file(dir + "/rig.log");
   EXPECT_EQ(count_events(r, "dut_restarted"), 1u);
   EXPECT_EQ(count_events(r, "dut_second_peer"), 0u);
   EXPECT_EQ(r["dut_peer"]["restarts"].get<uint64_t>(), 1u);
@@ -127,12 +132,12 @@ TEST(LinkPeers, StoppedFirmwareAnswersTheNewestSensorFrameSoonAfterItContinues) 
   fw.signal(SIGSTOP);
   std::this_thread::sleep_for(500ms);
   fw.signal(SIGCONT);
-  // 0 or 1: the pendulum may fall during the stop (see the end of the test); not judged here.
+  // The pendulum may fall during the stop (see the end of the test); not judged here.
   const int rc = rig.wait(30s);
-  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n"
-                                  << hil::test::read_file(dir + "/rig.log");
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
+  ASSERT_TRUE(hil::test::verdict_not_about_the_plant(rc, r))
+      << hil::test::read_file(dir + "/rig.log");
   EXPECT_EQ(count_events(r, "dut_silent"), 1u);  // the stop was seen
   EXPECT_EQ(count_events(r, "dut_back"), 1u);
   EXPECT_LE(r["dut_latency"]["stale_answers"].get<uint64_t>(), 10u);

@@ -48,13 +48,17 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
                // thread (issue 14).
                "--scenario", HIL_SOURCE_DIR "/tests/e2e/data/every_fault_kind.toml"},
               dir + "/rig.log");
-  // Under strace the loop overruns and the pendulum may fall: the verdict (exit 1) is not what
-  // this test judges; anything else (a rig error, a silent DUT) is.
+  // Under strace the loop overruns (exit 3, not judged) or the scenario's criteria fail (1):
+  // the verdict is not what this test judges; anything else (a rig error, a silent or void DUT)
+  // is.
   const int rc = rig.wait(120s);
-  ASSERT_TRUE(rc == 0 || rc == 1) << "exit " << rc << "\n"
-                                  << hil::test::read_file(dir + "/rig.log");
   std::ifstream report_in(dir + "/rig.json");
   const json r = json::parse(report_in);
+  const std::string reason = r["verdict"]["reason"].get<std::string>();
+  ASSERT_TRUE(rc == 0 || (rc == 1 && reason == "criterion failed") ||
+              (rc == 3 && reason == "not judged"))
+      << "exit " << rc << " (" << reason << ")\n"
+      << hil::test::read_file(dir + "/rig.log");
   const long tid = r["rig"]["loop_thread_id"].get<long>();
   ASSERT_GT(tid, 0);
   ASSERT_GT(r["telemetry"]["published"].get<uint64_t>(), 0u) << "telemetry must be on";

@@ -27,6 +27,7 @@
 #include "e2e_support.hpp"
 #include "hil/rt/clock.hpp"
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 namespace {
 
@@ -115,10 +116,12 @@ RunResult run_rig_and_monitor(const std::string& dir, const std::string& rig, do
   rargv.insert(rargv.end(), extra_rig_args.begin(), extra_rig_args.end());
   Process r(rargv, dir + "/rig.log");
   const auto limit = std::chrono::seconds(static_cast<int64_t>(duration_s * 3 + 60));
-  EXPECT_EQ(r.wait(limit), 0) << read_file(dir + "/rig.log");
+  const int rig_rc = r.wait(limit);
   RunResult out;
   out.monitor_rc = monitor.wait(40s);
   out.rig = load_json(dir + "/rig.json");
+  EXPECT_TRUE(hil::test::verdict_not_about_the_plant(rig_rc, out.rig))
+      << read_file(dir + "/rig.log");
   out.monitor = load_json(dir + "/monitor.json");
   return out;
 }
@@ -366,7 +369,9 @@ TEST(MonitorE2E, SigkillMonitorMidRunAndRestartDoNotDisturbTheRigEarlyAndLateMon
   EXPECT_EQ(victim.wait(10s), 128 + SIGKILL);
   std::this_thread::sleep_for(1s);
   Process late(monitor_argv("late"), dir + "/late.log");
-  ASSERT_EQ(r.wait(90s), 0) << read_file(dir + "/rig.log");
+  const int rig_rc = r.wait(90s);
+  ASSERT_TRUE(hil::test::verdict_not_about_the_plant(rig_rc, load_json(dir + "/rig.json")))
+      << read_file(dir + "/rig.log");
   ASSERT_EQ(early.wait(40s), 0) << read_file(dir + "/early.log");
   ASSERT_EQ(late.wait(40s), 0) << read_file(dir + "/late.log");
 
@@ -499,6 +504,43 @@ TEST(MonitorE2E, SigkilledRigIsReportedLostAndFailsCheckWithinTheLease) {
   std::filesystem::remove_all(dir);
 }
 
+// A scenario run seen by the monitor (issue 14): the rig's fault_start and fault_end events
+// arrive on hil_events at the scenario's times, naming the fault, and --check judges the run
+// with the fault in it. The library's link_delay scenario delays every frame 5 ms both ways from
+// t=3 s to t=5 s: the DUT's answers then come 10 ms late, past the 2.5 ms p50 deadline.
+TEST(MonitorE2E, AScenarioRunsFaultsReachTheMonitorAndItsCheckSeesTheDelay) {
+  const std::string dir = hil::test::make_temp_dir();
+  const std::string rig = unique_rig_name("mscn");
+  const RunResult r = run_rig_and_monitor(
+      dir, rig, 8, 1000, "", {"--checks", write_checks(dir), "--check"},
+      {"--scenario", HIL_SOURCE_DIR "/config/scenarios/rwp/fault_link_delay.toml"});
+  SCOPED_TRACE(read_file(dir + "/monitor.log"));
+  EXPECT_EQ(r.rig["scenario"]["name"], "fault_link_delay");
+  const auto starts = events_of(r.monitor, rig, "fault_start");
+  const auto ends = events_of(r.monitor, rig, "fault_end");
+  ASSERT_EQ(starts.size(), 1u) << r.monitor["rig_topics"].dump(2);
+  ASSERT_EQ(ends.size(), 1u);
+  EXPECT_NEAR(starts[0]["sim_time_s"].get<double>(), 3.0, 0.01);
+  EXPECT_NEAR(ends[0]["sim_time_s"].get<double>(), 5.0, 0.01);
+  EXPECT_NE(starts[0]["text"].get<std::string>().find("link_delay (scenario event 0)"),
+            std::string::npos)
+      << starts[0].dump();
+  // The rig measured the delay too: its DUT response p99 includes the 10 ms.
+  EXPECT_GT(r.rig["dut_latency"]["p99_us"].get<double>(), 9000.0) << r.rig["dut_latency"].dump();
+  // --check failed on the DUT's response in the fault's window only: the 2 s of delay span two
+  // or three of the monitor's 1 s intervals, each p50 the 10 ms the delay adds (a miss carries
+  // the rig's clock, not the plant's time).
+  EXPECT_EQ(r.monitor_rc, 1) << r.monitor["checks"].dump(2);
+  const auto misses = events_of(r.monitor, rig, "deadline_miss");
+  EXPECT_GE(misses.size(), 1u) << r.monitor["checks"].dump(2);
+  EXPECT_LE(misses.size(), 3u) << r.monitor["checks"].dump(2);
+  for (const auto& m : misses) {
+    EXPECT_EQ(m["check"], "dut_response") << m.dump();
+    EXPECT_GT(m["value"].get<double>(), 10.0) << m.dump();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Two rigs with one --rig-name on one domain: both warn naming the other's instance, the monitor
 // warns and --check fails on unique_rig_name.
 TEST(MonitorE2E, TwoRigsWithOneNameBothWarnAndTheMonitorRefusesTheRun) {
@@ -507,8 +549,13 @@ TEST(MonitorE2E, TwoRigsWithOneNameBothWarnAndTheMonitorRefusesTheRun) {
   Process monitor(checking_monitor_argv(dir, rig), dir + "/monitor.log");
   Process a(rig_argv(dir, rig, "rig-a", 5), dir + "/rig-a.log");
   Process b(rig_argv(dir, rig, "rig-b", 5), dir + "/rig-b.log");
-  EXPECT_EQ(a.wait(40s), 0) << read_file(dir + "/rig-a.log");
-  EXPECT_EQ(b.wait(40s), 0) << read_file(dir + "/rig-b.log");
+  // Two 10 kHz rigs and their firmwares on 2 cores (ASan: 3 % late cycles): overload is not
+  // what this test judges.
+  for (auto [p, tag] : {std::pair{&a, "rig-a"}, std::pair{&b, "rig-b"}}) {
+    const int rc = p->wait(40s);
+    EXPECT_TRUE(hil::test::verdict_not_about_the_plant(rc, load_json(dir + "/" + tag + ".json")))
+        << read_file(dir + "/" + tag + ".log");
+  }
   const int rc = monitor.wait(20s);
   const std::string log = read_file(dir + "/monitor.log");
   SCOPED_TRACE(log);
@@ -673,8 +720,12 @@ TEST(MonitorE2E, TwoRigsInTwoNetworkNamespacesAreBothSeenByOneMonitor) {
   };
   Process a(rig_argv('A', rig_a), dir + "/rig-A.log");
   Process b(rig_argv('B', rig_b), dir + "/rig-B.log");
-  ASSERT_EQ(a.wait(90s), 0) << read_file(dir + "/rig-A.log");
-  ASSERT_EQ(b.wait(90s), 0) << read_file(dir + "/rig-B.log");
+  for (auto [p, which] : {std::pair{&a, "A"}, std::pair{&b, "B"}}) {
+    const int rc = p->wait(90s);
+    ASSERT_TRUE(
+        hil::test::verdict_not_about_the_plant(rc, load_json(dir + "/rig-" + which + ".json")))
+        << read_file(dir + "/rig-" + which + ".log");
+  }
   ASSERT_EQ(monitor.wait(40s), 0) << read_file(dir + "/monitor.log");
   const json m = load_json(dir + "/monitor.json");
   SCOPED_TRACE(m.dump(2));

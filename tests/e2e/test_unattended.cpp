@@ -10,7 +10,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "e2e_support.hpp"
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 namespace {
 
@@ -164,7 +166,9 @@ TEST(Unattended, RigExampleConfigRunsFromTheBuildTree) {
   Process rig({HIL_RIG, "--config", HIL_BINARY_DIR "/config/rig-example.toml", "--rig-name",
                "unattended-example", "--duration", "3", "--report-json", dir + "/rig.json"},
               dir + "/rig.log");
-  EXPECT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  const int rc = rig.wait(30s);
+  EXPECT_TRUE(hil::test::verdict_not_about_the_plant(rc, hil::test::load_json(dir + "/rig.json")))
+      << hil::test::read_file(dir + "/rig.log");
   // The reference firmware the example names (build/bin/hil-fw) ran and answered.
   const std::string report = hil::test::read_file(dir + "/rig.json");
   EXPECT_TRUE(contains(report, "\"actuator_frames\"")) << report;

@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "hil/fw/cart_pendulum_controller.hpp"
 #include "hil/fw/controller.hpp"
 #include "hil/fw/robot_balance_controller.hpp"
 #include "hil/fw/rwp_lqr_controller.hpp"
+#include "hil/fw/rwp_swing_up_controller.hpp"
 
 namespace hil::fw {
 namespace {
@@ -75,6 +78,19 @@ TEST(ControllerInterface, RobotReadsItsConfiguredPortsAndIgnoresTruncatedFrames)
     EXPECT_DOUBLE_EQ(compute_one(c), direct.update());
     EXPECT_EQ(c.sensor_seq_used(), seq);
   }
+}
+
+// tilt_rad() (hil-fw --trip-deg) is the estimate the controller balances: the rwp pendulum's
+// encoder angle (8192 counts per turn, 0 upright), and NaN for the swing-up, which starts hanging.
+TEST(ControllerInterface, TiltIsTheBalancedAngleEstimateAndTheSwingUpHasNone) {
+  RwpLqrController rwp{RwpControllerConfig{}};
+  Controller& c = rwp;
+  c.on_sensor(1, std::array<int32_t, 2>{8192 / 8, 0});  // 45 deg
+  (void)compute_one(c);
+  EXPECT_NEAR(c.tilt_rad(), std::numbers::pi / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(c.tilt_rad(), rwp.estimate().theta_rad);
+  RwpSwingUpController swing{RwpSwingUpConfig{}};
+  EXPECT_TRUE(std::isnan(static_cast<Controller&>(swing).tilt_rad()));
 }
 
 // reset() through the interface (hil-fw calls it after a stall): no sensor codes until the next

@@ -119,6 +119,7 @@ class OnePeriodLate final : public fw::Controller {
   }
   bool has_sensor() const noexcept override { return inner_->has_sensor(); }
   std::uint32_t sensor_seq_used() const noexcept override { return inner_->sensor_seq_used(); }
+  double tilt_rad() const noexcept override { return inner_->tilt_rad(); }
   std::size_t compute(std::span<double> duty) noexcept override {
     const std::size_t n = std::min(duty.size(), inner_->actuator_count());
     std::array<double, link::kMaxChannels> next{};
@@ -179,6 +180,7 @@ class RobotPidOnAngle final : public fw::SingleDutyController {
         filter_(fw::ComplementaryFilterConfig{}),
         pid_(fw::TustinPidConfig{}) {}
   std::string_view name() const noexcept override { return "PID on a chosen angle"; }
+  double tilt_rad() const noexcept override { return filter_.angle_rad(); }
   double control_period_s() const noexcept override { return 0.01; }
   void on_sensor(std::uint32_t seq, std::span<const std::int32_t> c) noexcept override {
     seq_ = seq;

@@ -2,8 +2,10 @@
 // criteria are measured as docs/scenarios.md says, and the verdict's exit code follows the table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "hil/plant/registry.hpp"
 #include "hil/rig/criteria.hpp"
@@ -173,6 +175,65 @@ TEST(Criteria, ANotReachedWindowIsNotJudged) {
   EXPECT_TRUE(j[0]["passed"].is_null());
 }
 
+// A loop that ran late (woke 1 ms or more after its release, or skipped a period) on more than
+// 1 % of the plant's steps: nothing that needs the closed loop in real time is judged, neither
+// as passed nor as failed; the host's own criterion and the link's still are. Overruns alone
+// (late by less than 1 ms) and skips before the plant started do not count.
+TEST(Criteria, AnOverloadedLoopJudgesOnlyTheHostAndTheLink) {
+  using hil::rig::CriterionKind;
+  std::vector<hil::rig::CriterionSpec> specs(3);
+  specs[0] = {CriterionKind::kSettle, "balanced", "", "", -1, 1.0, 0.0};
+  specs[1] = {CriterionKind::kOverruns, "overruns", "", "", -1, 5.0};
+  specs[2] = {CriterionKind::kLinkErrors, "link", "", "", -1, 0.0};
+  // 1000 steps; every step overran (by 0.9 ms); `late` of them woke 1 ms late, `skips` skipped.
+  const auto judge = [&](int late, int skips) {
+    hil::rig::CriteriaTracker t(specs, 1.0);
+    const uint64_t skipped_before_start = 50;
+    for (int k = 0; k < 1000; ++k) {
+      const double ts = k * 1e-3;
+      t.on_plant_step(ts, 0.0, nullptr, 0, nullptr, 0);
+      const int64_t latency_ns = k < late ? hil::rig::kLateCycleNs : 900'000;
+      const uint64_t skipped = skipped_before_start + static_cast<uint64_t>(std::min(k, skips));
+      t.on_loop_cycle(ts, latency_ns, static_cast<uint64_t>(k), skipped);
+    }
+    hil::rig::RunFigures f;
+    f.plant_time_s = 1.0;
+    f.overruns = 999;
+    return std::pair{hil::rig::judge_criteria(specs, t, f, "angle", "deg", {}), t.late_cycles()};
+  };
+  const auto [kept, kept_late] = judge(5, 5);  // 10 late of 1000 steps: 1 %, judged
+  EXPECT_EQ(kept_late, 10u);
+  EXPECT_TRUE(kept[0]["judged"].get<bool>()) << kept.dump(2);
+  EXPECT_TRUE(kept[0]["passed"].get<bool>());
+  EXPECT_FALSE(kept[1]["passed"].get<bool>());                            // 999 > 5
+  EXPECT_NEAR(kept[1]["first_violation_s"].get<double>(), 0.006, 1e-12);  // 6 overruns at k=6
+  const auto [late, late_count] = judge(6, 5);                            // 11 of 1000: 1.1 %
+  EXPECT_EQ(late_count, 11u);
+  EXPECT_FALSE(late[0]["judged"].get<bool>()) << late.dump(2);
+  EXPECT_TRUE(late[0]["passed"].is_null());
+  EXPECT_NE(late[0]["message"].get<std::string>().find("overloaded (11 of its 1000"),
+            std::string::npos)
+      << late[0]["message"];
+  EXPECT_TRUE(late[1]["judged"].get<bool>());
+  EXPECT_TRUE(late[2]["judged"].get<bool>());
+  EXPECT_TRUE(late[2]["passed"].get<bool>());
+}
+
+TEST(Criteria, TheOverrunsCriterionIsViolatedWhereTheCountCrossesItsLimit) {
+  std::vector<hil::rig::CriterionSpec> specs(1);
+  specs[0] = {hil::rig::CriterionKind::kOverruns, "overruns", "", "", -1, 3.0};
+  hil::rig::CriteriaTracker t(specs, 1.0);
+  for (uint64_t k = 0; k < 10; ++k) {
+    t.on_plant_step(static_cast<double>(k), 0.0, nullptr, 0, nullptr, 0);
+    t.on_loop_cycle(static_cast<double>(k), 0, k, 0);  // one more each step: 4 > 3 at t=4
+  }
+  hil::rig::RunFigures f;
+  f.overruns = 9;
+  const auto j = hil::rig::judge_criteria(specs, t, f, "angle", "deg", {});
+  EXPECT_FALSE(j[0]["passed"].get<bool>());
+  EXPECT_NEAR(j[0]["first_violation_s"].get<double>(), 4.0, 1e-12);
+}
+
 nlohmann::json report_with(nlohmann::json criteria, uint64_t actuator_frames = 100) {
   return {{"dut_latency", {{"actuator_frames", actuator_frames}}},
           {"dut_plant", {{"refused", false}, {"refused_actuator_frames", 0}}},
@@ -197,6 +258,13 @@ TEST(Verdict, ExitCodesFollowTheTable) {
   EXPECT_NE(failed.detail.find("t=2.500 s"), std::string::npos) << failed.detail;
   EXPECT_EQ(decide_verdict(report_with({criterion(false, false)}), done).exit_code,
             hil::rt::kExitNotJudged);
+  // One criterion not judged is no pass, even when the others passed; a failure still wins.
+  EXPECT_EQ(
+      decide_verdict(report_with({criterion(true, true), criterion(false, false)}), done).exit_code,
+      hil::rt::kExitNotJudged);
+  EXPECT_EQ(decide_verdict(report_with({criterion(false, false), criterion(true, false)}), done)
+                .exit_code,
+            hil::rt::kExitFailed);
   const auto silent = decide_verdict(report_with({criterion(true, true)}, 0), done);
   EXPECT_EQ(silent.exit_code, hil::rt::kExitPeerMissing);
   EXPECT_NE(silent.detail.find("127"), std::string::npos) << silent.detail;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
@@ -52,7 +53,12 @@ TEST(SoakEndToEnd, ALeakingRigFailsTheVerdict) {
   const auto report = nlohmann::json::parse(hil::test::read_file(dir + "/soak-report.json"));
   EXPECT_EQ(rc, 1) << log;
   EXPECT_EQ(report["verdict"], "fail");
-  EXPECT_EQ(report["run"]["rig_exit"], 0) << log;
+  // What fails is the leak, not the rig: its verdict passed, or (the machine loaded by the
+  // tests beside it) was not judged or lost the balance, which is not what this test judges.
+  const int rig_rc = report["run"]["rig_exit"].get<int>();
+  EXPECT_TRUE(hil::test::verdict_not_about_the_plant(
+      rig_rc, nlohmann::json::parse(hil::test::read_file(dir + "/rig.json"))))
+      << log;
   bool slope_checked = false, growth_checked = false;
   for (const auto& c : report["checks"]) {
     if (c["name"] == "rig RSS slope") {

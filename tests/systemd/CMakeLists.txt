@@ -14,7 +14,8 @@ else()
 endif()
 
 add_executable(test_systemd_notify test_systemd_notify.cpp)
-target_link_libraries(test_systemd_notify PRIVATE hil_test_process GTest::gtest_main)
+target_link_libraries(test_systemd_notify PRIVATE hil_test_process nlohmann_json::nlohmann_json
+                                          GTest::gtest_main)
 target_compile_definitions(test_systemd_notify PRIVATE
   HIL_RIG="$<TARGET_FILE:hil-rig>"
   HIL_FW="$<TARGET_FILE:hil-fw>")

@@ -13,10 +13,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "process.hpp"
+#include "rig_verdict.hpp"
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
@@ -69,6 +71,11 @@ class NotifySocket {
 
 bool has(const Message& m, const std::string& what) {
   return m.text.find(what) != std::string::npos;
+}
+
+nlohmann::json load_report(const std::string& path) {
+  const std::string text = hil::test::read_file(path);
+  return text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
 }
 
 std::vector<std::string> rig_argv(const std::string& dir, std::vector<std::string> extra) {
@@ -150,7 +157,9 @@ TEST(SystemdNotify, NoWatchdogWithoutWatchdogUsec) {
   unsetenv("NOTIFY_SOCKET");
   std::vector<Message> msgs;
   EXPECT_TRUE(sock.receive_until(msgs, 15s, [](const Message& m) { return has(m, "STOPPING=1"); }));
-  EXPECT_EQ(rig.wait(20s), 0) << hil::test::read_file(dir + "/rig.log");
+  const int rc = rig.wait(20s);
+  EXPECT_TRUE(hil::test::verdict_not_about_the_plant(rc, load_report(dir + "/rig.json")))
+      << hil::test::read_file(dir + "/rig.log");
   bool ready = false;
   for (const auto& m : msgs) {
     ready = ready || has(m, "READY=1");
@@ -165,7 +174,9 @@ TEST(RigConfigFile, OptionsComeFromTheFile) {
                                    << " --link {tty}\"\nduration = 1.5\nno-telemetry = true\n"
                                    << "report-json = \"" << dir << "/from-config.json\"\n";
   hil::test::Process rig({HIL_RIG, "--config", dir + "/rig.toml", "--quiet"}, dir + "/rig.log");
-  ASSERT_EQ(rig.wait(30s), 0) << hil::test::read_file(dir + "/rig.log");
+  const int rc = rig.wait(30s);
+  ASSERT_TRUE(hil::test::verdict_not_about_the_plant(rc, load_report(dir + "/from-config.json")))
+      << hil::test::read_file(dir + "/rig.log");
   const std::string report = hil::test::read_file(dir + "/from-config.json");
   EXPECT_NE(report.find("\"duration_s\": 1.5"), std::string::npos) << report;
 }

@@ -27,6 +27,10 @@ void RwpSwingUpController::reset() noexcept {
   energy_J_ = 0;
 }
 
+double RwpSwingUpController::tilt_rad() const noexcept {
+  return std::nan("");
+}
+
 double RwpSwingUpController::update() noexcept {
   if (!has_sensor_) return 0.0;
   // Every period, so that the estimator's filtered rates are warm when the LQR takes over.

@@ -71,7 +71,16 @@ class CriteriaTracker {
   void on_dut_period(double t_s, int64_t period_ns) noexcept;
   void on_frames_lost(double t_s) noexcept { note_first(CriterionKind::kFrameLoss, t_s); }
   void on_link_error(double t_s) noexcept { note_first(CriterionKind::kLinkErrors, t_s); }
-  void on_overrun(double t_s) noexcept { note_first(CriterionKind::kOverruns, t_s); }
+  // After each plant step: this cycle's wake-up latency, and the loop's overruns and skipped
+  // periods so far (from the loop's start). Sets the overruns criterion's first violation where
+  // the count crosses its limit, and counts the late cycles while the plant ran: woken
+  // kLateCycleNs or more after their release, or never run (skipped).
+  void on_loop_cycle(double t_s, int64_t wakeup_latency_ns, uint64_t overruns_total,
+                     uint64_t skipped_total) noexcept;
+
+  // While the plant ran: its steps, and the loop's late cycles.
+  uint64_t plant_steps() const noexcept { return plant_steps_; }
+  uint64_t late_cycles() const noexcept { return late_cycles_; }
 
   std::size_t size() const noexcept { return count_; }
   const Slot& slot(std::size_t i) const noexcept { return slots_[i]; }
@@ -84,7 +93,21 @@ class CriteriaTracker {
   double judged_scale_ = 1;
   bool duty_off_ = false;
   double duty_off_since_s_ = -1;
+  uint64_t plant_steps_ = 0;
+  uint64_t late_cycles_ = 0;
+  int64_t skipped_before_ = -1;  // the loop's skipped periods at the previous plant step
 };
+
+// The rig judges the plant and the DUT's timing only when it kept real time. A cycle is late
+// when it woke 1 ms or more after its release (a fifth of the reference firmware's 5 ms period:
+// the DUT's sample of the plant was that stale) or never ran. With more late cycles than 1 % of
+// the plant's steps, the closed loop the DUT saw was not the one the scenario describes (the
+// plant stalled and caught up), so a pass would be as unfounded as a fail. An overrun alone (a
+// cycle that ended after the next release, at 10 kHz 100 us) is not late: on the 2-vCPU
+// development VM under a parallel test load 1.4 % of the cycles overran while none of them was
+// 1 ms late for long (docs/scenarios.md "When the rig does not judge").
+inline constexpr int64_t kLateCycleNs = 1'000'000;
+inline constexpr double kMaxLateCycleFractionForJudging = 0.01;
 
 // The run's figures a post-run criterion needs (from the rig's report).
 struct RunFigures {

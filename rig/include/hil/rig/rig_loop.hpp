@@ -144,7 +144,7 @@ class RigLoop final : public rt::CyclicExecutor, private link::FrameHandler {
   void emit(RigEventKind kind, int64_t now_ns, int64_t value = 0) noexcept;
   // The scenario's work after a plant step (judged: the judged quantity's value now): fault
   // start/end events, criteria, trace.
-  void scenario_after_step(int64_t step, int64_t now_ns, double judged,
+  void scenario_after_step(int64_t step, int64_t now_ns, int64_t wakeup_latency_ns, double judged,
                            std::span<const double> applied) noexcept;
   // The tasks (RT-safe).
   void plant_task(const rt::CycleInfo& info) noexcept;

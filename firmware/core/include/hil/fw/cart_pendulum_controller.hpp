@@ -48,6 +48,7 @@ class CartPendulumController final : public SingleDutyController {
   // One control period: the saturated servo reference.
   double update() noexcept override;
   const CartPendulumEstimate& estimate() const noexcept { return est_; }
+  double tilt_rad() const noexcept override { return est_.theta_rad; }
   void reset() noexcept override;
 
  private:

@@ -32,6 +32,9 @@ class Controller {
   // the controller after a stall of several control periods: the estimators difference
   // consecutive samples as if one period lay between them.
   virtual void reset() noexcept = 0;
+  // The estimated tilt from upright the controller balances (rad; 0 upright), for a firmware's
+  // fall trip; NaN when the controller has none (the swing-up starts hanging).
+  virtual double tilt_rad() const noexcept = 0;
 
  protected:
   Controller() = default;

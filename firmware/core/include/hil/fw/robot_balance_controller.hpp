@@ -39,6 +39,7 @@ class RobotBalanceController final : public SingleDutyController {
   // One control period (= filter dt = PID T): returns the duty in [-1, 1].
   double update() noexcept override;
   double angle_rad() const noexcept { return filter_.angle_rad(); }
+  double tilt_rad() const noexcept override { return filter_.angle_rad(); }
   double voltage_command_V() const noexcept { return voltage_V_; }
   void reset() noexcept override;
 

@@ -51,6 +51,7 @@ class RobotLqrController final : public SingleDutyController {
   void reset() noexcept override;
   // The state estimate the last update() acted on: theta, psi, theta_dot, psi_dot.
   const std::array<double, 4>& state_estimate() const noexcept { return x_; }
+  double tilt_rad() const noexcept override { return x_[1]; }  // psi
   double voltage_command_V() const noexcept { return voltage_V_; }
 
  private:

@@ -53,6 +53,7 @@ class RwpLqrController final : public SingleDutyController {
   double update() noexcept override;
 
   const RwpEstimate& estimate() const noexcept { return est_; }
+  double tilt_rad() const noexcept override { return est_.theta_rad; }
   void reset() noexcept override;
 
  private:

@@ -37,6 +37,7 @@ class RwpSwingUpController final : public SingleDutyController {
   void on_sensor(uint32_t seq, std::span<const int32_t> codes) noexcept override;
   double update() noexcept override;
   void reset() noexcept override;
+  double tilt_rad() const noexcept override;  // NaN: it starts hanging
 
   bool balancing() const noexcept { return balancing_; }  // the LQR has the pendulum
   double energy_J() const noexcept { return energy_J_; }  // 0 upright at rest
