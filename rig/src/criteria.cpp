@@ -169,9 +169,9 @@ void CriteriaTracker::on_dut_period(double t_s, int64_t period_ns) noexcept {
 void CriteriaTracker::on_loop_cycle(double t_s, int64_t wakeup_latency_ns, uint64_t overruns_total,
                                     uint64_t skipped_total) noexcept {
   const auto skipped = static_cast<int64_t>(skipped_total);
-  if (skipped_before_ >= 0) late_cycles_ += static_cast<uint64_t>(skipped - skipped_before_);
+  if (skipped_before_ >= 0) skipped_ += static_cast<uint64_t>(skipped - skipped_before_);
   skipped_before_ = skipped;
-  if (wakeup_latency_ns >= kLateCycleNs) ++late_cycles_;
+  if (wakeup_latency_ns >= kLateCycleNs) ++late_woken_;
   for (std::size_t i = 0; i < count_; ++i) {
     Slot& s = slots_[i];
     if (s.kind == CriterionKind::kOverruns &&
@@ -321,14 +321,14 @@ bool needs_real_time(CriterionKind kind) {
 // Empty when the loop kept real time while the plant ran; else why nothing that needs it is
 // judged.
 std::string overload_reason(const CriteriaTracker& t) {
-  const uint64_t steps = t.plant_steps(), late = t.late_cycles();
-  if (steps == 0) return {};
-  const double fraction = static_cast<double>(late) / static_cast<double>(steps);
+  const uint64_t releases = t.releases(), late = t.late_cycles();
+  if (releases == 0) return {};
+  const double fraction = static_cast<double>(late) / static_cast<double>(releases);
   if (fraction <= kMaxLateCycleFractionForJudging) return {};
   return fmt::format(
-      "the rig was overloaded ({} of its {} cycles while the plant ran woke 1 ms "
-      "late or more, {:.2f} % > {:.0f} %): the DUT did not see the plant in real time",
-      late, steps, fraction * 100, kMaxLateCycleFractionForJudging * 100);
+      "the rig was overloaded ({} of its {} cycles while the plant ran woke 1 ms late or more "
+      "or were skipped, {:.2f} % > {:.0f} %): the DUT did not see the plant in real time",
+      late, releases, fraction * 100, kMaxLateCycleFractionForJudging * 100);
 }
 
 }  // namespace

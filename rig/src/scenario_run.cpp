@@ -88,9 +88,10 @@ void ScenarioRun::add_to_report(nlohmann::json& report, const RigLoopResults& r)
   f.overruns = report["loop"]["overruns"].get<uint64_t>();
   report["criteria"] =
       judge_criteria(criteria_, *tracker_, f, judged_name_, judged_unit_, state_names_);
-  const uint64_t steps = tracker_->plant_steps(), late = tracker_->late_cycles();
-  const double late_fraction = steps > 0 ? static_cast<double>(late) / steps : 0.0;
-  report["real_time"] = {{"plant_steps", steps},
+  const uint64_t releases = tracker_->releases(), late = tracker_->late_cycles();
+  const double late_fraction = releases > 0 ? static_cast<double>(late) / releases : 0.0;
+  report["real_time"] = {{"plant_steps", tracker_->plant_steps()},
+                         {"cycles", releases},
                          {"late_cycles", late},
                          {"late_fraction", late_fraction},
                          {"late_cycle_ms", static_cast<double>(kLateCycleNs) / 1e6},

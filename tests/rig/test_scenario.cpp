@@ -176,9 +176,9 @@ TEST(Criteria, ANotReachedWindowIsNotJudged) {
 }
 
 // A loop that ran late (woke 1 ms or more after its release, or skipped a period) on more than
-// 1 % of the plant's steps: nothing that needs the closed loop in real time is judged, neither
-// as passed nor as failed; the host's own criterion and the link's still are. Overruns alone
-// (late by less than 1 ms) and skips before the plant started do not count.
+// 1 % of the cycles while the plant ran: nothing that needs the closed loop in real time is judged,
+// neither as passed nor as failed; the host's own criterion and the link's still are. Overruns
+// alone (late by less than 1 ms) and skips before the plant started do not count.
 TEST(Criteria, AnOverloadedLoopJudgesOnlyTheHostAndTheLink) {
   using hil::rig::CriterionKind;
   std::vector<hil::rig::CriterionSpec> specs(3);
@@ -201,17 +201,17 @@ TEST(Criteria, AnOverloadedLoopJudgesOnlyTheHostAndTheLink) {
     f.overruns = 999;
     return std::pair{hil::rig::judge_criteria(specs, t, f, "angle", "deg", {}), t.late_cycles()};
   };
-  const auto [kept, kept_late] = judge(5, 5);  // 10 late of 1000 steps: 1 %, judged
+  const auto [kept, kept_late] = judge(5, 5);  // 10 late of 1005 releases: judged
   EXPECT_EQ(kept_late, 10u);
   EXPECT_TRUE(kept[0]["judged"].get<bool>()) << kept.dump(2);
   EXPECT_TRUE(kept[0]["passed"].get<bool>());
   EXPECT_FALSE(kept[1]["passed"].get<bool>());                            // 999 > 5
   EXPECT_NEAR(kept[1]["first_violation_s"].get<double>(), 0.006, 1e-12);  // 6 overruns at k=6
-  const auto [late, late_count] = judge(6, 5);                            // 11 of 1000: 1.1 %
+  const auto [late, late_count] = judge(6, 5);                            // 11 of 1005: 1.09 %
   EXPECT_EQ(late_count, 11u);
   EXPECT_FALSE(late[0]["judged"].get<bool>()) << late.dump(2);
   EXPECT_TRUE(late[0]["passed"].is_null());
-  EXPECT_NE(late[0]["message"].get<std::string>().find("overloaded (11 of its 1000"),
+  EXPECT_NE(late[0]["message"].get<std::string>().find("overloaded (11 of its 1005"),
             std::string::npos)
       << late[0]["message"];
   EXPECT_TRUE(late[1]["judged"].get<bool>());

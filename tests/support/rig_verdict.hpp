@@ -11,12 +11,12 @@
 namespace hil::test {
 
 // Why the rig judged nothing that needs real time, from its report's real_time section; empty
-// when it kept real time (the loop ran late on at most 1 % of the plant's steps).
+// when it kept real time (at most 1 % of its cycles while the plant ran were late).
 inline std::string rig_overload(const nlohmann::json& report) {
   const auto& rt = report.value("real_time", nlohmann::json::object());
   if (rt.value("kept", true)) return {};
   return "rig overloaded: " + std::to_string(rt.value("late_cycles", uint64_t{0})) + " of " +
-         std::to_string(rt.value("plant_steps", uint64_t{0})) + " cycles late";
+         std::to_string(rt.value("cycles", uint64_t{0})) + " cycles late";
 }
 
 // Exit 0; 3 because the host overloaded the rig (then nothing about the plant or the DUT's

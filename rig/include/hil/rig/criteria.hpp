@@ -78,9 +78,11 @@ class CriteriaTracker {
   void on_loop_cycle(double t_s, int64_t wakeup_latency_ns, uint64_t overruns_total,
                      uint64_t skipped_total) noexcept;
 
-  // While the plant ran: its steps, and the loop's late cycles.
+  // While the plant ran: the loop's releases (its steps and the periods it skipped), and the
+  // late ones among them (woken late, or skipped).
   uint64_t plant_steps() const noexcept { return plant_steps_; }
-  uint64_t late_cycles() const noexcept { return late_cycles_; }
+  uint64_t releases() const noexcept { return plant_steps_ + skipped_; }
+  uint64_t late_cycles() const noexcept { return late_woken_ + skipped_; }
 
   std::size_t size() const noexcept { return count_; }
   const Slot& slot(std::size_t i) const noexcept { return slots_[i]; }
@@ -94,18 +96,18 @@ class CriteriaTracker {
   bool duty_off_ = false;
   double duty_off_since_s_ = -1;
   uint64_t plant_steps_ = 0;
-  uint64_t late_cycles_ = 0;
+  uint64_t late_woken_ = 0, skipped_ = 0;
   int64_t skipped_before_ = -1;  // the loop's skipped periods at the previous plant step
 };
 
 // The rig judges the plant and the DUT's timing only when it kept real time. A cycle is late
 // when it woke 1 ms or more after its release (a fifth of the reference firmware's 5 ms period:
 // the DUT's sample of the plant was that stale) or never ran. With more late cycles than 1 % of
-// the plant's steps, the closed loop the DUT saw was not the one the scenario describes (the
-// plant stalled and caught up), so a pass would be as unfounded as a fail. An overrun alone (a
-// cycle that ended after the next release, at 10 kHz 100 us) is not late: on the 2-vCPU
-// development VM under a parallel test load 1.4 % of the cycles overran while none of them was
-// 1 ms late for long (docs/scenarios.md "When the rig does not judge").
+// the cycles while the plant ran, the closed loop the DUT saw was not the one the scenario
+// describes (the plant stalled and caught up), so a pass would be as unfounded as a fail. An
+// overrun alone (a cycle that ended after the next release, at 10 kHz 100 us) is not late: on the
+// 2-vCPU development VM a 5 s run had 153 overruns and 33 late cycles of 50000; under strace every
+// cycle was late (docs/scenarios.md "When the rig does not judge").
 inline constexpr int64_t kLateCycleNs = 1'000'000;
 inline constexpr double kMaxLateCycleFractionForJudging = 0.01;
 
