@@ -4,7 +4,8 @@
 # the firmware with its 30 deg fall cut-off:
 #   sign       the duty's sign flipped      -> every balance scenario fails; the timing one and the
 #                                               negative ones (which must fall anyway) pass
-#   half_gain  the duty halved              -> only the noisy-encoder scenario (bound 3 deg) fails
+#   half_gain  the duty halved              -> the noisy-encoder scenario (bound 3 deg) fails, and
+#                                               from 5 deg it swings to 30 deg: the cut-off trips
 #   late       answers 3 ms late            -> only the timing scenario (response p99 2.5 ms) fails
 #   no_trip    the cut-off left out         -> only the fall scenario (motor off for 2 s) fails
 #   check_mutations.sh HIL_RIG SOURCE_DIR ARTIFACT_DIR
@@ -19,7 +20,7 @@ done
 fw="hil-fw --device {tty} --plant rwp --trip-deg 30"
 declare -A expect=(
   [sign]="fault_duty_clamp fault_link_delay fault_sensor_noise lqr_5deg"
-  [half_gain]="fault_sensor_noise"
+  [half_gain]="fault_sensor_noise lqr_5deg"
   [late]="dut_timing"
   [no_trip]="trip_on_fall"
 )
