@@ -181,6 +181,10 @@ void CriteriaTracker::on_loop_cycle(double t_s, int64_t wakeup_latency_ns, uint6
   }
 }
 
+bool CriteriaTracker::kept_real_time() const noexcept {
+  return late_fraction() <= kMaxLateCycleFractionForJudging;
+}
+
 void CriteriaTracker::note_first(CriterionKind kind, double t_s) noexcept {
   for (std::size_t i = 0; i < count_; ++i) {
     Slot& s = slots_[i];
@@ -321,14 +325,12 @@ bool needs_real_time(CriterionKind kind) {
 // Empty when the loop kept real time while the plant ran; else why nothing that needs it is
 // judged.
 std::string overload_reason(const CriteriaTracker& t) {
-  const uint64_t releases = t.releases(), late = t.late_cycles();
-  if (releases == 0) return {};
-  const double fraction = static_cast<double>(late) / static_cast<double>(releases);
-  if (fraction <= kMaxLateCycleFractionForJudging) return {};
+  if (t.kept_real_time()) return {};
   return fmt::format(
       "the rig was overloaded ({} of its {} cycles while the plant ran woke 1 ms late or more "
       "or were skipped, {:.2f} % > {:.0f} %): the DUT did not see the plant in real time",
-      late, releases, fraction * 100, kMaxLateCycleFractionForJudging * 100);
+      t.late_cycles(), t.releases(), t.late_fraction() * 100,
+      kMaxLateCycleFractionForJudging * 100);
 }
 
 }  // namespace

@@ -88,15 +88,13 @@ void ScenarioRun::add_to_report(nlohmann::json& report, const RigLoopResults& r)
   f.overruns = report["loop"]["overruns"].get<uint64_t>();
   report["criteria"] =
       judge_criteria(criteria_, *tracker_, f, judged_name_, judged_unit_, state_names_);
-  const uint64_t releases = tracker_->releases(), late = tracker_->late_cycles();
-  const double late_fraction = releases > 0 ? static_cast<double>(late) / releases : 0.0;
   report["real_time"] = {{"plant_steps", tracker_->plant_steps()},
-                         {"cycles", releases},
-                         {"late_cycles", late},
-                         {"late_fraction", late_fraction},
+                         {"cycles", tracker_->releases()},
+                         {"late_cycles", tracker_->late_cycles()},
+                         {"late_fraction", tracker_->late_fraction()},
                          {"late_cycle_ms", static_cast<double>(kLateCycleNs) / 1e6},
                          {"max_late_fraction", kMaxLateCycleFractionForJudging},
-                         {"kept", late_fraction <= kMaxLateCycleFractionForJudging}};
+                         {"kept", tracker_->kept_real_time()}};
   nlohmann::json timeline = nlohmann::json::array();
   for (std::size_t i = 0; i < compiled_.size(); ++i) {
     const FaultEvent& e = compiled_[i];

@@ -59,12 +59,7 @@ TEST(ClosedLoop, FirmwareBalancesFromFiveDegreesWithTelemetryAtOneKilohertz) {
   ASSERT_EQ(monitor.wait(30s), 0) << hil::test::read_file(dir + "/monitor.log");
   const json r = load_json(dir + "/rig.json");
   SCOPED_TRACE(r.dump(2));
-  const std::string overload = hil::test::rig_overload(r);
-  if (rig_rc == 3 && !overload.empty()) {
-    // The host could not run the loop in real time: the balance is not judged (nor passed).
-    ::testing::Test::RecordProperty("plant_verdict", "NOT JUDGED: " + overload);
-    std::printf("plant verdict NOT JUDGED: %s\n", overload.c_str());
-  } else {
+  if (!hil::test::plant_not_judged(rig_rc, r)) {
     ASSERT_EQ(rig_rc, 0) << hil::test::read_file(dir + "/rig.log");
     expect_balanced_from_five_degrees(r);
   }

@@ -63,12 +63,7 @@ std::optional<json> run_plant(const PlantRun& p) {
   Process rig(argv, dir + "/rig.log");
   const int rc = rig.wait(120s);
   json r = load_json(dir + "/rig.json");
-  if (const std::string why = hil::test::rig_overload(r); !why.empty() && rc == 3) {
-    // The host could not run the plant in real time: the physics is not judged (nor passed).
-    ::testing::Test::RecordProperty("plant_verdict", "NOT JUDGED: " + why);
-    std::printf("plant verdict NOT JUDGED: %s\n", why.c_str());
-    return std::nullopt;
-  }
+  if (hil::test::plant_not_judged(rc, r)) return std::nullopt;
   EXPECT_EQ(rc, p.expected_exit) << hil::test::read_file(dir + "/rig.log");
   return r;
 }

@@ -19,6 +19,16 @@ inline std::string rig_overload(const nlohmann::json& report) {
          std::to_string(rt.value("cycles", uint64_t{0})) + " cycles late";
 }
 
+// For a test that judges the plant: true when the rig exited 3 because the host overloaded it
+// (the physics is then neither passed nor failed), recorded as the test's plant_verdict.
+inline bool plant_not_judged(int rc, const nlohmann::json& report) {
+  const std::string why = rig_overload(report);
+  if (rc != 3 || why.empty()) return false;
+  ::testing::Test::RecordProperty("plant_verdict", "NOT JUDGED: " + why);
+  std::printf("plant verdict NOT JUDGED: %s\n", why.c_str());
+  return true;
+}
+
 // Exit 0; 3 because the host overloaded the rig (then nothing about the plant or the DUT's
 // timing was judged, as neither passed nor failed); or 1 when only the plant's criteria failed
 // (the test kills or stops the firmware, runs it under strace, or beside other tests on 2

@@ -83,6 +83,12 @@ class CriteriaTracker {
   uint64_t plant_steps() const noexcept { return plant_steps_; }
   uint64_t releases() const noexcept { return plant_steps_ + skipped_; }
   uint64_t late_cycles() const noexcept { return late_woken_ + skipped_; }
+  double late_fraction() const noexcept {
+    return releases() > 0 ? static_cast<double>(late_cycles()) / static_cast<double>(releases())
+                          : 0.0;
+  }
+  // Whether the rig kept real time (kMaxLateCycleFractionForJudging, below).
+  bool kept_real_time() const noexcept;
 
   std::size_t size() const noexcept { return count_; }
   const Slot& slot(std::size_t i) const noexcept { return slots_[i]; }
