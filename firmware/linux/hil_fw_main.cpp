@@ -58,8 +58,8 @@ struct Options {
   // every duty is 0 until hil-fw restarts (the scenario library's must_trip). 0 = no cut-off.
   double trip_deg = 0.0;
   // A deliberate defect (mutation testing of the scenario library, docs/scenarios.md): "sign"
-  // sends -duty, "half_gain" 0.5 duty, "no_trip" ignores --trip-deg; "none" is the reference
-  // firmware.
+  // sends -duty, "half_gain" 0.5 duty, "no_trip" ignores --trip-deg, "no_saturation" wraps a
+  // full duty to the other sign; "none" is the reference firmware.
   std::string defect = "none";
   double rig_timeout_s = 2.0;     // exit when the rig has been silent this long after it spoke
   double start_timeout_s = 30.0;  // exit 5 when the rig never spoke this long after start; 0: wait
@@ -134,6 +134,13 @@ PlantController make_plant_controller(const Options& opt) {
                         .make(*plant, opt.rate_hz > 0.0 ? 1.0 / opt.rate_hz : 0.0);
   const uint32_t hash = hil::plant::port_table_hash(entry, *plant);
   return {entry, std::move(plant), std::move(controller), hash};
+}
+
+// --defect no_saturation: the duty scaled to Q15 as duty x 32768 with no clamp, as a firmware
+// that trusts its controller's range. A full duty of +1.0 is 32768, which wraps to -32768: full
+// drive the other way (the classic Q15 overflow; protocol.md §5.2 scales by 32767 after a clamp).
+int16_t q15_without_saturation(double duty) noexcept {
+  return static_cast<int16_t>(static_cast<int32_t>(std::lround(duty * 32768.0)));
 }
 
 // The firmware's main loop: the control timer (or the sensor trigger), the heartbeat, the
@@ -305,7 +312,9 @@ class FirmwareLoop final : public hil::link::FrameHandler {
     }
     const double cut = tripped_at_ns_ != 0 ? 0.0 : 1.0;  // latched until restart
     for (std::size_t i = 0; i < n; ++i) {
-      a.duty_q15[i] = hil::link::duty_to_q15(cut * mutation * duty[i]);
+      const double d = cut * mutation * duty[i];
+      a.duty_q15[i] =
+          opt_.defect == "no_saturation" ? q15_without_saturation(d) : hil::link::duty_to_q15(d);
     }
     // --inject-delay-us N: the answer leaves N us late (a slow control path). The timer keeps its
     // phase; a delay of a whole period or more also makes periods be skipped.
@@ -437,9 +446,10 @@ void add_options(CLI::App& app, Options& opt) {
       ->check(CLI::Range(0u, 1000000u));
   app.add_option("--defect", opt.defect,
                  "a deliberate defect, to check that a scenario suite catches it: sign (the duty's "
-                 "sign flipped), half_gain (the duty halved), no_trip (no fall cut-off); none = "
-                 "the reference firmware")
-      ->check(CLI::IsMember({"none", "sign", "half_gain", "no_trip"}));
+                 "sign flipped), half_gain (the duty halved), no_trip (no fall cut-off), "
+                 "no_saturation (Q15 without a clamp: +1 wraps to -1); none = the reference "
+                 "firmware")
+      ->check(CLI::IsMember({"none", "sign", "half_gain", "no_trip", "no_saturation"}));
   app.add_option("--trip-deg", opt.trip_deg,
                  "fall cut-off: once |tilt| (the controller's estimate) exceeds this, every duty "
                  "is 0 until restart (0 = none; not with the swing-up controller)")
