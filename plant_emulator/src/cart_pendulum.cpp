@@ -84,6 +84,24 @@ void CartPendulum::set_actuators(std::span<const double> duty) noexcept {
   }
 }
 
+namespace {
+constexpr std::array<std::string_view, 2> kDisturbanceNames{"cart_force_N", "pendulum_torque_N_m"};
+}  // namespace
+
+std::span<const std::string_view> CartPendulum::disturbance_names() const noexcept {
+  return model_->motor_drive ? std::span<const std::string_view>(kDisturbanceNames)
+                             : std::span<const std::string_view>(kDisturbanceNames).subspan(1);
+}
+
+void CartPendulum::set_disturbances(std::span<const double> loads) noexcept {
+  const std::span<const std::string_view> names = disturbance_names();
+  for (std::size_t i = 0; i < loads.size() && i < names.size(); ++i) {
+    if (!std::isfinite(loads[i])) continue;
+    (names[i] == kDisturbanceNames[0] ? data_.disturbance_force_N : data_.disturbance_torque_Nm) =
+        loads[i];
+  }
+}
+
 double CartPendulum::drive_input() const noexcept {
   return model_->motor_drive ? data_.hbridge.voltage_V()
                              : data_.servo_reference * model_->params.servo_reference_m_per_unit;
@@ -97,8 +115,9 @@ CartPendulum::State CartPendulum::derivative(const State& x, double drive_input,
   const double s = std::sin(theta);
   const double c = std::cos(theta);
   const double bc = model_->m * model_->d * c;
-  // Pendulum row right-hand side: gravity and pivot friction.
-  const double f2 = model_->mgd * s - model_->params.pivot_friction_Nms * theta_dot;
+  // Pendulum row right-hand side: gravity, pivot friction and a scenario's torque.
+  const double f2 = model_->mgd * s - model_->params.pivot_friction_Nms * theta_dot +
+                    data_.disturbance_torque_Nm;
   double x_ddot = 0.0;
   double theta_ddot = 0.0;
   double current_rate = 0.0;
@@ -115,7 +134,8 @@ CartPendulum::State CartPendulum::derivative(const State& x, double drive_input,
     const double force =
         model_->motor.output_torque_Nm(current, pulley_speed) / model_->params.pulley_radius_m;
     const double f1 = force - model_->params.cart_friction_Ns_m * x_dot +
-                      model_->m * model_->d * s * theta_dot * theta_dot;
+                      model_->m * model_->d * s * theta_dot * theta_dot +
+                      data_.disturbance_force_N;
     const double mt = model_->params.cart_mass_kg + model_->m;
     if (cart_held == 0 && pendulum_held == 0) {
       const double det = mt * model_->jo - bc * bc;
@@ -341,6 +361,8 @@ void CartPendulum::reset(std::span<const double> x0) {
   data_.cart_held = 0;
   data_.pendulum_held = 0;
   data_.impacts = 0;
+  data_.disturbance_force_N = 0.0;
+  data_.disturbance_torque_Nm = 0.0;
   data_.time_s = 0.0;
   data_.time_compensation_s = 0.0;
   model_->hbridge.set_duty(data_.hbridge, 0.0);

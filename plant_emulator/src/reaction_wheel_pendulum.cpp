@@ -90,6 +90,18 @@ void ReactionWheelPendulum::set_actuators(std::span<const double> duty) noexcept
   if (!duty.empty()) model_->hbridge.set_duty(data_.hbridge, duty[0]);
 }
 
+namespace {
+constexpr std::array<std::string_view, 1> kDisturbanceNames{"pendulum_torque_N_m"};
+}  // namespace
+
+std::span<const std::string_view> ReactionWheelPendulum::disturbance_names() const noexcept {
+  return kDisturbanceNames;
+}
+
+void ReactionWheelPendulum::set_disturbances(std::span<const double> loads) noexcept {
+  if (!loads.empty() && std::isfinite(loads[0])) data_.disturbance_torque_Nm = loads[0];
+}
+
 inline double ReactionWheelPendulum::motor_speed_rad_s(double theta_dot,
                                                        double wheel_speed) const noexcept {
   return model_->params.motor_speed_relative ? wheel_speed - theta_dot : wheel_speed;
@@ -114,7 +126,8 @@ inline Eigen::Vector4d ReactionWheelPendulum::rigid_derivative(const Eigen::Vect
   // internal and cancels in the angular momentum about the pivot.
   const double tau = model_->motor.output_torque_Nm(current, motor_speed);
   const double theta_ddot = (model_->gravity_torque_scale_Nm * std::sin(theta) -
-                             model_->params.pivot_friction_Nms * theta_dot - tau) /
+                             model_->params.pivot_friction_Nms * theta_dot - tau +
+                             data_.disturbance_torque_Nm) /
                             model_->params.pendulum_inertia_kgm2;
   const double wheel_accel = tau / model_->params.wheel_inertia_kgm2;
   return {theta_dot, theta_ddot, wheel_speed, wheel_accel};
@@ -141,7 +154,8 @@ ReactionWheelPendulum::BacklashState ReactionWheelPendulum::derivative_with_back
   const double tau_contact =
       backlash_torque_Nm(model_->params.backlash, deflection, deflection_rate);
   const double theta_ddot = (model_->gravity_torque_scale_Nm * std::sin(theta) -
-                             model_->params.pivot_friction_Nms * theta_dot - tau_motor) /
+                             model_->params.pivot_friction_Nms * theta_dot - tau_motor +
+                             data_.disturbance_torque_Nm) /
                             model_->params.pendulum_inertia_kgm2;
   BacklashState dx;
   dx << theta_dot, theta_ddot, wheel_speed, tau_contact / model_->params.wheel_inertia_kgm2,
@@ -296,6 +310,7 @@ void ReactionWheelPendulum::reset(std::span<const double> x0) {
   data_.time_s = 0.0;
   data_.time_compensation_s = 0.0;
   model_->hbridge.set_duty(data_.hbridge, 0.0);
+  data_.disturbance_torque_Nm = 0.0;
 }
 
 double ReactionWheelPendulum::total_energy_J() const noexcept {

@@ -124,6 +124,18 @@ void TwoWheeledRobot::set_actuators(std::span<const double> duty) noexcept {
     model_->hbridge.set_duty(data_.hbridge[j], duty[j]);
 }
 
+namespace {
+constexpr std::array<std::string_view, 1> kDisturbanceNames{"body_torque_N_m"};
+}  // namespace
+
+std::span<const std::string_view> TwoWheeledRobot::disturbance_names() const noexcept {
+  return kDisturbanceNames;
+}
+
+void TwoWheeledRobot::set_disturbances(std::span<const double> loads) noexcept {
+  if (!loads.empty() && std::isfinite(loads[0])) data_.disturbance_torque_Nm = loads[0];
+}
+
 TwoWheeledRobot::MotorVoltages TwoWheeledRobot::bridge_voltages_V() const noexcept {
   return {data_.hbridge[0].voltage_V(), data_.hbridge[1].voltage_V()};
 }
@@ -161,7 +173,11 @@ inline TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(
   const double tau_sum = tau.left + tau.right;
   const double k = model_->yaw_inertia_tilt_kgm2;
   const double r1 = tau_sum - model_->b * s * psi_dot * psi_dot;
-  const double r2 = model_->mgl * s + k * s * c * yaw_rate * yaw_rate + tau_sum;
+  // The body row: the motors' reaction, gravity, the tilt's yaw coupling and a scenario's torque
+  // on the body (psi is oriented so that the wheel relative to the body is theta + psi: the
+  // motors' torque does work on both rows with the same sign).
+  const double r2 = model_->mgl * s + k * s * c * yaw_rate * yaw_rate + tau_sum +
+                    data_.disturbance_torque_Nm;
   const double bc = model_->b * c;
   const double det = model_->a * model_->c - bc * bc;
   const double yaw_inertia = yaw_inertia_kgm2(s);
@@ -331,6 +347,7 @@ void TwoWheeledRobot::reset(std::span<const double> x0) {
   for (std::size_t i = 0; i < x0.size(); ++i) data_.x[static_cast<Eigen::Index>(i)] = x0[i];
   data_.time_s = 0.0;
   data_.time_compensation_s = 0.0;
+  data_.disturbance_torque_Nm = 0.0;
   for (auto& bridge : data_.hbridge) model_->hbridge.set_duty(bridge, 0.0);
   model_->imu.reset(data_.imu);
   data_.battery_noise = model_->battery_adc.initial_noise();

@@ -54,6 +54,11 @@ struct CartPendulumData {
   Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();
   HBridgeState hbridge;
   double servo_reference = 0.0;  // sat(u), servo drive
+  // A scenario's external loads: a horizontal force on the cart (positive towards +x; motor
+  // drive only: the servo drive is a position loop the model has no force input for) and a
+  // torque on the pendulum about its pivot (positive towards +theta).
+  double disturbance_force_N = 0.0;
+  double disturbance_torque_Nm = 0.0;
   GaussianNoise position_noise;  // the ADCs' noise generators
   GaussianNoise angle_noise;
   std::array<std::int32_t, 3> sensors{};  // converted at the end of the last step
@@ -95,6 +100,9 @@ class CartPendulum final : public Plant {
   std::size_t sensor_count() const noexcept override { return kSensorCount; }
   // RT-safe. Servo: duty[0] is the position reference in [-1, 1]; DC motor: the H-bridge duty.
   void set_actuators(std::span<const double> duty) noexcept override;
+  // Motor drive: cart_force_N, pendulum_torque_N_m; servo drive: pendulum_torque_N_m.
+  std::span<const std::string_view> disturbance_names() const noexcept override;
+  void set_disturbances(std::span<const double> loads) noexcept override;
   // RT-safe, allocation-free. RK4 with impacts located inside the step; converts the sensors.
   void step(double dt_s) noexcept override;
   // RT-safe. ADC codes of the x and theta potentiometers (converted at the end of the last step).

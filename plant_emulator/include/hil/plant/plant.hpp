@@ -46,6 +46,13 @@ class Plant {
   // has the wrong size or a non-finite entry.
   virtual void reset(std::span<const double> x0) = 0;
 
+  // External loads a scenario applies (docs/scenarios.md "Disturbances"), in the plant's own
+  // coordinates, names with units ("pendulum_torque_N_m"): held like the duties until changed,
+  // 0 after reset(). RT-safe; extra entries are ignored, missing ones leave that load unchanged,
+  // a non-finite one is ignored.
+  virtual std::span<const std::string_view> disturbance_names() const noexcept { return {}; }
+  virtual void set_disturbances(std::span<const double> /*loads*/) noexcept {}
+
   // The integration step the plant's configuration asks for (1 / rate_hz); 0 = no preference.
   virtual double nominal_step_s() const noexcept { return 0.0; }
 

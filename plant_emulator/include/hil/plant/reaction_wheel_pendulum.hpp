@@ -60,6 +60,9 @@ struct RwpData {
   double time_s = 0.0;
   double time_compensation_s = 0.0;  // Kahan summation keeps time exact-ish over long runs
   HBridgeState hbridge;
+  // A scenario's external torque on the pendulum body about the pivot; positive towards +theta
+  // (the side gravity's torque M g d sin(theta) is positive on).
+  double disturbance_torque_Nm = 0.0;
 };
 
 class ReactionWheelPendulum final : public Plant {
@@ -91,6 +94,8 @@ class ReactionWheelPendulum final : public Plant {
   }
   // RT-safe. duty[0] -> H-bridge.
   void set_actuators(std::span<const double> duty) noexcept override;
+  std::span<const std::string_view> disturbance_names() const noexcept override;
+  void set_disturbances(std::span<const double> loads) noexcept override;
   // RT-safe, allocation-free. Classic RK4 with the H-bridge voltage held over the step.
   void step(double dt_s) noexcept override;
   // RT-safe. counts[0] = pendulum encoder, counts[1] = motor-shaft encoder.

@@ -68,6 +68,9 @@ struct TwoWheeledRobotData {
   double substep_dt_s = 0.0;
   int substeps = 1;
   std::array<std::int32_t, 9> sensors{};
+  // A scenario's external torque on the body about the wheel axle, positive towards +psi (the
+  // side gravity's torque m g l sin(psi) is positive on): a push, in the pitch dynamics.
+  double disturbance_torque_Nm = 0.0;
   double time_s = 0.0;
   double time_compensation_s = 0.0;
 };
@@ -103,6 +106,8 @@ class TwoWheeledRobot final : public Plant {
   std::size_t actuator_count() const noexcept override { return 2; }  // left, right motor
   std::size_t sensor_count() const noexcept override { return kSensorCount; }
   void set_actuators(std::span<const double> duty) noexcept override;
+  std::span<const std::string_view> disturbance_names() const noexcept override;
+  void set_disturbances(std::span<const double> loads) noexcept override;
   // RT-safe, allocation-free. RK4, then encoders, IMU (at its sample rate) and battery ADC.
   void step(double dt_s) noexcept override;
   void read_sensors(std::span<int32_t> counts) const noexcept override;
