@@ -53,6 +53,10 @@ std::string_view to_string(FaultKind kind) noexcept {
       return "link_garbage";
     case FaultKind::kLinkDown:
       return "link_down";
+    case FaultKind::kLoadStep:
+      return "load_step";
+    case FaultKind::kLoadImpulse:
+      return "load_impulse";
     case FaultKind::kCount:
       break;
   }
@@ -66,7 +70,10 @@ bool is_actuator_fault(FaultKind kind) noexcept {
   return kind >= FaultKind::kDutyClamp && kind <= FaultKind::kMotorDisconnected;
 }
 bool is_link_fault(FaultKind kind) noexcept {
-  return kind >= FaultKind::kLinkDrop && kind < FaultKind::kCount;
+  return kind >= FaultKind::kLinkDrop && kind <= FaultKind::kLinkDown;
+}
+bool is_load_event(FaultKind kind) noexcept {
+  return kind == FaultKind::kLoadStep || kind == FaultKind::kLoadImpulse;
 }
 
 double FaultRandom::gaussian() noexcept {
@@ -88,6 +95,7 @@ FaultTimeline::FaultTimeline(std::span<const FaultEvent> events, uint64_t seed) 
       throw std::invalid_argument("duty_delay cycles out of range");
     }
     any_delay_ = any_delay_ || e.kind == FaultKind::kDutyDelay;
+    any_load_ = any_load_ || is_load_event(e.kind);
     events_[count_++] = e;
   }
 }
@@ -190,6 +198,18 @@ void FaultTimeline::apply_actuators(int64_t step, std::span<double> duty) noexce
     }
   }
   ++duty_history_pos_;
+}
+
+bool FaultTimeline::apply_loads(int64_t step, std::span<double> loads) const noexcept {
+  if (!any_load_) return false;
+  std::fill(loads.begin(), loads.end(), 0.0);
+  for (std::size_t i = 0; i < count_; ++i) {
+    const FaultEvent& e = events_[i];
+    if (!is_load_event(e.kind) || !active(e, step)) continue;
+    if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < loads.size())
+      loads[static_cast<std::size_t>(e.channel)] += e.value;
+  }
+  return true;
 }
 
 FaultTimeline::LinkFaults FaultTimeline::link_faults(int64_t step) const noexcept {

@@ -156,8 +156,14 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
   // line advances with each plant step only).
   std::array<double, monitor::kMaxActuators> applied = duty_;
   const std::span<double> applied_span(applied.data(), plant_.actuator_count());
-  if (step && scenario_.timeline != nullptr)
+  if (step && scenario_.timeline != nullptr) {
     scenario_.timeline->apply_actuators(step_index, applied_span);
+    // The scenario's disturbances (external loads), held over the step like the duties.
+    std::array<double, FaultTimeline::kMaxChannels> loads{};
+    const std::size_t n = std::min(plant_.disturbance_names().size(), loads.size());
+    if (scenario_.timeline->apply_loads(step_index, std::span<double>(loads.data(), n)))
+      plant_.set_disturbances(std::span<const double>(loads.data(), n));
+  }
   plant_.set_actuators(applied_span);
   if (step) {
     plant_.step(cfg_.plant_step_s);

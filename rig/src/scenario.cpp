@@ -24,7 +24,7 @@ struct EventKindSpec {
   std::string_view value_key;  // "" = no value
   Range range;
   bool value_required;
-  std::string_view channel;  // "sensor", "actuator" (optional: all), "" (link)
+  std::string_view channel;  // "sensor", "actuator" (optional: all), "load", "" (link)
 };
 
 constexpr double kBig = 2147483647.0;
@@ -61,7 +61,14 @@ constexpr std::array kEventKinds = {
     EventKindSpec{FaultKind::kLinkGarbage, "bytes",
                   Range::closed(static_cast<double>(link::kMinEncodedFrameSize), 65536), true, ""},
     EventKindSpec{FaultKind::kLinkDown, "", {}, false, ""},
+    // The load's unit is its name's (pendulum_torque_N_m: N m; cart_force_N: N).
+    EventKindSpec{FaultKind::kLoadStep, "load", Range::closed(-1e6, 1e6), true, "load"},
+    EventKindSpec{FaultKind::kLoadImpulse, "impulse", Range::closed(-1e6, 1e6), true, "load"},
 };
+
+// An impulse without a duration_s is spread over 10 ms (a hammer tap on a 10 kHz plant: 100
+// steps, short against the pendulum's dynamics, long against the plant step).
+constexpr double kDefaultImpulseDurationS = 0.01;
 
 std::vector<std::string_view> event_kind_names() {
   std::vector<std::string_view> names;
@@ -109,7 +116,8 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
   if (!spec.value_key.empty()) {
     e.value = r.number(e.key + "." + std::string(spec.value_key), spec.range, spec.value_required);
   }
-  if (spec.channel == "sensor") e.channel = *r.string(e.key + ".channel", true);
+  if (spec.channel == "sensor" || spec.channel == "load")
+    e.channel = *r.string(e.key + ".channel", true);
   if (spec.channel == "actuator") e.channel = r.string(e.key + ".channel").value_or("");
   if (is_link_fault(spec.kind)) {
     e.direction =
@@ -296,6 +304,13 @@ std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& port
     if (is_sensor_fault(e.kind)) f.channel = find(ports.sensors, "sensor");
     if (is_actuator_fault(e.kind))
       f.channel = e.channel.empty() ? -1 : find(ports.actuators, "actuator");
+    if (is_load_event(e.kind)) f.channel = find(ports.loads, "load");
+    if (e.kind == FaultKind::kLoadImpulse) {
+      const double spread_s = e.duration_s > 0 ? e.duration_s : kDefaultImpulseDurationS;
+      f.end_step = f.start_step + std::max<int64_t>(1, std::llround(spread_s / plant_step_s));
+      // The impulse the plant receives is the one asked for: over the whole steps it spans.
+      f.value = *e.value / (static_cast<double>(f.end_step - f.start_step) * plant_step_s);
+    }
     const bool bytes = e.kind == FaultKind::kLinkCorrupt || e.kind == FaultKind::kLinkGarbage;
     if (bytes && !byte_stream_link) {
       r.fail(e.key + ".kind", nullptr,

@@ -10,6 +10,7 @@ PlantPorts ports_of(const plant::Plant& plant) {
   for (const auto& s : plant.sensor_ports()) p.sensors.emplace_back(s.name);
   for (const auto& a : plant.actuator_ports()) p.actuators.emplace_back(a.name);
   for (const auto& n : plant.state_names()) p.states.emplace_back(n);
+  for (const auto& n : plant.disturbance_names()) p.loads.emplace_back(n);
   return p;
 }
 

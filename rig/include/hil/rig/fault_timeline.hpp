@@ -38,6 +38,10 @@ enum class FaultKind : uint8_t {
   kLinkReorder,    // consecutive frames swapped in pairs
   kLinkGarbage,    // `count` pseudo-random bytes to the DUT at the start (serial only)
   kLinkDown,       // nothing sent, everything received discarded (a cut cable)
+  // Disturbances: external loads on the plant (Plant::disturbance_names, e.g. a torque on the
+  // pendulum), summed over the active events on one load.
+  kLoadStep,     // the load is `value` (its unit: N m or N) while active
+  kLoadImpulse,  // an impulse spread over the event's duration: value = impulse / duration
   kCount
 };
 
@@ -45,6 +49,7 @@ std::string_view to_string(FaultKind kind) noexcept;
 bool is_sensor_fault(FaultKind kind) noexcept;
 bool is_actuator_fault(FaultKind kind) noexcept;
 bool is_link_fault(FaultKind kind) noexcept;
+bool is_load_event(FaultKind kind) noexcept;
 
 enum class LinkDirection : uint8_t { kBoth, kToDut, kFromDut };
 
@@ -54,7 +59,7 @@ struct FaultEvent {
   FaultKind kind = FaultKind::kSensorOffset;
   int64_t start_step = 0;
   int64_t end_step = std::numeric_limits<int64_t>::max();  // max: to the end of the run
-  int channel = -1;  // sensor or actuator channel; -1: every actuator channel
+  int channel = -1;  // sensor, actuator or load channel; -1: every actuator channel
   bool has_value = false;
   double value = 0;
   uint32_t count = 0;  // drop (of `of`), delay cycles, garbage bytes, corrupt every N
@@ -105,6 +110,9 @@ class FaultTimeline {
   // RT-safe. The duties as the plant should receive them at `step`. Call once per plant step
   // (the delay line advances with each call).
   void apply_actuators(int64_t step, std::span<double> duty) noexcept;
+  // RT-safe. The plant's external loads at `step`: each the sum of its active load events, 0
+  // without one. False (and nothing written) when the timeline has no load event.
+  bool apply_loads(int64_t step, std::span<double> loads) const noexcept;
 
   // The active link faults at `step` (FaultyLink asks every cycle).
   struct LinkFaults {
@@ -135,6 +143,7 @@ class FaultTimeline {
   std::array<std::array<double, kMaxDelayCycles>, kMaxChannels> duty_history_{};
   uint64_t duty_history_pos_ = 0;
   bool any_delay_ = false;
+  bool any_load_ = false;
   FaultRandom random_;
 };
 

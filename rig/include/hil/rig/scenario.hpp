@@ -49,6 +49,7 @@ Scenario load_scenario(const std::string& file);
 // delay longer than the storage.
 struct PlantPorts {
   std::vector<std::string> sensors, actuators, states;
+  std::vector<std::string> loads;  // Plant::disturbance_names
 };
 std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& ports,
                                        double plant_step_s, bool byte_stream_link);
