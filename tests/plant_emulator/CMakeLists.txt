@@ -12,6 +12,7 @@ add_executable(test_plant_emulator
   rwp_backlash_test.cpp
   rwp_config_test.cpp
   rwp_conservation_test.cpp
+  disturbance_test.cpp
   rwp_integration_test.cpp
   rwp_interface_test.cpp
   rwp_linearisation_test.cpp
