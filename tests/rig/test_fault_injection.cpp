@@ -153,6 +153,27 @@ TEST(ActuatorFaults, DelayGivesTheDutyOfNStepsAgo) {
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_DOUBLE_EQ(got[i], want[i]) << i;
 }
 
+// Loads (disturbances): the sum of the active events on each load, 0 outside them; a timeline
+// without a load event writes nothing (the plant's loads are left alone).
+TEST(LoadEvents, StepsAndImpulsesAddOnTheirLoadInTheirWindowOnly) {
+  FaultTimeline none(std::vector<FaultEvent>{event(FaultKind::kDutyInverted, 0, 9, 0)}, 1);
+  std::array<double, 2> loads = {7, 7};
+  EXPECT_FALSE(none.apply_loads(0, loads));
+  EXPECT_EQ(loads, (std::array<double, 2>{7, 7}));
+  FaultTimeline t(std::vector<FaultEvent>{event(FaultKind::kLoadStep, 2, 6, 0.5, 0),
+                                          event(FaultKind::kLoadImpulse, 4, 5, 20.0, 0),
+                                          event(FaultKind::kLoadStep, 0, 3, -1.0, 1)},
+                  1);
+  std::vector<std::array<double, 2>> got;
+  for (int64_t k = 0; k < 7; ++k) {
+    EXPECT_TRUE(t.apply_loads(k, loads));
+    got.push_back(loads);
+  }
+  const std::vector<std::array<double, 2>> want = {{0, -1},   {0, -1}, {0.5, -1}, {0.5, 0},
+                                                   {20.5, 0}, {0.5, 0}, {0, 0}};
+  EXPECT_EQ(got, want);
+}
+
 TEST(FaultTimelineSetup, RefusesWhatDoesNotFitTheStorage) {
   std::vector<FaultEvent> many(FaultTimeline::kMaxEvents + 1,
                                event(FaultKind::kSensorOffset, 0, 1, 1));

@@ -100,6 +100,10 @@ hil::rig::Scenario every_fault_kind(const hil::plant::Plant& plant) {
     e.duration_s = instant ? -1 : 0.3;
     e.value = 3.0;
     if (hil::rig::is_sensor_fault(e.kind)) e.channel = std::string(plant.sensor_ports()[0].name);
+    if (hil::rig::is_load_event(e.kind)) {
+      e.channel = std::string(plant.disturbance_names()[0]);
+      e.value = 0.01;  // N m (load_step) or N m s (load_impulse)
+    }
     if (e.kind == hil::rig::FaultKind::kDutyClamp || e.kind == hil::rig::FaultKind::kDutyDeadZone ||
         e.kind == hil::rig::FaultKind::kDutyStuck)
       e.value = 0.2;
