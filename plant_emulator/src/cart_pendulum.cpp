@@ -85,7 +85,7 @@ void CartPendulum::set_actuators(std::span<const double> duty) noexcept {
 }
 
 namespace {
-constexpr std::array<std::string_view, 2> kDisturbanceNames{"cart_force_N", "pendulum_torque_N_m"};
+constexpr std::array<std::string_view, 2> kDisturbanceNames{"cart_force_N", "pendulum_torque_Nm"};
 }  // namespace
 
 std::span<const std::string_view> CartPendulum::disturbance_names() const noexcept {
@@ -116,8 +116,8 @@ CartPendulum::State CartPendulum::derivative(const State& x, double drive_input,
   const double c = std::cos(theta);
   const double bc = model_->m * model_->d * c;
   // Pendulum row right-hand side: gravity, pivot friction and a scenario's torque.
-  const double f2 = model_->mgd * s - model_->params.pivot_friction_Nms * theta_dot +
-                    data_.disturbance_torque_Nm;
+  const double f2 =
+      model_->mgd * s - model_->params.pivot_friction_Nms * theta_dot + data_.disturbance_torque_Nm;
   double x_ddot = 0.0;
   double theta_ddot = 0.0;
   double current_rate = 0.0;
@@ -134,8 +134,7 @@ CartPendulum::State CartPendulum::derivative(const State& x, double drive_input,
     const double force =
         model_->motor.output_torque_Nm(current, pulley_speed) / model_->params.pulley_radius_m;
     const double f1 = force - model_->params.cart_friction_Ns_m * x_dot +
-                      model_->m * model_->d * s * theta_dot * theta_dot +
-                      data_.disturbance_force_N;
+                      model_->m * model_->d * s * theta_dot * theta_dot + data_.disturbance_force_N;
     const double mt = model_->params.cart_mass_kg + model_->m;
     if (cart_held == 0 && pendulum_held == 0) {
       const double det = mt * model_->jo - bc * bc;

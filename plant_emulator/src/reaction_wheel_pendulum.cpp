@@ -91,7 +91,7 @@ void ReactionWheelPendulum::set_actuators(std::span<const double> duty) noexcept
 }
 
 namespace {
-constexpr std::array<std::string_view, 1> kDisturbanceNames{"pendulum_torque_N_m"};
+constexpr std::array<std::string_view, 1> kDisturbanceNames{"pendulum_torque_Nm"};
 }  // namespace
 
 std::span<const std::string_view> ReactionWheelPendulum::disturbance_names() const noexcept {
@@ -125,10 +125,10 @@ inline Eigen::Vector4d ReactionWheelPendulum::rigid_derivative(const Eigen::Vect
   // Torque the motor applies to the wheel; the body receives -tau (action = reaction), so it is
   // internal and cancels in the angular momentum about the pivot.
   const double tau = model_->motor.output_torque_Nm(current, motor_speed);
-  const double theta_ddot = (model_->gravity_torque_scale_Nm * std::sin(theta) -
-                             model_->params.pivot_friction_Nms * theta_dot - tau +
-                             data_.disturbance_torque_Nm) /
-                            model_->params.pendulum_inertia_kgm2;
+  const double theta_ddot =
+      (model_->gravity_torque_scale_Nm * std::sin(theta) -
+       model_->params.pivot_friction_Nms * theta_dot - tau + data_.disturbance_torque_Nm) /
+      model_->params.pendulum_inertia_kgm2;
   const double wheel_accel = tau / model_->params.wheel_inertia_kgm2;
   return {theta_dot, theta_ddot, wheel_speed, wheel_accel};
 }
@@ -153,10 +153,10 @@ ReactionWheelPendulum::BacklashState ReactionWheelPendulum::derivative_with_back
   const double deflection_rate = side_speed - (wheel_speed - theta_dot);
   const double tau_contact =
       backlash_torque_Nm(model_->params.backlash, deflection, deflection_rate);
-  const double theta_ddot = (model_->gravity_torque_scale_Nm * std::sin(theta) -
-                             model_->params.pivot_friction_Nms * theta_dot - tau_motor +
-                             data_.disturbance_torque_Nm) /
-                            model_->params.pendulum_inertia_kgm2;
+  const double theta_ddot =
+      (model_->gravity_torque_scale_Nm * std::sin(theta) -
+       model_->params.pivot_friction_Nms * theta_dot - tau_motor + data_.disturbance_torque_Nm) /
+      model_->params.pendulum_inertia_kgm2;
   BacklashState dx;
   dx << theta_dot, theta_ddot, wheel_speed, tau_contact / model_->params.wheel_inertia_kgm2,
       side_speed, (tau_motor - tau_contact) / model_->params.motor_side_inertia_kgm2 - theta_ddot;

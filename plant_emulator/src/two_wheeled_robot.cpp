@@ -125,7 +125,7 @@ void TwoWheeledRobot::set_actuators(std::span<const double> duty) noexcept {
 }
 
 namespace {
-constexpr std::array<std::string_view, 1> kDisturbanceNames{"body_torque_N_m"};
+constexpr std::array<std::string_view, 1> kDisturbanceNames{"body_torque_Nm"};
 }  // namespace
 
 std::span<const std::string_view> TwoWheeledRobot::disturbance_names() const noexcept {
@@ -176,8 +176,8 @@ inline TwoWheeledRobot::Accelerations TwoWheeledRobot::accelerations(
   // The body row: the motors' reaction, gravity, the tilt's yaw coupling and a scenario's torque
   // on the body (psi is oriented so that the wheel relative to the body is theta + psi: the
   // motors' torque does work on both rows with the same sign).
-  const double r2 = model_->mgl * s + k * s * c * yaw_rate * yaw_rate + tau_sum +
-                    data_.disturbance_torque_Nm;
+  const double r2 =
+      model_->mgl * s + k * s * c * yaw_rate * yaw_rate + tau_sum + data_.disturbance_torque_Nm;
   const double bc = model_->b * c;
   const double det = model_->a * model_->c - bc * bc;
   const double yaw_inertia = yaw_inertia_kgm2(s);

@@ -61,7 +61,7 @@ constexpr std::array kEventKinds = {
     EventKindSpec{FaultKind::kLinkGarbage, "bytes",
                   Range::closed(static_cast<double>(link::kMinEncodedFrameSize), 65536), true, ""},
     EventKindSpec{FaultKind::kLinkDown, "", {}, false, ""},
-    // The load's unit is its name's (pendulum_torque_N_m: N m; cart_force_N: N).
+    // The load's unit is its name's (pendulum_torque_Nm: N m; cart_force_N: N).
     EventKindSpec{FaultKind::kLoadStep, "load", Range::closed(-1e6, 1e6), true, "load"},
     EventKindSpec{FaultKind::kLoadImpulse, "impulse", Range::closed(-1e6, 1e6), true, "load"},
 };

@@ -22,7 +22,7 @@ constexpr double kDt = 1e-4;  // 10 kHz
 TEST(RwpDisturbance, NamesOneTorqueOnThePendulum) {
   ReactionWheelPendulum plant{RwpParams{}};
   ASSERT_EQ(plant.disturbance_names().size(), 1u);
-  EXPECT_EQ(plant.disturbance_names()[0], "pendulum_torque_N_m");
+  EXPECT_EQ(plant.disturbance_names()[0], "pendulum_torque_Nm");
 }
 
 // Work-energy theorem: with no friction and the bridge coasting, E(t) - E(0) = tau (theta(t) -
@@ -90,10 +90,10 @@ TEST(CartDisturbance, TheMotorDriveHasACartForceAndAPendulumTorqueTheServoOnlyTh
   CartPendulum motor{frictionless_coasting_cart()};
   ASSERT_EQ(motor.disturbance_names().size(), 2u);
   EXPECT_EQ(motor.disturbance_names()[0], "cart_force_N");
-  EXPECT_EQ(motor.disturbance_names()[1], "pendulum_torque_N_m");
+  EXPECT_EQ(motor.disturbance_names()[1], "pendulum_torque_Nm");
   CartPendulum servo{CartPendulumParams{}};
   ASSERT_EQ(servo.disturbance_names().size(), 1u);
-  EXPECT_EQ(servo.disturbance_names()[0], "pendulum_torque_N_m");
+  EXPECT_EQ(servo.disturbance_names()[0], "pendulum_torque_Nm");
 }
 
 // A force F on the cart changes the horizontal momentum by F t, a torque tau on the pendulum
@@ -131,7 +131,7 @@ TEST(RobotDisturbance, ABodyTorqueWorksOnThePitchAndLeavesTheWheelMomentum) {
   p.motor.inductance_H = 0.0;
   TwoWheeledRobot robot{p};
   ASSERT_EQ(robot.disturbance_names().size(), 1u);
-  EXPECT_EQ(robot.disturbance_names()[0], "body_torque_N_m");
+  EXPECT_EQ(robot.disturbance_names()[0], "body_torque_Nm");
   robot.reset(std::array<double, 6>{0.0, 0.2, 0.5, 0.0, 0.0, 1.0});
   robot.set_actuators(std::array<double, 2>{0.0, 0.0});
   const double tau_Nm = 0.05;

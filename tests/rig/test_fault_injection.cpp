@@ -169,7 +169,7 @@ TEST(LoadEvents, StepsAndImpulsesAddOnTheirLoadInTheirWindowOnly) {
     EXPECT_TRUE(t.apply_loads(k, loads));
     got.push_back(loads);
   }
-  const std::vector<std::array<double, 2>> want = {{0, -1},   {0, -1}, {0.5, -1}, {0.5, 0},
+  const std::vector<std::array<double, 2>> want = {{0, -1},   {0, -1},  {0.5, -1}, {0.5, 0},
                                                    {20.5, 0}, {0.5, 0}, {0, 0}};
   EXPECT_EQ(got, want);
 }

@@ -100,7 +100,7 @@ class CartPendulum final : public Plant {
   std::size_t sensor_count() const noexcept override { return kSensorCount; }
   // RT-safe. Servo: duty[0] is the position reference in [-1, 1]; DC motor: the H-bridge duty.
   void set_actuators(std::span<const double> duty) noexcept override;
-  // Motor drive: cart_force_N, pendulum_torque_N_m; servo drive: pendulum_torque_N_m.
+  // Motor drive: cart_force_N, pendulum_torque_Nm; servo drive: pendulum_torque_Nm.
   std::span<const std::string_view> disturbance_names() const noexcept override;
   void set_disturbances(std::span<const double> loads) noexcept override;
   // RT-safe, allocation-free. RK4 with impacts located inside the step; converts the sensors.

@@ -47,7 +47,7 @@ class Plant {
   virtual void reset(std::span<const double> x0) = 0;
 
   // External loads a scenario applies (docs/scenarios.md "Disturbances"), in the plant's own
-  // coordinates, names with units ("pendulum_torque_N_m"): held like the duties until changed,
+  // coordinates, names with units ("pendulum_torque_Nm"): held like the duties until changed,
   // 0 after reset(). RT-safe; extra entries are ignored, missing ones leave that load unchanged,
   // a non-finite one is ignored.
   virtual std::span<const std::string_view> disturbance_names() const noexcept { return {}; }
