@@ -102,6 +102,30 @@ void CartPendulum::set_disturbances(std::span<const double> loads) noexcept {
   }
 }
 
+namespace {
+constexpr std::array<ParameterPort, 3> kParameters{{{"pivot_friction_Nms", 0.0, 100.0},
+                                                    {"supply_V", 0.0, 1000.0},
+                                                    {"cart_friction_Ns_m", 0.0, 1000.0}}};
+// A value, or the preset's when NaN; out-of-range values were refused when the scenario loaded.
+double or_preset(double value, double preset) noexcept {
+  return std::isnan(value) ? preset : value;
+}
+}  // namespace
+
+std::span<const ParameterPort> CartPendulum::parameters() const noexcept {
+  return model_->motor_drive ? std::span<const ParameterPort>(kParameters)
+                             : std::span<const ParameterPort>(kParameters).first(1);
+}
+
+void CartPendulum::set_parameters(std::span<const double> values) noexcept {
+  const std::size_t n = std::min(values.size(), parameters().size());
+  if (n > 0) data_.pivot_friction_Nms = or_preset(values[0], model_->params.pivot_friction_Nms);
+  if (n > 1)
+    model_->hbridge.set_supply_V(data_.hbridge,
+                                 or_preset(values[1], model_->hbridge.params().supply_V));
+  if (n > 2) data_.cart_friction_Ns_m = or_preset(values[2], model_->params.cart_friction_Ns_m);
+}
+
 double CartPendulum::drive_input() const noexcept {
   return model_->motor_drive ? data_.hbridge.voltage_V()
                              : data_.servo_reference * model_->params.servo_reference_m_per_unit;
@@ -117,7 +141,7 @@ CartPendulum::State CartPendulum::derivative(const State& x, double drive_input,
   const double bc = model_->m * model_->d * c;
   // Pendulum row right-hand side: gravity, pivot friction and a scenario's torque.
   const double f2 =
-      model_->mgd * s - model_->params.pivot_friction_Nms * theta_dot + data_.disturbance_torque_Nm;
+      model_->mgd * s - data_.pivot_friction_Nms * theta_dot + data_.disturbance_torque_Nm;
   double x_ddot = 0.0;
   double theta_ddot = 0.0;
   double current_rate = 0.0;
@@ -133,7 +157,7 @@ CartPendulum::State CartPendulum::derivative(const State& x, double drive_input,
     }
     const double force =
         model_->motor.output_torque_Nm(current, pulley_speed) / model_->params.pulley_radius_m;
-    const double f1 = force - model_->params.cart_friction_Ns_m * x_dot +
+    const double f1 = force - data_.cart_friction_Ns_m * x_dot +
                       model_->m * model_->d * s * theta_dot * theta_dot + data_.disturbance_force_N;
     const double mt = model_->params.cart_mass_kg + model_->m;
     if (cart_held == 0 && pendulum_held == 0) {
@@ -362,6 +386,9 @@ void CartPendulum::reset(std::span<const double> x0) {
   data_.impacts = 0;
   data_.disturbance_force_N = 0.0;
   data_.disturbance_torque_Nm = 0.0;
+  data_.pivot_friction_Nms = model_->params.pivot_friction_Nms;
+  data_.cart_friction_Ns_m = model_->params.cart_friction_Ns_m;
+  model_->hbridge.set_supply_V(data_.hbridge, model_->hbridge.params().supply_V);
   data_.time_s = 0.0;
   data_.time_compensation_s = 0.0;
   model_->hbridge.set_duty(data_.hbridge, 0.0);

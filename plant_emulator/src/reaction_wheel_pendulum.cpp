@@ -67,6 +67,7 @@ RwpData ReactionWheelPendulum::make_data() const {
   data.x[kMotorSideAngle] = data.x[kWheelAngle] - data.x[kTheta];
   data.x[kMotorSideSpeed] = data.x[kWheelSpeed] - data.x[kThetaDot];
   data.hbridge = model_->hbridge.initial_state();
+  data.pivot_friction_Nms = model_->params.pivot_friction_Nms;
   return data;
 }
 
@@ -102,6 +103,28 @@ void ReactionWheelPendulum::set_disturbances(std::span<const double> loads) noex
   if (!loads.empty() && std::isfinite(loads[0])) data_.disturbance_torque_Nm = loads[0];
 }
 
+namespace {
+constexpr std::array<ParameterPort, 3> kParameters{
+    {{"supply_V", 0.0, 1000.0}, {"pivot_friction_Nms", 0.0, 100.0}, {"payload_kg", 0.0, 10.0}}};
+// A value, or the preset's when NaN; out-of-range values were refused when the scenario loaded.
+double or_preset(double value, double preset) noexcept {
+  return std::isnan(value) ? preset : value;
+}
+}  // namespace
+
+std::span<const ParameterPort> ReactionWheelPendulum::parameters() const noexcept {
+  return kParameters;
+}
+
+void ReactionWheelPendulum::set_parameters(std::span<const double> values) noexcept {
+  if (values.size() > 0)
+    model_->hbridge.set_supply_V(data_.hbridge,
+                                 or_preset(values[0], model_->hbridge.params().supply_V));
+  if (values.size() > 1)
+    data_.pivot_friction_Nms = or_preset(values[1], model_->params.pivot_friction_Nms);
+  if (values.size() > 2) data_.payload_kg = or_preset(values[2], 0.0);
+}
+
 inline double ReactionWheelPendulum::motor_speed_rad_s(double theta_dot,
                                                        double wheel_speed) const noexcept {
   return model_->params.motor_speed_relative ? wheel_speed - theta_dot : wheel_speed;
@@ -126,9 +149,9 @@ inline Eigen::Vector4d ReactionWheelPendulum::rigid_derivative(const Eigen::Vect
   // internal and cancels in the angular momentum about the pivot.
   const double tau = model_->motor.output_torque_Nm(current, motor_speed);
   const double theta_ddot =
-      (model_->gravity_torque_scale_Nm * std::sin(theta) -
-       model_->params.pivot_friction_Nms * theta_dot - tau + data_.disturbance_torque_Nm) /
-      model_->params.pendulum_inertia_kgm2;
+      (gravity_torque_Nm_per_sin() * std::sin(theta) - data_.pivot_friction_Nms * theta_dot - tau +
+       data_.disturbance_torque_Nm) /
+      pendulum_inertia_kgm2();
   const double wheel_accel = tau / model_->params.wheel_inertia_kgm2;
   return {theta_dot, theta_ddot, wheel_speed, wheel_accel};
 }
@@ -154,9 +177,9 @@ ReactionWheelPendulum::BacklashState ReactionWheelPendulum::derivative_with_back
   const double tau_contact =
       backlash_torque_Nm(model_->params.backlash, deflection, deflection_rate);
   const double theta_ddot =
-      (model_->gravity_torque_scale_Nm * std::sin(theta) -
-       model_->params.pivot_friction_Nms * theta_dot - tau_motor + data_.disturbance_torque_Nm) /
-      model_->params.pendulum_inertia_kgm2;
+      (gravity_torque_Nm_per_sin() * std::sin(theta) - data_.pivot_friction_Nms * theta_dot -
+       tau_motor + data_.disturbance_torque_Nm) /
+      pendulum_inertia_kgm2();
   BacklashState dx;
   dx << theta_dot, theta_ddot, wheel_speed, tau_contact / model_->params.wheel_inertia_kgm2,
       side_speed, (tau_motor - tau_contact) / model_->params.motor_side_inertia_kgm2 - theta_ddot;
@@ -311,14 +334,17 @@ void ReactionWheelPendulum::reset(std::span<const double> x0) {
   data_.time_compensation_s = 0.0;
   model_->hbridge.set_duty(data_.hbridge, 0.0);
   data_.disturbance_torque_Nm = 0.0;
+  data_.pivot_friction_Nms = model_->params.pivot_friction_Nms;
+  data_.payload_kg = 0.0;
+  model_->hbridge.set_supply_V(data_.hbridge, model_->hbridge.params().supply_V);
 }
 
 double ReactionWheelPendulum::total_energy_J() const noexcept {
   const double theta_dot = data_.x[kThetaDot];
   const double wheel_speed = data_.x[kWheelSpeed];
-  double energy = 0.5 * model_->params.pendulum_inertia_kgm2 * theta_dot * theta_dot +
+  double energy = 0.5 * pendulum_inertia_kgm2() * theta_dot * theta_dot +
                   0.5 * model_->params.wheel_inertia_kgm2 * wheel_speed * wheel_speed +
-                  model_->gravity_torque_scale_Nm * std::cos(data_.x[kTheta]);
+                  gravity_torque_Nm_per_sin() * std::cos(data_.x[kTheta]);
   if (model_->backlash) {
     const double side_absolute = data_.x[kMotorSideSpeed] + theta_dot;
     energy +=
@@ -330,7 +356,7 @@ double ReactionWheelPendulum::total_energy_J() const noexcept {
 }
 
 double ReactionWheelPendulum::angular_momentum_Nms() const noexcept {
-  double momentum = model_->params.pendulum_inertia_kgm2 * data_.x[kThetaDot] +
+  double momentum = pendulum_inertia_kgm2() * data_.x[kThetaDot] +
                     model_->params.wheel_inertia_kgm2 * data_.x[kWheelSpeed];
   if (model_->backlash) {
     momentum +=
@@ -340,7 +366,7 @@ double ReactionWheelPendulum::angular_momentum_Nms() const noexcept {
 }
 
 double ReactionWheelPendulum::gravity_torque_Nm() const noexcept {
-  return model_->gravity_torque_scale_Nm * std::sin(data_.x[kTheta]);
+  return gravity_torque_Nm_per_sin() * std::sin(data_.x[kTheta]);
 }
 
 double ReactionWheelPendulum::wheel_speed_relative_rad_s() const noexcept {

@@ -136,6 +136,20 @@ void TwoWheeledRobot::set_disturbances(std::span<const double> loads) noexcept {
   if (!loads.empty() && std::isfinite(loads[0])) data_.disturbance_torque_Nm = loads[0];
 }
 
+namespace {
+constexpr std::array<ParameterPort, 1> kParameters{{{"supply_V", 0.0, 1000.0}}};
+}  // namespace
+
+std::span<const ParameterPort> TwoWheeledRobot::parameters() const noexcept {
+  return kParameters;
+}
+
+void TwoWheeledRobot::set_parameters(std::span<const double> values) noexcept {
+  // NaN: the preset's battery (a value out of range was refused when the scenario loaded).
+  if (!values.empty())
+    set_battery_V(std::isnan(values[0]) ? model_->hbridge.params().supply_V : values[0]);
+}
+
 TwoWheeledRobot::MotorVoltages TwoWheeledRobot::bridge_voltages_V() const noexcept {
   return {data_.hbridge[0].voltage_V(), data_.hbridge[1].voltage_V()};
 }
@@ -348,7 +362,10 @@ void TwoWheeledRobot::reset(std::span<const double> x0) {
   data_.time_s = 0.0;
   data_.time_compensation_s = 0.0;
   data_.disturbance_torque_Nm = 0.0;
-  for (auto& bridge : data_.hbridge) model_->hbridge.set_duty(bridge, 0.0);
+  for (auto& bridge : data_.hbridge) {
+    model_->hbridge.set_duty(bridge, 0.0);
+    model_->hbridge.set_supply_V(bridge, model_->hbridge.params().supply_V);
+  }
   model_->imu.reset(data_.imu);
   data_.battery_noise = model_->battery_adc.initial_noise();
   update_sensors();

@@ -57,6 +57,8 @@ std::string_view to_string(FaultKind kind) noexcept {
       return "load_step";
     case FaultKind::kLoadImpulse:
       return "load_impulse";
+    case FaultKind::kParameterChange:
+      return "parameter_change";
     case FaultKind::kCount:
       break;
   }
@@ -74,6 +76,9 @@ bool is_link_fault(FaultKind kind) noexcept {
 }
 bool is_load_event(FaultKind kind) noexcept {
   return kind == FaultKind::kLoadStep || kind == FaultKind::kLoadImpulse;
+}
+bool is_plant_event(FaultKind kind) noexcept {
+  return is_load_event(kind) || kind == FaultKind::kParameterChange;
 }
 
 double FaultRandom::gaussian() noexcept {
@@ -96,6 +101,7 @@ FaultTimeline::FaultTimeline(std::span<const FaultEvent> events, uint64_t seed) 
     }
     any_delay_ = any_delay_ || e.kind == FaultKind::kDutyDelay;
     any_load_ = any_load_ || is_load_event(e.kind);
+    any_parameter_ = any_parameter_ || e.kind == FaultKind::kParameterChange;
     events_[count_++] = e;
   }
 }
@@ -208,6 +214,18 @@ bool FaultTimeline::apply_loads(int64_t step, std::span<double> loads) const noe
     if (!is_load_event(e.kind) || !active(e, step)) continue;
     if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < loads.size())
       loads[static_cast<std::size_t>(e.channel)] += e.value;
+  }
+  return true;
+}
+
+bool FaultTimeline::apply_parameters(int64_t step, std::span<double> values) const noexcept {
+  if (!any_parameter_) return false;
+  std::fill(values.begin(), values.end(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < count_; ++i) {
+    const FaultEvent& e = events_[i];
+    if (e.kind != FaultKind::kParameterChange || !active(e, step)) continue;
+    if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < values.size())
+      values[static_cast<std::size_t>(e.channel)] = e.value;
   }
   return true;
 }

@@ -163,6 +163,11 @@ void RigLoop::plant_task(const rt::CycleInfo& info) noexcept {
     const std::size_t n = std::min(plant_.disturbance_names().size(), loads.size());
     if (scenario_.timeline->apply_loads(step_index, std::span<double>(loads.data(), n)))
       plant_.set_disturbances(std::span<const double>(loads.data(), n));
+    // And its parameter changes (a battery sag, more friction, a payload).
+    std::array<double, FaultTimeline::kMaxChannels> values{};
+    const std::size_t m = std::min(plant_.parameters().size(), values.size());
+    if (scenario_.timeline->apply_parameters(step_index, std::span<double>(values.data(), m)))
+      plant_.set_parameters(std::span<const double>(values.data(), m));
   }
   plant_.set_actuators(applied_span);
   if (step) {

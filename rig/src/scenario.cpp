@@ -24,7 +24,7 @@ struct EventKindSpec {
   std::string_view value_key;  // "" = no value
   Range range;
   bool value_required;
-  std::string_view channel;  // "sensor", "actuator" (optional: all), "load", "" (link)
+  std::string_view channel;  // "sensor", "actuator" (optional: all), "load", "parameter",
 };
 
 constexpr double kBig = 2147483647.0;
@@ -64,6 +64,9 @@ constexpr std::array kEventKinds = {
     // The load's unit is its name's (pendulum_torque_Nm: N m; cart_force_N: N).
     EventKindSpec{FaultKind::kLoadStep, "load", Range::closed(-1e6, 1e6), true, "load"},
     EventKindSpec{FaultKind::kLoadImpulse, "impulse", Range::closed(-1e6, 1e6), true, "load"},
+    // The parameter's own range (Plant::parameters) is checked against the plant at compile time.
+    EventKindSpec{FaultKind::kParameterChange, "value", Range::closed(-1e6, 1e6), true,
+                  "parameter"},
 };
 
 // An impulse without a duration_s is spread over 10 ms (a hammer tap on a 10 kHz plant: 100
@@ -116,7 +119,7 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
   if (!spec.value_key.empty()) {
     e.value = r.number(e.key + "." + std::string(spec.value_key), spec.range, spec.value_required);
   }
-  if (spec.channel == "sensor" || spec.channel == "load")
+  if (spec.channel == "sensor" || spec.channel == "load" || spec.channel == "parameter")
     e.channel = *r.string(e.key + ".channel", true);
   if (spec.channel == "actuator") e.channel = r.string(e.key + ".channel").value_or("");
   if (is_link_fault(spec.kind)) {
@@ -274,6 +277,38 @@ Scenario load_scenario(const std::string& file) {
   return s;
 }
 
+namespace {
+// A parameter change names one of the plant's parameters and stays in that parameter's range.
+void check_parameter(const Scenario& s, const ScenarioEvent& e, const PlantPorts& ports,
+                     FaultEvent* f) {
+  const auto it = std::find_if(ports.parameters.begin(), ports.parameters.end(),
+                               [&](const plant::ParameterPort& p) { return p.name == e.channel; });
+  if (it == ports.parameters.end()) {
+    std::string list;
+    for (const auto& p : ports.parameters) list += (list.empty() ? "" : ", ") + std::string(p.name);
+    throw rt::ConfigError(rt::ConfigDiagnostic{
+        .file = s.file,
+        .key = e.key + ".channel",
+        .value = "\"" + e.channel + "\"",
+        .problem = "no parameter of that name on plant " + s.plant,
+        .allowed = list.empty() ? "none (this plant has no parameter a scenario may change)" : list,
+        .expected = "",
+        .range = ""});
+  }
+  const Range range = Range::closed(it->min, it->max);
+  if (!range.contains(*e.value)) {
+    throw rt::ConfigError(rt::ConfigDiagnostic{.file = s.file,
+                                               .key = e.key + ".value",
+                                               .value = rt::config::format_number(*e.value),
+                                               .problem = "out of range for " + e.channel,
+                                               .allowed = range.text(),
+                                               .expected = "number",
+                                               .range = range.text()});
+  }
+  f->channel = static_cast<int>(it - ports.parameters.begin());
+}
+}  // namespace
+
 std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& ports,
                                        double plant_step_s, bool byte_stream_link) {
   std::vector<FaultEvent> out;
@@ -305,6 +340,7 @@ std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& port
     if (is_actuator_fault(e.kind))
       f.channel = e.channel.empty() ? -1 : find(ports.actuators, "actuator");
     if (is_load_event(e.kind)) f.channel = find(ports.loads, "load");
+    if (e.kind == FaultKind::kParameterChange) check_parameter(s, e, ports, &f);
     if (e.kind == FaultKind::kLoadImpulse) {
       const double spread_s = e.duration_s > 0 ? e.duration_s : kDefaultImpulseDurationS;
       f.end_step = f.start_step + std::max<int64_t>(1, std::llround(spread_s / plant_step_s));

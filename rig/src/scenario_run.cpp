@@ -11,6 +11,7 @@ PlantPorts ports_of(const plant::Plant& plant) {
   for (const auto& a : plant.actuator_ports()) p.actuators.emplace_back(a.name);
   for (const auto& n : plant.state_names()) p.states.emplace_back(n);
   for (const auto& n : plant.disturbance_names()) p.loads.emplace_back(n);
+  p.parameters.assign(plant.parameters().begin(), plant.parameters().end());
   return p;
 }
 

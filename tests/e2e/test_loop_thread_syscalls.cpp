@@ -63,7 +63,7 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
   ASSERT_GT(tid, 0);
   ASSERT_GT(r["telemetry"]["published"].get<uint64_t>(), 0u) << "telemetry must be on";
   ASSERT_GT(r["dut_latency"]["actuator_frames"].get<uint64_t>(), 0u) << "the DUT must answer";
-  ASSERT_EQ(r["event_counts"]["fault_start"].get<uint64_t>(), 24u) << "every fault kind ran";
+  ASSERT_EQ(r["event_counts"]["fault_start"].get<uint64_t>(), 25u) << "every fault kind ran";
   ASSERT_GT(r["injected_link_faults"]["corrupted"].get<uint64_t>(), 0u);
 
   // strace -ff: one file per thread, named by TID.

@@ -13,6 +13,7 @@ add_executable(test_plant_emulator
   rwp_config_test.cpp
   rwp_conservation_test.cpp
   disturbance_test.cpp
+  parameter_change_test.cpp
   rwp_integration_test.cpp
   rwp_interface_test.cpp
   rwp_linearisation_test.cpp

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <variant>
 #include <vector>
 
@@ -172,6 +173,32 @@ TEST(LoadEvents, StepsAndImpulsesAddOnTheirLoadInTheirWindowOnly) {
   const std::vector<std::array<double, 2>> want = {{0, -1},   {0, -1},  {0.5, -1}, {0.5, 0},
                                                    {20.5, 0}, {0.5, 0}, {0, 0}};
   EXPECT_EQ(got, want);
+}
+
+// A parameter is the value of its last active change, NaN (the preset's) outside every change.
+TEST(ParameterEvents, TheLastActiveChangeWinsAndNaNOutside) {
+  FaultTimeline none(std::vector<FaultEvent>{event(FaultKind::kLoadStep, 0, 9, 1.0, 0)}, 1);
+  std::array<double, 2> values = {7, 7};
+  EXPECT_FALSE(none.apply_parameters(0, values));
+  EXPECT_EQ(values, (std::array<double, 2>{7, 7}));
+  FaultTimeline t(std::vector<FaultEvent>{event(FaultKind::kParameterChange, 1, 5, 20.0, 0),
+                                          event(FaultKind::kParameterChange, 3, 4, 12.0, 0),
+                                          event(FaultKind::kParameterChange, 2, 3, 0.5, 1)},
+                  1);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::array<double, 2>> want = {{nan, nan}, {20, nan}, {20, 0.5},
+                                                   {12, nan},  {20, nan}, {nan, nan}};
+  for (int64_t k = 0; k < 6; ++k) {
+    ASSERT_TRUE(t.apply_parameters(k, values));
+    for (std::size_t c = 0; c < 2; ++c) {
+      const double w = want[static_cast<std::size_t>(k)][c];
+      if (std::isnan(w)) {
+        EXPECT_TRUE(std::isnan(values[c])) << "step " << k << " channel " << c;
+      } else {
+        EXPECT_EQ(values[c], w) << "step " << k << " channel " << c;
+      }
+    }
+  }
 }
 
 TEST(FaultTimelineSetup, RefusesWhatDoesNotFitTheStorage) {

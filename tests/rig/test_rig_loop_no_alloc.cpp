@@ -104,6 +104,10 @@ hil::rig::Scenario every_fault_kind(const hil::plant::Plant& plant) {
       e.channel = std::string(plant.disturbance_names()[0]);
       e.value = 0.01;  // N m (load_step) or N m s (load_impulse)
     }
+    if (e.kind == hil::rig::FaultKind::kParameterChange) {
+      e.channel = std::string(plant.parameters()[0].name);  // rwp: supply_V
+      e.value = 20.0;
+    }
     if (e.kind == hil::rig::FaultKind::kDutyClamp || e.kind == hil::rig::FaultKind::kDutyDeadZone ||
         e.kind == hil::rig::FaultKind::kDutyStuck)
       e.value = 0.2;

@@ -132,6 +132,41 @@ TEST(ScenarioFile, ChannelsAndLinkKindsAreCheckedAgainstThePlantAndTheLink) {
       << "garbage bytes on a CAN link";
 }
 
+// A parameter change names one of the plant's parameters and stays in its range; the error says
+// which parameters exist, or the range, with the file and the key.
+TEST(ScenarioFile, AParameterChangeIsCheckedAgainstThePlantsParameterAndItsRange) {
+  const auto with = [](const std::string& channel, const std::string& value) {
+    return write_scenario("parameter", kHeader +
+                                           "[[event]]\nkind = \"parameter_change\"\nat_s = "
+                                           "1\nchannel = \"" +
+                                           channel + "\"\nvalue = " + value + "\n");
+  };
+  hil::rig::PlantPorts ports;
+  ports.parameters = {{"supply_V", 0.0, 1000.0}, {"payload_kg", 0.0, 10.0}};
+  const auto error = [&](const std::string& file) {
+    try {
+      (void)hil::rig::compile_events(hil::rig::load_scenario(file), ports, 1e-4, true);
+    } catch (const hil::rt::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string unknown = error(with("mass_kg", "1"));
+  EXPECT_NE(unknown.find("parameter.toml: event[0].channel = \"mass_kg\""), std::string::npos)
+      << unknown;
+  EXPECT_NE(unknown.find("allowed supply_V, payload_kg"), std::string::npos) << unknown;
+  const std::string range = error(with("payload_kg", "11"));
+  EXPECT_NE(range.find("event[0].value = 11: out of range for payload_kg; allowed [0, 10]"),
+            std::string::npos)
+      << range;
+  const auto compiled =
+      hil::rig::compile_events(hil::rig::load_scenario(with("payload_kg", "2")), ports, 1e-4, true);
+  ASSERT_EQ(compiled.size(), 1u);
+  EXPECT_EQ(compiled[0].channel, 1);
+  EXPECT_EQ(compiled[0].value, 2.0);
+  EXPECT_NE(error(with("supply_V", "nan")).find("event[0].value = nan"), std::string::npos);
+}
+
 // ---- criteria and verdicts
 
 TEST(Criteria, SettleBoundEndAndFallAreMeasuredWithTheFirstViolation) {

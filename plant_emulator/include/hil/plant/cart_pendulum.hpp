@@ -59,6 +59,9 @@ struct CartPendulumData {
   // torque on the pendulum about its pivot (positive towards +theta).
   double disturbance_force_N = 0.0;
   double disturbance_torque_Nm = 0.0;
+  // The parameters a scenario may change (parameters()); the preset's after reset().
+  double pivot_friction_Nms = 0.0;
+  double cart_friction_Ns_m = 0.0;
   GaussianNoise position_noise;  // the ADCs' noise generators
   GaussianNoise angle_noise;
   std::array<std::int32_t, 3> sensors{};  // converted at the end of the last step
@@ -103,6 +106,9 @@ class CartPendulum final : public Plant {
   // Motor drive: cart_force_N, pendulum_torque_Nm; servo drive: pendulum_torque_Nm.
   std::span<const std::string_view> disturbance_names() const noexcept override;
   void set_disturbances(std::span<const double> loads) noexcept override;
+  // pivot_friction_Nms; with the motor drive also supply_V (the bridge's) and cart_friction_Ns_m.
+  std::span<const ParameterPort> parameters() const noexcept override;
+  void set_parameters(std::span<const double> values) noexcept override;
   // RT-safe, allocation-free. RK4 with impacts located inside the step; converts the sensors.
   void step(double dt_s) noexcept override;
   // RT-safe. ADC codes of the x and theta potentiometers (converted at the end of the last step).

@@ -15,6 +15,13 @@
 
 namespace hil::plant {
 
+// A parameter a scenario may change during a run: its name with unit, as the preset spells it,
+// and the values it may take.
+struct ParameterPort {
+  std::string_view name;
+  double min, max;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -52,6 +59,14 @@ class Plant {
   // a non-finite one is ignored.
   virtual std::span<const std::string_view> disturbance_names() const noexcept { return {}; }
   virtual void set_disturbances(std::span<const double> /*loads*/) noexcept {}
+  // Parameters a scenario may change during a run (docs/scenarios.md "Parameter changes"), named
+  // with units like the preset's keys ("supply_V", "pivot_friction_Nms"): each value replaces the
+  // preset's while it is finite; NaN restores the preset's. The state is continuous across a
+  // change (a payload is taken on at the pendulum's speed). RT-safe; extra entries are ignored,
+  // missing ones leave that parameter unchanged; reset() restores the preset's values. A value
+  // outside the port's [min, max] is the caller's error (the scenario loader refuses it).
+  virtual std::span<const ParameterPort> parameters() const noexcept { return {}; }
+  virtual void set_parameters(std::span<const double> /*values*/) noexcept {}
 
   // The integration step the plant's configuration asks for (1 / rate_hz); 0 = no preference.
   virtual double nominal_step_s() const noexcept { return 0.0; }

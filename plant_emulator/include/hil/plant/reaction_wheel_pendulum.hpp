@@ -63,6 +63,9 @@ struct RwpData {
   // A scenario's external torque on the pendulum body about the pivot; positive towards +theta
   // (the side gravity's torque M g d sin(theta) is positive on).
   double disturbance_torque_Nm = 0.0;
+  // The parameters a scenario may change (parameters()); the preset's after reset().
+  double pivot_friction_Nms = 0.0;
+  double payload_kg = 0.0;  // a point mass at the centre of mass (com_distance_m)
 };
 
 class ReactionWheelPendulum final : public Plant {
@@ -96,6 +99,10 @@ class ReactionWheelPendulum final : public Plant {
   void set_actuators(std::span<const double> duty) noexcept override;
   std::span<const std::string_view> disturbance_names() const noexcept override;
   void set_disturbances(std::span<const double> loads) noexcept override;
+  // supply_V (the bridge's), pivot_friction_Nms, payload_kg (a point mass taken on at the centre
+  // of mass: M g d and J_p grow by payload g d and payload d^2).
+  std::span<const ParameterPort> parameters() const noexcept override;
+  void set_parameters(std::span<const double> values) noexcept override;
   // RT-safe, allocation-free. Classic RK4 with the H-bridge voltage held over the step.
   void step(double dt_s) noexcept override;
   // RT-safe. counts[0] = pendulum encoder, counts[1] = motor-shaft encoder.
@@ -158,6 +165,15 @@ class ReactionWheelPendulum final : public Plant {
   // Speed the motor's back-emf and friction act on (wheel side of the gearbox).
   inline double motor_speed_rad_s(double theta_dot, double wheel_speed) const noexcept;
   inline double current_A(double voltage_V, bool open_circuit, double motor_speed) const noexcept;
+  // M g d and J_p with the present payload.
+  double gravity_torque_Nm_per_sin() const noexcept {
+    return model_->gravity_torque_scale_Nm +
+           data_.payload_kg * model_->params.gravity_m_s2 * model_->params.com_distance_m;
+  }
+  double pendulum_inertia_kgm2() const noexcept {
+    const double d = model_->params.com_distance_m;
+    return model_->params.pendulum_inertia_kgm2 + data_.payload_kg * d * d;
+  }
   // derivative() itself; inline (defined in the .cpp) so that the four RK4 stages of step() inline
   // it instead of calling out of line. Private, so no other translation unit uses it.
   inline Eigen::Vector4d rigid_derivative(const Eigen::Vector4d& x, double voltage_V,

@@ -108,6 +108,9 @@ class TwoWheeledRobot final : public Plant {
   void set_actuators(std::span<const double> duty) noexcept override;
   std::span<const std::string_view> disturbance_names() const noexcept override;
   void set_disturbances(std::span<const double> loads) noexcept override;
+  // supply_V: the battery (both bridges and the battery ADC), e.g. as it sags.
+  std::span<const ParameterPort> parameters() const noexcept override;
+  void set_parameters(std::span<const double> values) noexcept override;
   // RT-safe, allocation-free. RK4, then encoders, IMU (at its sample rate) and battery ADC.
   void step(double dt_s) noexcept override;
   void read_sensors(std::span<int32_t> counts) const noexcept override;

@@ -42,6 +42,9 @@ enum class FaultKind : uint8_t {
   // pendulum), summed over the active events on one load.
   kLoadStep,     // the load is `value` (its unit: N m or N) while active
   kLoadImpulse,  // an impulse spread over the event's duration: value = impulse / duration
+  // A parameter of the plant (Plant::parameters, e.g. the supply voltage) is `value` while active
+  // (the last active event in the file wins), the preset's outside.
+  kParameterChange,
   kCount
 };
 
@@ -50,6 +53,7 @@ bool is_sensor_fault(FaultKind kind) noexcept;
 bool is_actuator_fault(FaultKind kind) noexcept;
 bool is_link_fault(FaultKind kind) noexcept;
 bool is_load_event(FaultKind kind) noexcept;
+bool is_plant_event(FaultKind kind) noexcept;  // a load or a parameter change
 
 enum class LinkDirection : uint8_t { kBoth, kToDut, kFromDut };
 
@@ -59,7 +63,7 @@ struct FaultEvent {
   FaultKind kind = FaultKind::kSensorOffset;
   int64_t start_step = 0;
   int64_t end_step = std::numeric_limits<int64_t>::max();  // max: to the end of the run
-  int channel = -1;  // sensor, actuator or load channel; -1: every actuator channel
+  int channel = -1;  // sensor, actuator, load or parameter; -1: every actuator channel
   bool has_value = false;
   double value = 0;
   uint32_t count = 0;  // drop (of `of`), delay cycles, garbage bytes, corrupt every N
@@ -113,6 +117,9 @@ class FaultTimeline {
   // RT-safe. The plant's external loads at `step`: each the sum of its active load events, 0
   // without one. False (and nothing written) when the timeline has no load event.
   bool apply_loads(int64_t step, std::span<double> loads) const noexcept;
+  // RT-safe. The plant's parameters at `step`: the value of the last active change of each, NaN
+  // (the preset's) without one. False (and nothing written) when the timeline changes none.
+  bool apply_parameters(int64_t step, std::span<double> values) const noexcept;
 
   // The active link faults at `step` (FaultyLink asks every cycle).
   struct LinkFaults {
@@ -144,6 +151,7 @@ class FaultTimeline {
   uint64_t duty_history_pos_ = 0;
   bool any_delay_ = false;
   bool any_load_ = false;
+  bool any_parameter_ = false;
   FaultRandom random_;
 };
 

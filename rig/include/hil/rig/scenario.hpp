@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hil/plant/plant.hpp"
 #include "hil/rig/criteria.hpp"
 #include "hil/rig/fault_timeline.hpp"
 
@@ -49,7 +50,8 @@ Scenario load_scenario(const std::string& file);
 // delay longer than the storage.
 struct PlantPorts {
   std::vector<std::string> sensors, actuators, states;
-  std::vector<std::string> loads;  // Plant::disturbance_names
+  std::vector<std::string> loads;                // Plant::disturbance_names
+  std::vector<plant::ParameterPort> parameters;  // Plant::parameters (names are static)
 };
 std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& ports,
                                        double plant_step_s, bool byte_stream_link);
