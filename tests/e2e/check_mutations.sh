@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Mutation check: hil-fw with a deliberate defect must fail exactly the scenarios meant to catch
-# it (docs/scenarios.md, "Mutation matrix"). Seven scenarios of the rwp library, four mutants of
+# it (docs/scenarios.md, "Mutation matrix"). Seven scenarios of the rwp library, five mutants of
 # the firmware with its 30 deg fall cut-off:
 #   sign       the duty's sign flipped      -> every balance scenario fails; the timing one and the
 #                                               negative ones (which must fall anyway) pass
@@ -8,6 +8,8 @@
 #                                               from 5 deg it swings to 30 deg: the cut-off trips
 #   late       answers 3 ms late            -> only the timing scenario (response p99 2.5 ms) fails
 #   no_trip    the cut-off left out         -> only the fall scenario (motor off for 2 s) fails
+#   no_saturation  Q15 without a clamp: a duty of +1 or more wraps to about -1 -> every scenario
+#                  that drives the motor to its rail (as measured: see docs/scenarios.md)
 #   check_mutations.sh HIL_RIG SOURCE_DIR ARTIFACT_DIR
 set -euo pipefail
 rig=$1 src=$2 art=$3/mutations
@@ -23,15 +25,17 @@ declare -A expect=(
   [half_gain]="fault_sensor_noise lqr_5deg"
   [late]="dut_timing"
   [no_trip]="trip_on_fall"
+  [no_saturation]="fault_duty_clamp fault_link_delay fault_sensor_noise lqr_5deg"
 )
 declare -A cmd=(
   [sign]="$fw --defect sign"
   [half_gain]="$fw --defect half_gain"
   [late]="$fw --inject-delay-us 3000"
   [no_trip]="$fw --defect no_trip"
+  [no_saturation]="$fw --defect no_saturation"
 )
 status=0
-for m in sign half_gain late no_trip; do
+for m in sign half_gain late no_trip no_saturation; do
   rc=0
   "$rig" test "$art/suite" --out "$art/$m" --name "mutant-$m" --dut-cmd "${cmd[$m]}" >"$art/$m.log" 2>&1 || rc=$?
   failed=$(python3 -c "
