@@ -16,6 +16,8 @@ add_library(hil_rig_core
   src/rig_report.cpp
   src/bench_timing.cpp
   src/bench_timing_cli.cpp
+  src/link_selftest.cpp
+  src/link_selftest_cli.cpp
   src/can_report.cpp
   src/link_load.cpp
   src/rig_app.cpp

@@ -12,6 +12,7 @@
 
 #include "hil/rig/bench_timing.hpp"
 #include "hil/rig/can_report.hpp"
+#include "hil/rig/link_selftest_cli.hpp"
 #include "hil/rig/rig_app.hpp"
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
@@ -124,6 +125,8 @@ int main(int argc, char** argv) {
   CLI::App* bench_cmd = hil::rig::add_bench_timing_command(app, bench);
   hil::rig::SuiteOptions suite;
   CLI::App* suite_cmd = hil::rig::add_suite_command(app, suite);
+  hil::rig::SelftestOptions selftest;
+  CLI::App* selftest_cmd = hil::rig::add_selftest_command(app, selftest);
   // A rig configuration file (the systemd instance's /etc/hil-rig/<instance>.toml): flat TOML whose
   // keys are the long option names above, e.g. dut-cmd = "hil-fw --device {tty}". See
   // config/rig-example.toml.
@@ -150,6 +153,7 @@ int main(int argc, char** argv) {
   }
   if (*bench_cmd) return hil::rig::bench_timing_main(bench, opt.plant, opt.plant_config);
   if (*suite_cmd) return hil::rig::suite_main(suite);
+  if (*selftest_cmd) return hil::rig::selftest_main(selftest);
   std::optional<hil::rig::Scenario> scenario;
   try {
     if (!opt.scenario.empty()) {
