@@ -8,7 +8,7 @@ add_library(hil_soak_core
   src/soak_runner.cpp)
 target_include_directories(hil_soak_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_soak_core PUBLIC nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus hil_rt)  # hil_rt: StopSignals
+  PRIVATE tomlplusplus::tomlplusplus hil_rt hil_link)  # hil_rt: StopSignals; hil_link: link names, bauds
 hil_warnings(hil_soak_core)
 
 add_executable(hil-soak app/hil_soak_main.cpp)

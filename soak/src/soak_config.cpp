@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <string_view>
 
+#include "hil/link/make_link.hpp"
+#include "hil/link/serial_port.hpp"
 #include "hil/rt/toml_config.hpp"
 
 namespace hil::soak {
@@ -13,8 +15,9 @@ using hil::rt::config::SectionKeys;
 using hil::rt::config::TomlReader;
 
 // The accepted keys of each section (alphabetical, as the error message lists them).
-constexpr std::string_view kRunKeys[] = {"dds_config",   "duration_s", "dut_cmd",
-                                         "monitor_args", "rig_args",   "sample_interval_s"};
+constexpr std::string_view kRunKeys[] = {
+    "baud",    "can_iface", "dds_config",   "device",   "duration_s",
+    "dut_cmd", "link",      "monitor_args", "rig_args", "sample_interval_s"};
 constexpr std::string_view kAnalysisKeys[] = {"interval_s", "journal_overhead_bytes_per_line",
                                               "note", "title", "warmup_s"};
 constexpr std::string_view kThresholdKeys[] = {
@@ -64,12 +67,33 @@ void resolve_paths(const std::string& path, SoakRunConfig& run) {
   }
 }
 
+// The link keys, checked here so that a bad one stops hil-soak before it starts anything.
+void read_link(const TomlReader& r, SoakRunConfig& run) {
+  const auto kinds = link::link_kind_names();
+  run.link = std::string(kinds[r.choice("run.link", kinds).value_or(0)]);
+  run.device = r.string("run.device").value_or("");
+  run.can_iface = r.string("run.can_iface").value_or(run.can_iface);
+  if (const auto baud = r.number("run.baud", Range::closed(1, 1e9))) {
+    if (!link::SerialPort::is_supported_baud(static_cast<int>(*baud)) ||
+        *baud != static_cast<double>(static_cast<int>(*baud))) {
+      r.fail("run.baud", r.root().at_path("run.baud").node(), "not a supported rate",
+             link::SerialPort::supported_baud_rates_text());
+    }
+    run.baud = static_cast<int>(*baud);
+  }
+  if (run.link == "serial" && run.device.empty()) {
+    r.fail("run.device", nullptr, "missing (run.link = \"serial\")",
+           "the board's tty, e.g. \"/dev/ttyUSB0\"");
+  }
+}
+
 void read_run(const TomlReader& r, SoakRunConfig& run) {
   run.duration_s = r.number("run.duration_s", Range::closed(10, 1e7)).value_or(run.duration_s);
   run.sample_interval_s =
       r.number("run.sample_interval_s", Range::closed(1, 3600)).value_or(run.sample_interval_s);
   run.dds_config = r.string("run.dds_config").value_or("");
   run.dut_cmd = r.string("run.dut_cmd").value_or("");
+  read_link(r, run);
   run.rig_args = r.strings("run.rig_args");
   run.monitor_args = r.strings("run.monitor_args");
 }

@@ -183,6 +183,18 @@ std::string find_shipped_file(const std::string& bin_dir, const std::string& nam
                   name, bin_dir));
 }
 
+namespace {
+// hil-rig's link options for the configured link (the same spellings as its command line).
+void append_link_args(const SoakRunConfig& run, const std::string& dut_cmd,
+                      std::vector<std::string>& argv) {
+  argv.insert(argv.end(), {"--link", run.link});
+  if (run.link == "serial") argv.insert(argv.end(), {"--device", run.device});
+  if (run.link != "can") argv.insert(argv.end(), {"--baud", std::to_string(run.baud)});
+  if (run.link == "can") argv.insert(argv.end(), {"--can-iface", run.can_iface});
+  if (!dut_cmd.empty()) argv.insert(argv.end(), {"--dut-cmd", dut_cmd});
+}
+}  // namespace
+
 SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   const fs::path out(opt.out_dir);
   fs::create_directories(out);
@@ -196,9 +208,11 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
                               : cfg.run.dds_config;
   std::string dut_cmd =
       // A real board never gives up on a silent rig; the host firmware's 2 s default would end a
-      // soak at the first VM pause longer than that (seen on the development VM).
-      cfg.run.dut_cmd.empty() ? (bin / "hil-fw").string() + " --device {tty} --rig-timeout 3600"
-                              : cfg.run.dut_cmd;
+      // soak at the first VM pause longer than that (seen on the development VM). On a serial or
+      // CAN link the board is already running: no DUT command unless the config gives one.
+      !cfg.run.dut_cmd.empty() || cfg.run.link != "pty"
+          ? cfg.run.dut_cmd
+          : (bin / "hil-fw").string() + " --device {tty} --rig-timeout 3600";
   if (const auto at = dut_cmd.find("{bindir}"); at != std::string::npos)
     dut_cmd.replace(at, 8, opt.bin_dir);
 
@@ -213,21 +227,11 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
                                     "--report-json",
                                     (out / "monitor.json").string()};
   mon_argv.insert(mon_argv.end(), cfg.run.monitor_args.begin(), cfg.run.monitor_args.end());
-  std::vector<std::string> rig_argv{(bin / "hil-rig").string(),
-                                    "--rig-name",
-                                    opt.rig_name,
-                                    "--link",
-                                    "pty",
-                                    "--dut-cmd",
-                                    dut_cmd,
-                                    "--duration",
-                                    fmt::format("{}", duration_s),
-                                    "--dds-config",
-                                    dds,
-                                    "--wait-for-monitor",
-                                    "20",
-                                    "--report-json",
-                                    (out / "rig.json").string()};
+  std::vector<std::string> rig_argv{(bin / "hil-rig").string(), "--rig-name", opt.rig_name};
+  append_link_args(cfg.run, dut_cmd, rig_argv);
+  rig_argv.insert(rig_argv.end(),
+                  {"--duration", fmt::format("{}", duration_s), "--dds-config", dds,
+                   "--wait-for-monitor", "20", "--report-json", (out / "rig.json").string()});
   rig_argv.insert(rig_argv.end(), cfg.run.rig_args.begin(), cfg.run.rig_args.end());
 
   // The reports exist only once the processes finish: empty files mean "still running".

@@ -22,3 +22,9 @@ target_compile_definitions(test_soak_e2e PRIVATE
 add_dependencies(test_soak_e2e hil-soak hil-rig hil-fw hil-monitor)
 hil_warnings(test_soak_e2e)
 gtest_discover_tests(test_soak_e2e DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# hil-soak over a serial link (a null-modem pair of ptys instead of a USB-UART and a board).
+add_test(NAME SoakEndToEnd.OverASerialLink
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_soak_serial.sh
+                 $<TARGET_FILE:hil-soak> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts)
+set_tests_properties(SoakEndToEnd.OverASerialLink PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)

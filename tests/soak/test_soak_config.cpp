@@ -45,6 +45,29 @@ TEST(SoakConfig, ReadsEveryKey) {
   EXPECT_FALSE(c.thresholds.require_clean_exit);
 }
 
+// The DUT link, spelled as hil-rig's options; a serial link needs its tty, a baud must be one the
+// rig can set.
+TEST(SoakConfig, TheLinkIsAPtyASerialDeviceOrACanInterface) {
+  const auto pty = load_soak_config(write("[run]\nduration_s = 60\n"));
+  EXPECT_EQ(pty.run.link, "pty");
+  const auto serial = load_soak_config(
+      write("[run]\nlink = \"serial\"\ndevice = \"/dev/ttyUSB0\"\nbaud = 460800\n"));
+  EXPECT_EQ(serial.run.link, "serial");
+  EXPECT_EQ(serial.run.device, "/dev/ttyUSB0");
+  EXPECT_EQ(serial.run.baud, 460800);
+  const auto can = load_soak_config(write("[run]\nlink = \"can\"\ncan_iface = \"can1\"\n"));
+  EXPECT_EQ(can.run.can_iface, "can1");
+  const std::string no_device = error_of("[run]\nlink = \"serial\"\n");
+  EXPECT_NE(no_device.find("run.device: missing"), std::string::npos) << no_device;
+  const std::string bad_link = error_of("[run]\nlink = \"usb\"\n");
+  EXPECT_NE(bad_link.find("run.link"), std::string::npos) << bad_link;
+  EXPECT_NE(bad_link.find("\"serial\""), std::string::npos) << bad_link;
+  const std::string bad_baud = error_of("[run]\nlink = \"serial\"\ndevice = \"x\"\nbaud = 12345\n");
+  EXPECT_NE(bad_baud.find("run.baud = 12345: not a supported rate; allowed 9600"),
+            std::string::npos)
+      << bad_baud;
+}
+
 TEST(SoakConfig, OutOfRangeNamesFileKeyAndRange) {
   const std::string e = error_of("[run]\nduration_s = 1\n");
   EXPECT_NE(e.find("soak.toml"), std::string::npos) << e;

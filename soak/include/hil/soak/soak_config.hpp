@@ -17,10 +17,18 @@ using SoakConfigError = hil::rt::ConfigError;
 // expands to that directory; load_soak_config() returns them resolved. "{bindir}" in dut_cmd is
 // the directory of the binaries (expanded by the runner).
 struct SoakRunConfig {
-  double duration_s = 300;            // plant time the rig runs
-  double sample_interval_s = 5;       // RSS / fd sampling period
-  std::string dds_config;             // default: the shipped dds-loopback.xml
-  std::string dut_cmd;                // default: "<bindir>/hil-fw --link {tty} --rig-timeout 3600"
+  double duration_s = 300;       // plant time the rig runs
+  double sample_interval_s = 5;  // RSS / fd sampling period
+  std::string dds_config;        // default: the shipped dds-loopback.xml
+  // The DUT link, as hil-rig's --link/--device/--baud/--can-iface: "pty" (the rig creates one and
+  // starts dut_cmd on it), "serial" (a board on a tty) or "can" (a board on a SocketCAN interface).
+  std::string link = "pty";
+  std::string device;              // serial: the tty
+  int baud = 921600;               // serial
+  std::string can_iface = "can0";  // can
+  // default with link = "pty": "<bindir>/hil-fw --device {tty} --rig-timeout 3600"; with serial or
+  // can none (the board is already running) unless given.
+  std::string dut_cmd;
   std::vector<std::string> rig_args;  // appended to hil-rig's command line
   std::vector<std::string> monitor_args;
 };
