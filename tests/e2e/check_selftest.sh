@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# hil-rig selftest against a loopback plug on a pty (tests/e2e/pty_loopback.py): every frame back
+# hil-rig selftest against a loopback plug on a pty (tests/e2e/pty_wire.py loopback): every frame back
 # (exit 0, its round trip and burst reported, the JSON written), a plug that flips one byte in
 # every 10th frame (exit 1, the bad CRCs counted), no plug (exit 5 within the timeouts, with the
 # hint), SIGINT while waiting (exit 130 at once), and bad options refused before anything is opened (exit 2).
@@ -11,11 +11,11 @@ mkdir -p "$art"
 pids=()
 trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT
 plug() {  # plug MODE [N]: starts a loopback, sets $tty to its device
-  python3 "$src/tests/e2e/pty_loopback.py" "$@" >"$art/plug.$1" &
+  python3 "$src/tests/e2e/pty_wire.py" loopback "$@" >"$art/plug.$1" &
   pids+=($!)
   for _ in $(seq 50); do [ -s "$art/plug.$1" ] && break; sleep 0.1; done
   tty=$(head -1 "$art/plug.$1")
-  [ -e "$tty" ] || { echo "FAIL: no pty from pty_loopback.py $*" >&2; exit 1; }
+  [ -e "$tty" ] || { echo "FAIL: no pty from pty_wire.py loopback $*" >&2; exit 1; }
 }
 expect_rc() {  # expect_rc WANT NAME COMMAND...
   local want=$1 name=$2 rc=0

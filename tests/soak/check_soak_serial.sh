@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # hil-soak over a serial link: the rig on one end of a null-modem cable between two ptys
-# (tests/e2e/pty_bridge.py), the firmware on the other, as a board on a USB-UART would be.
+# (tests/e2e/pty_wire.py null-modem), the firmware on the other, as a board on a USB-UART would be.
 # A 20 s soak must pass, and the rig's report must show the serial device and frames both ways.
 #   check_soak_serial.sh HIL_SOAK SOURCE_DIR ARTIFACT_DIR
 set -euo pipefail
 soak=$1 src=$2 art=$3/soak-serial
 rm -rf "$art"
 mkdir -p "$art"
-python3 "$src/tests/e2e/pty_bridge.py" >"$art/bridge.txt" &
+python3 "$src/tests/e2e/pty_wire.py" null-modem >"$art/bridge.txt" &
 bridge=$!
 trap 'kill $bridge 2>/dev/null || true' EXIT
 for _ in $(seq 50); do [ -s "$art/bridge.txt" ] && break; sleep 0.1; done
