@@ -106,10 +106,6 @@ namespace {
 constexpr std::array<ParameterPort, 3> kParameters{{{"pivot_friction_Nms", 0.0, 100.0},
                                                     {"supply_V", 0.0, 1000.0},
                                                     {"cart_friction_Ns_m", 0.0, 1000.0}}};
-// A value, or the preset's when NaN; out-of-range values were refused when the scenario loaded.
-double or_preset(double value, double preset) noexcept {
-  return std::isnan(value) ? preset : value;
-}
 }  // namespace
 
 std::span<const ParameterPort> CartPendulum::parameters() const noexcept {
@@ -119,11 +115,13 @@ std::span<const ParameterPort> CartPendulum::parameters() const noexcept {
 
 void CartPendulum::set_parameters(std::span<const double> values) noexcept {
   const std::size_t n = std::min(values.size(), parameters().size());
-  if (n > 0) data_.pivot_friction_Nms = or_preset(values[0], model_->params.pivot_friction_Nms);
+  if (n > 0)
+    data_.pivot_friction_Nms = parameter_or_preset(values[0], model_->params.pivot_friction_Nms);
   if (n > 1)
     model_->hbridge.set_supply_V(data_.hbridge,
-                                 or_preset(values[1], model_->hbridge.params().supply_V));
-  if (n > 2) data_.cart_friction_Ns_m = or_preset(values[2], model_->params.cart_friction_Ns_m);
+                                 parameter_or_preset(values[1], model_->hbridge.params().supply_V));
+  if (n > 2)
+    data_.cart_friction_Ns_m = parameter_or_preset(values[2], model_->params.cart_friction_Ns_m);
 }
 
 double CartPendulum::drive_input() const noexcept {

@@ -106,10 +106,6 @@ void ReactionWheelPendulum::set_disturbances(std::span<const double> loads) noex
 namespace {
 constexpr std::array<ParameterPort, 3> kParameters{
     {{"supply_V", 0.0, 1000.0}, {"pivot_friction_Nms", 0.0, 100.0}, {"payload_kg", 0.0, 10.0}}};
-// A value, or the preset's when NaN; out-of-range values were refused when the scenario loaded.
-double or_preset(double value, double preset) noexcept {
-  return std::isnan(value) ? preset : value;
-}
 }  // namespace
 
 std::span<const ParameterPort> ReactionWheelPendulum::parameters() const noexcept {
@@ -119,10 +115,10 @@ std::span<const ParameterPort> ReactionWheelPendulum::parameters() const noexcep
 void ReactionWheelPendulum::set_parameters(std::span<const double> values) noexcept {
   if (values.size() > 0)
     model_->hbridge.set_supply_V(data_.hbridge,
-                                 or_preset(values[0], model_->hbridge.params().supply_V));
+                                 parameter_or_preset(values[0], model_->hbridge.params().supply_V));
   if (values.size() > 1)
-    data_.pivot_friction_Nms = or_preset(values[1], model_->params.pivot_friction_Nms);
-  if (values.size() > 2) data_.payload_kg = or_preset(values[2], 0.0);
+    data_.pivot_friction_Nms = parameter_or_preset(values[1], model_->params.pivot_friction_Nms);
+  if (values.size() > 2) data_.payload_kg = parameter_or_preset(values[2], 0.0);
 }
 
 inline double ReactionWheelPendulum::motor_speed_rad_s(double theta_dot,

@@ -145,9 +145,8 @@ std::span<const ParameterPort> TwoWheeledRobot::parameters() const noexcept {
 }
 
 void TwoWheeledRobot::set_parameters(std::span<const double> values) noexcept {
-  // NaN: the preset's battery (a value out of range was refused when the scenario loaded).
   if (!values.empty())
-    set_battery_V(std::isnan(values[0]) ? model_->hbridge.params().supply_V : values[0]);
+    set_battery_V(parameter_or_preset(values[0], model_->hbridge.params().supply_V));
 }
 
 TwoWheeledRobot::MotorVoltages TwoWheeledRobot::bridge_voltages_V() const noexcept {

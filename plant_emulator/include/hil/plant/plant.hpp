@@ -3,6 +3,7 @@
 // rig loop drives any plant through this interface: set_actuators -> step (repeatedly) ->
 // read_sensors. What each sensor and actuator channel means is declared in its port tables
 // (hil/link/ports.hpp: the wire contract with the DUT).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -21,6 +22,11 @@ struct ParameterPort {
   std::string_view name;
   double min, max;
 };
+
+// A scenario's parameter value, or the preset's when NaN (Plant::set_parameters).
+inline double parameter_or_preset(double value, double preset) noexcept {
+  return std::isnan(value) ? preset : value;
+}
 
 class Plant {
  public:
