@@ -24,7 +24,7 @@ struct EventKindSpec {
   std::string_view value_key;  // "" = no value
   Range range;
   bool value_required;
-  std::string_view channel;  // "sensor", "actuator" (optional: all), "load", "parameter",
+  std::string_view channel;  // "sensor", "actuator" (optional: all), "load", "parameter", ""
 };
 
 constexpr double kBig = 2147483647.0;

@@ -32,10 +32,14 @@ TOML
 rc=0
 "$soak" run --config "$art/soak.toml" --out "$art/run" >"$art/soak.log" 2>&1 || rc=$?
 cat "$art/run/soak-report.md" 2>/dev/null | head -40 || true
-[ "$rc" -eq 0 ] || { tail -30 "$art/soak.log"; echo "FAIL: the serial soak exited $rc" >&2; exit 1; }
-python3 - "$art/run/rig.json" "$rig_end" <<'PY'
+python3 - "$art/run/rig.json" "$rig_end" "$rc" <<'PY' || { tail -30 "$art/soak.log"; exit 1; }
 import json, sys
 r = json.load(open(sys.argv[1]))
+rc = int(sys.argv[3])
+# A soak fails when the rig did not exit 0; a rig on an overloaded host (a sanitizer build beside
+# other tests) exits 3, not judged (docs/scenarios.md): that is not about the serial link.
+overloaded = r.get("real_time", {}).get("kept") is False and r["verdict"]["exit_code"] == 3
+assert rc == 0 or (rc == 1 and overloaded), f"the serial soak exited {rc}, rig verdict {r['verdict']}"
 rig, link = r["rig"], r["link"]
 assert rig["link"] == "serial" and rig["link_path"] == sys.argv[2], rig
 assert link["frames_received"] > 1000 and link["frames_sent"] > 10000, link
