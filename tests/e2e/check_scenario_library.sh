@@ -12,7 +12,33 @@ mkdir -p "$art"
 out=$art/suite
 rc=0
 "$rig" test "$src/config/scenarios" --out "$out" --name scenario-library || rc=$?
-[ "$rc" -eq 0 ] || { echo "FAIL: the library suite exited $rc (want 0)" >&2; exit 1; }
+# A scenario that failed its criteria (exit 1) runs once more, alone, and must pass then: the
+# reference hil-fw is a Linux process on a shared 2-core VM, and a stall of it (26 and 188 ms seen,
+# an MCU has none) can push a limit cycle over its tolerance (the motor-2 robot: 0.35-0.49 deg,
+# 1.16 deg once in CI, 2026-12-18). Both results and the first run's DUT latency are printed; a
+# defect fails both runs. Anything but exit 0 or 1 is not retried.
+retried=$art/retried
+if [ "$rc" -eq 1 ]; then
+  mkdir -p "$retried"
+  python3 - "$out" >"$art/failed.txt" <<'PY'
+import json, pathlib, sys
+out = pathlib.Path(sys.argv[1])
+for run in json.load(open(out / "suite.json"))["runs"]:
+    if run["verdict"]["exit_code"] == 1:
+        lat = json.load(open(out / run["report"]))["dut_latency"]
+        print(run["file"], pathlib.Path(run["report"]).stem, lat["max_us"], lat["p99_us"])
+PY
+  rc=0
+  while read -r file name max_us p99_us; do
+    echo "RETRY: $name failed (its DUT latency p99 $p99_us us, max $max_us us); running it once more"
+    again=0
+    "$rig" --scenario "$file" --report-json "$retried/$name.json" >"$retried/$name.log" 2>&1 || again=$?
+    grep -E "criterion|verdict|DUT latency" "$retried/$name.log" || true
+    [ "$again" -eq 0 ] || { echo "FAIL: $name failed again (exit $again)" >&2; rc=1; }
+  done <"$art/failed.txt"
+  [ -s "$art/failed.txt" ] || rc=1
+fi
+[ "$rc" -eq 0 ] || { echo "FAIL: the library suite exited $rc (want 0, or 1 with every failed scenario passing once more)" >&2; exit 1; }
 files=$(find "$src/config/scenarios" -name '*.toml' | wc -l)
 total=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['total'])" "$out/suite.json")
 [ "$files" -eq "$total" ] || { echo "FAIL: $total runs for $files scenario files" >&2; exit 1; }
@@ -21,8 +47,10 @@ python3 - "$out" <<'PY'
 import json, pathlib, sys
 out = pathlib.Path(sys.argv[1])
 negatives = 0
+retried = out.parent / "retried"
 for run in json.load(open(out / "suite.json"))["runs"]:
-    r = json.load(open(out / run["report"]))
+    again = retried / run["report"]
+    r = json.load(open(again if run["verdict"]["exit_code"] == 1 else out / run["report"]))
     kinds = {c["kind"]: c for c in r["criteria"]}
     assert r["criteria"], f"{run['scenario']}: no criteria"
     assert all(c["passed"] is not False for c in r["criteria"]), run["scenario"]
