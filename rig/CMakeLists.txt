@@ -24,6 +24,7 @@ add_library(hil_rig_core
   src/rig_loop_wiring.cpp
   src/rig_options.cpp
   src/pty_link.cpp
+  src/pty_hangup.cpp
   src/cycle_counter_task.cpp
   src/systemd_notifier.cpp
   src/markup_escape.cpp

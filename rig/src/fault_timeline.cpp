@@ -261,6 +261,7 @@ FaultTimeline::LinkFaults FaultTimeline::link_faults(int64_t step) const noexcep
       case FaultKind::kLinkDown:
         f.down = true;
         f.down_dir = e.direction;
+        f.hang_up = f.hang_up || e.hang_up;
         break;
       default:
         break;

@@ -10,6 +10,16 @@ void FaultyLink::set_step(int64_t step, int64_t now_ns) noexcept {
   step_ = step;
   now_ns_ = now_ns;
   faults_ = timeline_.link_faults(step);
+  const bool cut = faults_.hang_up;
+  if (cut_ != nullptr && cut != cut_active_) {
+    if (cut) {
+      cut_->cut();
+      ++injected_.cuts;
+    } else {
+      cut_->restore();
+    }
+  }
+  cut_active_ = cut;
   if (faults_.garbage != nullptr) {
     // Chunks of 256 bytes, the last one up to 511: none shorter than the smallest frame
     // (FramedLink::send_bytes), as the scenario asks for at least that many bytes.

@@ -125,6 +125,7 @@ RigApp::RigApp(RigOptions options, rt::StopSignals& stop, std::optional<Scenario
                           : std::vector<CriterionSpec>{},
       *plant_, *judged_, *link_.link, byte_stream, loop_config_.plant_step_s,
       loop_config_.max_plant_steps);
+  dut_path_ = scenario_run_->prepare_link_cut(link_path_, opt_.link.kind == link::LinkKind::kPty);
 
   open_telemetry();
   wiring_ = std::make_unique<RigLoopWiring>(loop_config_, *plant_, scenario_run_->link());
@@ -210,10 +211,10 @@ std::string RigApp::start() {
         "real-time configuration not fully granted: timing figures of this run are not real-time");
   }
   if (!opt_.dut_cmd.empty()) {
-    dut_.start(opt_.dut_cmd, link_path_, plant_config_);
+    dut_.start(opt_.dut_cmd, dut_path_, plant_config_);
     spdlog::info("DUT started: {} (pid {})", dut_.command(), dut_.pid());
   } else {
-    spdlog::info("waiting for a DUT on {}", opt_.pty_link.empty() ? link_path_ : opt_.pty_link);
+    spdlog::info("waiting for a DUT on {}", opt_.pty_link.empty() ? dut_path_ : opt_.pty_link);
   }
   publish_status("running");
   publish_event("rig_start", fmt::format("rig '{}' started: plant {}, link {} {}, {} Hz loop",

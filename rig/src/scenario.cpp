@@ -106,6 +106,7 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
   if (!spec.channel.empty()) allowed.push_back("channel");
   if (is_link_fault(spec.kind)) allowed.push_back("direction");
   if (spec.kind == FaultKind::kLinkDrop) allowed.push_back("of");
+  if (spec.kind == FaultKind::kLinkDown) allowed.push_back("hang_up");
   reject_unknown_keys(r, *table, e.key, allowed);
   const double end = duration_s > 0 ? duration_s : 1e6;
   e.at_s = *r.number(e.key + ".at_s", Range::closed(0, end), true);
@@ -135,6 +136,11 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
     if (e.direction == LinkDirection::kFromDut)
       r.fail(e.key + ".direction", nullptr, "link_corrupt corrupts frames to the DUT only",
              "\"to_dut\" | \"both\"");
+  }
+  if (spec.kind == FaultKind::kLinkDown) {
+    e.hang_up = r.boolean(e.key + ".hang_up").value_or(false);
+    if (e.hang_up && e.direction != LinkDirection::kBoth)
+      r.fail(e.key + ".direction", nullptr, "a hang-up cuts both directions", "\"both\"");
   }
   if (spec.kind == FaultKind::kLinkGarbage) e.count = static_cast<uint32_t>(*e.value);
   if (spec.kind == FaultKind::kDutyDelay) e.count = static_cast<uint32_t>(*e.value);
@@ -326,6 +332,7 @@ std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& port
     f.of = e.of;
     f.delay_ns = std::llround(e.delay_ms * 1e6);
     f.direction = e.direction;
+    f.hang_up = e.hang_up;
     const auto find = [&](const std::vector<std::string>& names, const char* what) {
       const auto it = std::find(names.begin(), names.end(), e.channel);
       if (it == names.end()) {

@@ -1,6 +1,9 @@
 #include "hil/rig/scenario_run.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 namespace hil::rig {
 namespace {
@@ -23,6 +26,7 @@ std::string describe_event(const ScenarioEvent& e) {
   if (e.kind == FaultKind::kLinkDrop) s += fmt::format(" of {}", e.of);
   if (e.direction == LinkDirection::kToDut) s += " (to the DUT)";
   if (e.direction == LinkDirection::kFromDut) s += " (from the DUT)";
+  if (e.hang_up) s += " (hang-up)";
   if (!e.description.empty()) s += " - " + e.description;
   return s;
 }
@@ -68,6 +72,24 @@ ScenarioHooks ScenarioRun::hooks() noexcept {
   h.criteria = tracker_.get();
   h.trace = trace_.get();
   return h;
+}
+
+std::string ScenarioRun::prepare_link_cut(const std::string& dut_path, bool pty) {
+  const bool cuts = std::any_of(compiled_.begin(), compiled_.end(),
+                                [](const FaultEvent& e) { return e.hang_up; });
+  if (!cuts) return dut_path;
+  const std::string problem =
+      pty ? pty_hangup_problem(dut_path) : "the rig hangs up only a pty it owns";
+  if (!problem.empty()) {
+    link_cut_ = "frames discarded only: " + problem;
+    spdlog::warn("link_down hang_up: not hung up ({}); its frames are discarded", problem);
+    return dut_path;
+  }
+  hangup_ = std::make_unique<PtyHangup>(dut_path);
+  faulty_->attach_cut(hangup_.get());
+  link_cut_ = "pty hang-up (TIOCVHANGUP), frames discarded";
+  spdlog::info("link_down hang_up: the DUT opens {}, a link to the pty", hangup_->dut_path());
+  return hangup_->dut_path();
 }
 
 void ScenarioRun::add_to_report(nlohmann::json& report, const RigLoopResults& r) const {
@@ -117,7 +139,12 @@ void ScenarioRun::add_to_report(nlohmann::json& report, const RigLoopResults& r)
         {"duplicated", in.duplicated},         {"reordered", in.reordered},
         {"corrupted", in.corrupted},           {"garbage_bytes", in.garbage_bytes},
         {"down_to_dut", in.down_to_dut},       {"down_from_dut", in.down_from_dut},
-        {"delay_overflow", in.delay_overflow}};
+        {"delay_overflow", in.delay_overflow}, {"cuts", in.cuts}};
+    if (!link_cut_.empty()) report["injected_link_faults"]["link_cut"] = link_cut_;
+    if (hangup_) {
+      report["injected_link_faults"]["hangups"] = hangup_->hangups();
+      report["injected_link_faults"]["hangup_failures"] = hangup_->failures();
+    }
   }
   report["trace"] =
       trace_->to_json(judged_name_, judged_unit_, judged_scale_, actuator_names_, state_names_);

@@ -57,6 +57,11 @@ for run in json.load(open(out / "suite.json"))["runs"]:
     if "must_fall" in kinds:
         negatives += 1
         assert kinds["must_fall"]["passed"] is True, run["scenario"]
+    if run["scenario"] == "fault_link_hangup":
+        # The pty really hung up: the rig's master saw the DUT close and come back.
+        inj, link = r["injected_link_faults"], r["link"]
+        assert inj["hangups"] == 1 and inj["hangup_failures"] == 0, inj
+        assert link["hangups"] >= 1 and link["reconnects"] >= 1, link
 assert negatives >= 3, f"only {negatives} negative scenarios"
 print(f"{negatives} negative scenarios failed as intended (must_fall passed)")
 PY

@@ -35,6 +35,12 @@ target_link_libraries(test_pty_link PRIVATE hil_rig_core hil_test_process GTest:
 hil_warnings(test_pty_link)
 gtest_discover_tests(test_pty_link DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 
+# link_down with hang_up: a real pty hang-up and the DUT's return (needs CAP_SYS_ADMIN: root).
+add_executable(test_pty_hangup test_pty_hangup.cpp)
+target_link_libraries(test_pty_hangup PRIVATE hil_rig_core GTest::gtest_main)
+hil_warnings(test_pty_hangup)
+gtest_discover_tests(test_pty_hangup DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
 # Each rig-side fault kind, bit for bit on a fake link and plain arrays (issue 14).
 add_executable(test_fault_injection test_fault_injection.cpp)
 target_link_libraries(test_fault_injection PRIVATE hil_rig_core hil_test_fakes GTest::gtest_main)

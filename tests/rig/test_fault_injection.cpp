@@ -322,6 +322,31 @@ TEST(LinkFaults, DownDiscardsBothWaysAndDelayFromTheDutMakesAnswersLate) {
   EXPECT_EQ(late.link->injected().down_from_dut, 1u);
 }
 
+// Counts the LinkCut calls with the step they came in.
+struct RecordingCut final : hil::rig::LinkCut {
+  std::vector<std::pair<char, int64_t>> calls;
+  int64_t step = 0;
+  void cut() noexcept override { calls.emplace_back('c', step); }
+  void restore() noexcept override { calls.emplace_back('r', step); }
+};
+
+TEST(LinkFaults, AHangUpCutsTheRealLinkOnItsFirstStepAndRestoresItAfterItsLast) {
+  FaultEvent hang = link_event(FaultKind::kLinkDown, 2, 5);
+  hang.hang_up = true;
+  const FaultEvent plain = link_event(FaultKind::kLinkDown, 7, 9);  // frames only: no cut
+  LinkRig r({hang, plain});
+  RecordingCut cut;
+  r.link->attach_cut(&cut);
+  for (int k = 0; k < 10; ++k) {
+    cut.step = k;
+    r.link->set_step(k, k * 1'000'000);
+    r.link->send(sensor_frame(static_cast<uint32_t>(k)));
+  }
+  EXPECT_EQ(cut.calls, (std::vector<std::pair<char, int64_t>>{{'c', 2}, {'r', 5}}));
+  EXPECT_EQ(r.link->injected().cuts, 1u);
+  EXPECT_EQ(r.link->injected().down_to_dut, 5u);  // steps 2, 3, 4, 7, 8
+}
+
 TEST(LinkFaults, CorruptSendsTheFrameWithOneByteFlippedSoItsCrcFails) {
   FaultEvent e = link_event(FaultKind::kLinkCorrupt, 0, 4, LinkDirection::kToDut);
   e.count = 2;  // every 2nd frame

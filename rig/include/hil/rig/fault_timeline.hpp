@@ -70,6 +70,7 @@ struct FaultEvent {
   uint32_t of = 0;
   int64_t delay_ns = 0;
   LinkDirection direction = LinkDirection::kBoth;
+  bool hang_up = false;  // link_down: the real link is cut too (FaultyLink's LinkCut)
 };
 
 // A small deterministic generator (xoshiro128+-style splitmix64) for noise and garbage: the same
@@ -128,6 +129,7 @@ class FaultTimeline {
     const FaultEvent* corrupt = nullptr;
     const FaultEvent* garbage = nullptr;  // only in the step the burst starts
     bool duplicate = false, reorder = false, down = false;
+    bool hang_up = false;  // an active link_down with hang_up
     LinkDirection duplicate_dir = LinkDirection::kBoth, reorder_dir = LinkDirection::kBoth,
                   down_dir = LinkDirection::kBoth;
   };

@@ -10,7 +10,8 @@
 // - duplicate: each frame passed on twice; reorder: each pair of frames passed on swapped;
 // - corrupt (to the DUT, serial links): every n-th frame encoded, one byte flipped, sent raw;
 // - garbage (to the DUT, serial links): a burst of pseudo-random bytes at the event's start;
-// - down: nothing sent, everything received discarded.
+// - down: nothing sent, everything received discarded; with hang_up and a LinkCut attached
+//   (a pty), the real link is cut too.
 // Frames a fault removes count in stats().tx_dropped only if the real link dropped them: the
 // injected losses are in injected(), so a report tells the link's own errors from the injected.
 #include <array>
@@ -27,6 +28,16 @@ struct InjectedLinkFaults {
   uint64_t duplicated = 0, reordered = 0, corrupted = 0, garbage_bytes = 0;
   uint64_t down_to_dut = 0, down_from_dut = 0;
   uint64_t delay_overflow = 0;  // frames lost because the delay FIFO was full
+  uint64_t cuts = 0;            // link_down events passed to the LinkCut (a pty hang-up each)
+};
+
+// The real cut behind a link_down event with hang_up (PtyHangup: the pty hung up). cut() is
+// called on the event's first cycle, restore() on the first cycle after it; both RT-safe.
+class LinkCut {
+ public:
+  virtual ~LinkCut() = default;
+  virtual void cut() noexcept = 0;
+  virtual void restore() noexcept = 0;
 };
 
 class FaultyLink final : public link::DutLink, private link::FrameHandler {
@@ -50,6 +61,8 @@ class FaultyLink final : public link::DutLink, private link::FrameHandler {
   std::string_view name() const noexcept override { return inner_.name(); }
 
   const InjectedLinkFaults& injected() const noexcept { return injected_; }
+  // Set-up only: link_down events with hang_up also cut the real link through `cut`.
+  void attach_cut(LinkCut* cut) noexcept { cut_ = cut; }
 
  private:
   enum Dir : uint8_t { kToDut = 0, kFromDut = 1 };
@@ -84,6 +97,8 @@ class FaultyLink final : public link::DutLink, private link::FrameHandler {
   std::array<bool, 2> reorder_held_{};
   std::array<link::Frame, 2> reorder_frame_{};
   InjectedLinkFaults injected_;
+  LinkCut* cut_ = nullptr;
+  bool cut_active_ = false;
 };
 
 }  // namespace hil::rig

@@ -78,7 +78,8 @@ class RigApp {
   const plant::JudgedQuantity* judged_ = nullptr;
   link::OpenLink link_;
   std::string link_path_;
-  PtyLink pty_link_;  // removed on stop, and on a set-up that throws after it was made
+  std::string dut_path_;  // the DUT command's {tty}: link_path_, or a hang-up's symlink to it
+  PtyLink pty_link_;      // removed on stop, and on a set-up that throws after it was made
   RigLoopConfig loop_config_;
   std::unique_ptr<monitor::TelemetryPublisher> publisher_;
   // Destroyed before the publisher that owns the participant.

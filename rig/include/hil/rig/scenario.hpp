@@ -26,6 +26,7 @@ struct ScenarioEvent {
   uint32_t count = 0, of = 0;
   double delay_ms = 0;
   LinkDirection direction = LinkDirection::kBoth;
+  bool hang_up = false;     // link_down: the pty hung up too (PtyHangup)
   std::string description;  // for reports: "sensor_offset on pendulum_angle: +40 counts, 2-3 s"
 };
 

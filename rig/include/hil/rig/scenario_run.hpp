@@ -16,6 +16,7 @@
 #include "hil/rig/criteria.hpp"
 #include "hil/rig/fault_timeline.hpp"
 #include "hil/rig/faulty_link.hpp"
+#include "hil/rig/pty_hangup.hpp"
 #include "hil/rig/rig_loop.hpp"
 #include "hil/rig/run_trace.hpp"
 #include "hil/rig/scenario.hpp"
@@ -35,6 +36,12 @@ class ScenarioRun {
     return faulty_ ? static_cast<link::DutLink&>(*faulty_) : inner_;
   }
   ScenarioHooks hooks() noexcept;
+  // Set-up, before the DUT starts: link_down events with hang_up hang the pty up (PtyHangup).
+  // Returns the path the DUT must open: the hang-up's rig-owned symlink to `dut_path`, or
+  // `dut_path` itself when no event hangs up, or when the link is not a pty or the hang-up is not
+  // permitted (the cut is then only the discarded frames; a warning and the report's link_cut say
+  // why: a suite written for a pty still runs against a board).
+  std::string prepare_link_cut(const std::string& dut_path, bool pty);
   bool has_scenario() const noexcept { return scenario_.has_value(); }
   const std::vector<CriterionSpec>& criteria() const noexcept { return criteria_; }
 
@@ -48,6 +55,8 @@ class ScenarioRun {
   link::DutLink& inner_;
   std::unique_ptr<FaultTimeline> timeline_;
   std::unique_ptr<FaultyLink> faulty_;
+  std::unique_ptr<PtyHangup> hangup_;
+  std::string link_cut_;  // how link_down cuts the link, for the report
   std::unique_ptr<CriteriaTracker> tracker_;
   std::unique_ptr<RunTrace> trace_;
   std::string judged_name_, judged_unit_;
