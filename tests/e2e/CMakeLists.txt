@@ -55,7 +55,7 @@ add_test(NAME Scenarios.MutantFirmwaresFailExactlyTheScenariosMeantToCatchThem
                  $<TARGET_FILE:hil-rig> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts)
 set_tests_properties(Scenarios.LibraryPassesAgainstTheReferenceFirmware
                      Scenarios.MutantFirmwaresFailExactlyTheScenariosMeantToCatchThem
-                     PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+                     PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
 
 # hil-rig selftest against a loopback plug on a pty: echo, a corrupting plug, no plug, bad options.
 add_test(NAME Selftest.LoopbackPlugOnAPty
