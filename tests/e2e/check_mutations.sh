@@ -38,10 +38,31 @@ status=0
 for m in sign half_gain late no_trip no_saturation; do
   rc=0
   "$rig" test "$art/suite" --out "$art/$m" --name "mutant-$m" --dut-cmd "${cmd[$m]}" >"$art/$m.log" 2>&1 || rc=$?
+  # A run the rig could not judge (exit 3: the shared host overloaded it, docs/scenarios.md "When
+  # the rig does not judge") says nothing about the mutant: it runs once more, alone, and its
+  # second exit code counts (seen in CI on 2026-12-25: 1.19 % late cycles > 1 %).
+  : >"$art/$m.retried"
+  python3 -c "
+import json, sys
+for r in json.load(open(sys.argv[1]))['runs']:
+    if r['verdict']['exit_code'] == 3:
+        print(r['file'], r['scenario'])" "$art/$m/suite.json" |
+    while read -r file name; do
+      again=0
+      "$rig" --scenario "$file" --dut-cmd "${cmd[$m]}" >"$art/$m-$name.retry.log" 2>&1 || again=$?
+      echo "RETRY: mutant $m, $name not judged (exit 3); once more: exit $again"
+      echo "$name $again" >>"$art/$m.retried"
+    done
   failed=$(python3 -c "
 import json, sys
+again = dict(line.split() for line in open(sys.argv[2]) if line.strip())
 s = json.load(open(sys.argv[1]))
-print(' '.join(sorted(r['scenario'] for r in s['runs'] if r['verdict']['exit_code'] != 0)))" "$art/$m/suite.json")
+codes = {r['scenario']: int(again.get(r['scenario'], r['verdict']['exit_code'])) for r in s['runs']}
+print(' '.join(sorted(n for n, c in codes.items() if c != 0)))" "$art/$m/suite.json" "$art/$m.retried")
+  if awk '$2 != 0 && $2 != 1' "$art/$m.retried" | grep -q .; then
+    echo "FAIL: mutant $m: a scenario the rig could not judge twice: $(cat "$art/$m.retried")" >&2
+    status=1
+  fi
   echo "mutant $m: exit $rc, failed: ${failed:-none}"
   if [ "$failed" != "${expect[$m]}" ] || [ "$rc" -ne 1 ]; then
     echo "FAIL: mutant $m should fail exactly: ${expect[$m]} (exit 1)" >&2

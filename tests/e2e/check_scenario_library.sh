@@ -12,25 +12,26 @@ mkdir -p "$art"
 out=$art/suite
 rc=0
 "$rig" test "$src/config/scenarios" --out "$out" --name scenario-library || rc=$?
-# A scenario that failed its criteria (exit 1) runs once more, alone, and must pass then: the
-# reference hil-fw is a Linux process on a shared 2-core VM, and a stall of it (26 and 188 ms seen,
-# an MCU has none) can push a limit cycle over its tolerance (the motor-2 robot: 0.35-0.49 deg,
-# 1.16 deg once in CI, 2026-12-18). Both results and the first run's DUT latency are printed; a
-# defect fails both runs. Anything but exit 0 or 1 is not retried.
+# A scenario that failed its criteria (exit 1) or could not be judged (exit 3: the host overloaded
+# the rig) runs once more, alone, and must pass then. The reference hil-fw is a Linux process on a
+# shared 2-core VM, and a stall of it (26 and 188 ms seen; an MCU has none) can push a limit cycle
+# over its tolerance (the motor-2 robot: 0.35-0.49 deg, 1.16 deg once in CI, 2026-12-18). Both
+# results and the first run's DUT latency are printed; a defect fails both runs. Other exit codes
+# (2, 5, 6, 130) are not retried.
 retried=$art/retried
-if [ "$rc" -eq 1 ]; then
+if [ "$rc" -eq 1 ] || [ "$rc" -eq 3 ]; then
   mkdir -p "$retried"
   python3 - "$out" >"$art/failed.txt" <<'PY'
 import json, pathlib, sys
 out = pathlib.Path(sys.argv[1])
 for run in json.load(open(out / "suite.json"))["runs"]:
-    if run["verdict"]["exit_code"] == 1:
+    if run["verdict"]["exit_code"] in (1, 3):
         lat = json.load(open(out / run["report"]))["dut_latency"]
         print(run["file"], pathlib.Path(run["report"]).stem, lat["max_us"], lat["p99_us"])
 PY
   rc=0
   while read -r file name max_us p99_us; do
-    echo "RETRY: $name failed (its DUT latency p99 $p99_us us, max $max_us us); running it once more"
+    echo "RETRY: $name failed or was not judged (its DUT latency p99 $p99_us us, max $max_us us); running it once more"
     again=0
     "$rig" --scenario "$file" --report-json "$retried/$name.json" >"$retried/$name.log" 2>&1 || again=$?
     grep -E "criterion|verdict|DUT latency" "$retried/$name.log" || true
@@ -38,7 +39,7 @@ PY
   done <"$art/failed.txt"
   [ -s "$art/failed.txt" ] || rc=1
 fi
-[ "$rc" -eq 0 ] || { echo "FAIL: the library suite exited $rc (want 0, or 1 with every failed scenario passing once more)" >&2; exit 1; }
+[ "$rc" -eq 0 ] || { echo "FAIL: the library suite exited $rc (want 0, or 1/3 with every such scenario passing once more)" >&2; exit 1; }
 files=$(find "$src/config/scenarios" -name '*.toml' | wc -l)
 total=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['total'])" "$out/suite.json")
 [ "$files" -eq "$total" ] || { echo "FAIL: $total runs for $files scenario files" >&2; exit 1; }
@@ -50,7 +51,7 @@ negatives = 0
 retried = out.parent / "retried"
 for run in json.load(open(out / "suite.json"))["runs"]:
     again = retried / run["report"]
-    r = json.load(open(again if run["verdict"]["exit_code"] == 1 else out / run["report"]))
+    r = json.load(open(again if run["verdict"]["exit_code"] in (1, 3) else out / run["report"]))
     kinds = {c["kind"]: c for c in r["criteria"]}
     assert r["criteria"], f"{run['scenario']}: no criteria"
     assert all(c["passed"] is not False for c in r["criteria"]), run["scenario"]
