@@ -46,7 +46,7 @@ class PtyHangup final : public LinkCut {
 
   std::string slave_path_, dir_;
   PtyLink link_;
-  int wake_fd_ = -1;  // eventfd: the loop's requests, and a large count to stop
+  int wake_fd_ = -1;  // eventfd: the loop's requests, and one more from the destructor to stop
   std::atomic<uint64_t> done_{0}, failed_{0};
   std::atomic<bool> stopping_{false};
   std::thread thread_;
