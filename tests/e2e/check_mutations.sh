@@ -49,7 +49,7 @@ for r in json.load(open(sys.argv[1]))['runs']:
         print(r['file'], r['scenario'])" "$art/$m/suite.json" |
     while read -r file name; do
       again=0
-      "$rig" --scenario "$file" --dut-cmd "${cmd[$m]}" >"$art/$m-$name.retry.log" 2>&1 || again=$?
+      "$rig" --scenario "$file" --dut-cmd "${cmd[$m]}" </dev/null >"$art/$m-$name.retry.log" 2>&1 || again=$?
       echo "RETRY: mutant $m, $name not judged (exit 3); once more: exit $again"
       echo "$name $again" >>"$art/$m.retried"
     done

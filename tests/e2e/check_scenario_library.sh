@@ -33,7 +33,7 @@ PY
   while read -r file name max_us p99_us; do
     echo "RETRY: $name failed or was not judged (its DUT latency p99 $p99_us us, max $max_us us); running it once more"
     again=0
-    "$rig" --scenario "$file" --report-json "$retried/$name.json" >"$retried/$name.log" 2>&1 || again=$?
+    "$rig" --scenario "$file" --report-json "$retried/$name.json" </dev/null >"$retried/$name.log" 2>&1 || again=$?
     grep -E "criterion|verdict|DUT latency" "$retried/$name.log" || true
     [ "$again" -eq 0 ] || { echo "FAIL: $name failed again (exit $again)" >&2; rc=1; }
   done <"$art/failed.txt"
