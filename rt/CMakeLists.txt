@@ -15,7 +15,7 @@ target_sources(hil_rt PRIVATE src/child_process.cpp src/proc_stat.cpp)
 # Outputs named by options, opened at start-up (issue 15).
 target_sources(hil_rt PRIVATE src/output_file.cpp)
 # hil_rt_config: one wording for configuration errors and strict TOML readers (issue 12).
-add_library(hil_rt_config src/config_error.cpp src/toml_config.cpp)
+add_library(hil_rt_config src/config_error.cpp src/toml_config.cpp src/csv_columns.cpp)
 target_include_directories(hil_rt_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hil_rt_config PUBLIC tomlplusplus::tomlplusplus)
 hil_warnings(hil_rt_config)

@@ -13,6 +13,8 @@ packages=(
   clang libclang-rt-14-dev
   # the report tests (tests/rig): JUnit schema check and the headless render of the HTML report
   libxml2-utils chromium fonts-dejavu-core
+  # the identification cross-check (tests/model_tools): an independent least squares
+  python3-numpy
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace hil::model {
@@ -23,6 +24,24 @@ DiscreteModel c2d_zoh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double
   augmented.topRightCorner(n, m) = B * sample_time_s;
   const Eigen::MatrixXd e = augmented.exp();
   return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
+}
+
+std::optional<ContinuousModel> d2c_zoh(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Gamma,
+                                       double sample_time_s, std::string& why) {
+  const Eigen::Index n = Phi.rows(), m = Gamma.cols();
+  const Eigen::VectorXcd eig = Phi.eigenvalues();
+  for (const auto& p : eig) {
+    if (p.real() <= 0.0 && std::abs(p.imag()) <= 1e-9 * std::max(1.0, std::abs(p))) {
+      why = "a pole at z = " + std::to_string(p.real()) +
+            " (on the negative real axis or at 0) has no continuous equivalent";
+      return std::nullopt;
+    }
+  }
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Identity(n + m, n + m);
+  augmented.topLeftCorner(n, n) = Phi;
+  augmented.topRightCorner(n, m) = Gamma;
+  const Eigen::MatrixXd l = augmented.log() / sample_time_s;
+  return ContinuousModel{l.topLeftCorner(n, n), l.topRightCorner(n, m)};
 }
 
 }  // namespace hil::model

@@ -1,5 +1,5 @@
 // hil-model: offline model tools over the emulator's plants or over matrices given on the command
-// line: linearize, c2d, lqr, tf, sim. --json prints one JSON object on stdout.
+// line: linearize, c2d, lqr, tf, sim, response. --json prints one JSON object on stdout.
 #include <CLI/CLI.hpp>
 #include <complex>
 #include <cstdio>
@@ -26,6 +26,8 @@
 #include "hil/rt/exit_for_exception.hpp"
 
 #include "cli_common.hpp"
+#include "identify_command.hpp"
+#include "response_command.hpp"
 
 namespace {
 
@@ -83,11 +85,15 @@ struct CommandLine {
   LqrArgs lqr_args;
   TfArgs tf_args;
   SimArgs sim_args;
+  hil::model::cli::ResponseArgs response_args;
+  hil::model::cli::IdentifyArgs identify_args;
   CLI::App* lin = nullptr;
   CLI::App* c2d = nullptr;
   CLI::App* lqr = nullptr;
   CLI::App* tf = nullptr;
   CLI::App* sim = nullptr;
+  CLI::App* response = nullptr;
+  CLI::App* identify = nullptr;
 };
 
 CLI::App* add_linearize_command(CLI::App& app, PlantSource& lin_plant, bool& as_json) {
@@ -163,6 +169,8 @@ void add_commands(CLI::App& app, CommandLine& cl) {
   cl.lqr = add_lqr_command(app, cl.lqr_args, cl.as_json);
   cl.tf = add_tf_command(app, cl.tf_args, cl.as_json);
   cl.sim = add_sim_command(app, cl.sim_args, cl.as_json);
+  cl.response = hil::model::cli::add_response_command(app, cl.response_args, cl.as_json);
+  cl.identify = hil::model::cli::add_identify_command(app, cl.identify_args, cl.as_json);
 }
 
 CommandOutput run_linearize(const PlantSource& lin_plant) {
@@ -308,13 +316,16 @@ CommandOutput run_command(const CommandLine& cl) {
   if (*cl.lqr) return run_lqr(cl.lqr_args);
   if (*cl.tf) return run_tf(cl.tf_args);
   if (*cl.sim) return run_sim(cl.sim_args);
+  if (*cl.response) return hil::model::cli::run_response(cl.response_args);
+  if (*cl.identify) return hil::model::cli::run_identify(cl.identify_args);
   return {};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hil-model: linearize, c2d, lqr, tf and closed-loop sim over the HIL plants"};
+  CLI::App app{
+      "hil-model: linearize, c2d, lqr, tf, sim (closed loop), response over the HIL plants"};
   CommandLine cl;
   add_commands(app, cl);
   if (const int rc = hil::rt::parse_command_line(app, argc, argv); rc >= 0) return rc;

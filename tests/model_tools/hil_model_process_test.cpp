@@ -3,7 +3,10 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -113,4 +116,134 @@ TEST(HilModelProcess, UnknownPlantIsRefusedListingTheRegistryNames) {
   EXPECT_NE(r.out.find("two_wheeled_robot"), std::string::npos) << r.out;
 }
 
+TEST(HilModelProcess, ResponseReproducesSeed002Motor2PeakAndWritesCsv) {
+  // Seed 002 Fig. 17: psi after a unit impulse at the plant input, eq. 57-58 with the Table 5
+  // motor, the paper's continuous PID (the defaults): 0.125 rad (paper: 0.12).
+  const auto csv = std::filesystem::temp_directory_path() / "hil_model_response_test.csv";
+  const std::string robot = "response --plant two_wheeled_robot --plant-config " +
+                            std::string(HIL_SOURCE_DIR) +
+                            "/config/plants/two_wheeled_robot_paper_motor2.toml"
+                            " --states theta_rad,psi_rad,theta_dot_rad_s,psi_dot_rad_s"
+                            " --same-duty --output psi_rad --input-scale 8.4 --duration 1";
+  const auto r = run(robot + " --csv " + csv.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["peak"].get<double>(), 0.125, 0.0005) << r.out;
+  EXPECT_EQ(j["stability"], "stable");
+  EXPECT_GT(j["settling_time_s"].get<double>(), j["peak_time_s"].get<double>());
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "time_s,psi_rad");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, j["samples"].get<std::size_t>());
+  std::filesystem::remove(csv);
+  // The same loop sampled at 10 ms (eq. 71, output at the sample instant) is unstable.
+  const auto d = run(robot + " --ts 0.01 --json");
+  ASSERT_EQ(d.status, 0) << d.out;
+  const auto dj = nlohmann::json::parse(d.out);
+  EXPECT_EQ(dj["stability"], "unstable");
+  EXPECT_TRUE(dj["settling_time_s"].is_null());
+  // The paper's printed eq. 66 plant as --num/--den: 0.649 rad (Fig. 15).
+  const auto e = run("response --num 339.2,0 --den 1,220.8,-390.8,-19250 --json");
+  ASSERT_EQ(e.status, 0) << e.out;
+  EXPECT_NEAR(nlohmann::json::parse(e.out)["peak"].get<double>(), 0.649, 0.0005) << e.out;
+}
+
+TEST(HilModelProcess, ResponseRefusesBadNumbersNamingTheOption) {
+  const std::string tf = "response --num 1 --den 1,1 ";
+  const auto n = run(tf + "--duration nan");
+  EXPECT_EQ(n.status, 2);
+  EXPECT_NE(n.out.find("--duration: 'nan' is not a number of seconds in (0, 1000000]"),
+            std::string::npos)
+      << n.out;
+  const auto k = run(tf + "--kd inf");
+  EXPECT_EQ(k.status, 2);
+  EXPECT_NE(k.out.find("--kd: 'inf' is not a number in"), std::string::npos) << k.out;
+  const auto b = run(tf + "--settle-band 0");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.out.find("--settle-band: '0' is not a number in (0, 0.5]"), std::string::npos)
+      << b.out;
+  const auto o = run(tf + "--open-loop --ts 0.01");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.out.find("--ts: an open loop has no controller"), std::string::npos) << o.out;
+}
+
 }  // namespace
+
+// hil-model identify on a CSV written here: a first-order lag 1/(tau s + 1) sampled through a
+// ZOH, y[t] = a y[t-1] + (1 - a) u[t-1] with a = exp(-T/tau), and an input switching at random.
+// The ARX111 must be exact, and its continuous equivalent the lag itself.
+std::string write_lag_csv(const std::string& name, double tau_s, double ts_s) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream out(path);
+  out << "# a comment line, skipped\ntime_s,duty,x_m\n";
+  const double a = std::exp(-ts_s / tau_s);
+  double y = 0.0, u_prev = 0.0;
+  unsigned state = 12345;
+  for (int t = 0; t < 600; ++t) {
+    y = a * y + (1.0 - a) * u_prev;
+    state = state * 1103515245u + 12345u;
+    const double u = (state >> 16) % 2 == 0 ? -1.0 : 1.0;
+    out << t * ts_s << "," << u << "," << y << "\n";
+    u_prev = u;
+  }
+  return path.string();
+}
+
+TEST(HilModelProcess, IdentifyRecoversASampledFirstOrderLagAndItsContinuousForm) {
+  const std::string csv = write_lag_csv("hil_identify_lag.csv", 0.05, 0.01);
+  const auto r = run("identify --data " + csv +
+                     " --input duty --output x_m --time time_s --na 1 --nb 1 --nk 1 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& m = j["models"][0];
+  EXPECT_EQ(m["structure"], "arx111");
+  EXPECT_NEAR(j["data"]["sample_time_s"].get<double>(), 0.01, 1e-12);
+  EXPECT_NEAR(m["A"][1].get<double>(), -std::exp(-0.2), 1e-5);
+  EXPECT_NEAR(m["B"][1].get<double>(), 1.0 - std::exp(-0.2), 1e-5);
+  EXPECT_EQ(m["B"][0].get<double>(), 0.0);  // nk = 1 leading zero, MATLAB's convention
+  ASSERT_TRUE(m["continuous_tf"]["defined"].get<bool>()) << m["continuous_tf"].dump();
+  const auto& c = m["continuous_tf"];
+  EXPECT_NEAR(c["poles"][0]["re"].get<double>(), -20.0, 1e-2);  // -1/tau
+  EXPECT_NEAR(c["num"].back().get<double>() / c["den"].back().get<double>(), 1.0, 1e-4);
+  EXPECT_GT(m["validation"]["fit_simulation_percent"].get<double>(), 99.9);
+}
+
+TEST(HilModelProcess, IdentifyRefusesBadDataNamingFileLineAndColumn) {
+  const std::string csv = write_lag_csv("hil_identify_bad.csv", 0.05, 0.01);
+  const auto nan_path = std::filesystem::temp_directory_path() / "hil_identify_nan.csv";
+  {
+    std::ifstream in(csv);
+    std::ofstream out(nan_path);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) out << (n == 10 ? "0.08,1,nan" : line) << "\n";
+  }
+  auto r = run("identify --data " + nan_path.string() + " --input duty --output x_m --time time_s");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("hil_identify_nan.csv:10: column x_m: nan: not finite"), std::string::npos)
+      << r.out;
+  r = run("identify --data " + csv + " --input duty --output speed --time time_s");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("no column 'speed'; the header has time_s, duty, x_m"), std::string::npos)
+      << r.out;
+  r = run("identify --data " + csv + " --input x_m --output x_m --ts inf");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--ts"), std::string::npos) << r.out;
+  r = run("identify --data " + csv + " --input time_s --output x_m --ts 0.01 --na 9:2");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--na 9:2: the range is empty"), std::string::npos) << r.out;
+  const auto constant = std::filesystem::temp_directory_path() / "hil_identify_constant.csv";
+  {
+    std::ofstream out(constant);
+    out << "u,y\n";
+    for (int t = 0; t < 100; ++t) out << "0.5," << t % 7 << "\n";
+  }
+  r = run("identify --data " + constant.string() + " --input u --output y --ts 0.01");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("the input u is constant"), std::string::npos) << r.out;
+  r = run("identify --data /nonexistent/x.csv --input u --output y --ts 0.01");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/x.csv: cannot open"), std::string::npos) << r.out;
+}

@@ -15,6 +15,7 @@
 
 #include "hil/fw/tustin_pid.hpp"
 #include "hil/model/c2d.hpp"
+#include "hil/model/response.hpp"
 #include "hil/plant/two_wheeled_robot.hpp"
 #include "hil/plant/two_wheeled_robot_config.hpp"
 
@@ -49,47 +50,19 @@ struct Poles {
   }
 };
 
-// Sampled loop: plant x[n+1] = Phi x[n] + Gamma u applied over the period, measurement psi[n]
-// (ideal), e = -psi, PID of eq. 71 (fw::TustinPid's coefficients), the output applied
-// delay_fraction * T after the sample instant (0: at once, as in the paper and hil-model sim) and
-// held until the next one is applied.
+// Sampled loop (hil::model::sampled_loop, also behind `hil-model response --ts`): plant
+// x[n+1] = Phi x[n] + Gamma u applied over the period, measurement psi[n] (ideal), e = -psi, PID
+// of eq. 71 (fw::TustinPid's coefficients), the output applied delay_fraction * T after the sample
+// instant (0: at once, as in the paper and hil-model sim) and held until the next one is applied.
 Poles sampled_loop_poles(const plant::RobotLinearModel& m, double sample_time_s,
                          double delay_fraction = 0.0) {
   fw::TustinPidConfig pid_config;  // the paper's Kp 109, Ki 3600, Kd 0.471
   pid_config.sample_time_s = sample_time_s;
-  const fw::TustinPid pid{pid_config};
-  const auto full = c2d_zoh(m.A, m.B, sample_time_s);
-  Eigen::MatrixXd gamma_new = full.Gamma, gamma_old = Eigen::MatrixXd::Zero(4, 1);
-  if (delay_fraction >= 1.0) {  // a whole period late: out[n] applied over [n+1, n+2)
-    gamma_new.setZero();
-    gamma_old = full.Gamma;
-  } else if (delay_fraction > 0.0) {
-    // Old output for delay_fraction * T, then the new one for the rest of the period.
-    const auto late = c2d_zoh(m.A, m.B, (1.0 - delay_fraction) * sample_time_s);
-    const auto early = c2d_zoh(m.A, m.B, delay_fraction * sample_time_s);
-    gamma_new = late.Gamma;
-    gamma_old = late.Phi * early.Gamma;
-  }
-  // States: x (4), e[n-1], e[n-2], out[n-1], out[n-2], the output being applied (old).
-  constexpr int kN = 9, kE1 = 4, kE2 = 5, kO1 = 6, kO2 = 7, kOld = 8;
-  Eigen::RowVectorXd error = Eigen::RowVectorXd::Zero(kN);
-  error(plant::TwoWheeledRobot::kPsi) = -1.0;
-  // out[n] = b0 e[n] + b1 e[n-1] + b2 e[n-2] + out[n-2]
-  Eigen::RowVectorXd out = pid.b0() * error;
-  out(kE1) += pid.b1();
-  out(kE2) += pid.b2();
-  out(kO2) += 1.0;
-  Eigen::MatrixXd cl = Eigen::MatrixXd::Zero(kN, kN);
-  cl.topLeftCorner(4, 4) = full.Phi;
-  cl.topRows(4) += gamma_new * out;
-  cl.block(0, kOld, 4, 1) += gamma_old;
-  cl.row(kE1) = error;
-  cl(kE2, kE1) = 1.0;
-  cl.row(kO1) = out;
-  cl(kO2, kO1) = 1.0;
-  cl.row(kOld) = out;
+  StateSpace psi{m.A, m.B, Eigen::MatrixXd::Zero(1, 4), Eigen::MatrixXd::Zero(1, 1), 0.0};
+  psi.C(0, plant::TwoWheeledRobot::kPsi) = 1.0;
+  const StateSpace cl = sampled_loop(psi, tustin_pid_state_space(pid_config), delay_fraction);
   Poles poles;
-  const Eigen::VectorXcd ev = cl.eigenvalues();
+  const Eigen::VectorXcd ev = cl.A.eigenvalues();
   for (Eigen::Index i = 0; i < ev.size(); ++i) {
     if (std::abs(ev[i] - 1.0) < 1e-6) {
       ++poles.at_one;
