@@ -71,6 +71,14 @@ json continuous_json(const TransferFunction& tf_in, double ts_s) {
   return j;
 }
 
+// Every pole of B/A strictly inside the unit circle.
+bool is_stable(const PolynomialModel& m) {
+  for (const auto& p : polynomial_roots(m.A)) {
+    if (std::abs(p) >= 1.0) return false;
+  }
+  return true;
+}
+
 json model_json(const IdentifiedModel& r) {
   const auto& m = r.model;
   const auto tf = discrete_transfer_function(m);
@@ -83,6 +91,7 @@ json model_json(const IdentifiedModel& r) {
             {"A_std", standard_deviations(m, 'A')},
             {"B_std", standard_deviations(m, 'B')},
             {"parameters", m.orders.parameter_count()},
+            {"stable", is_stable(m)},
             {"noise_variance", m.noise_variance},
             {"loss", r.criteria.loss},
             {"fpe", r.criteria.fpe},
@@ -109,24 +118,29 @@ json model_json(const IdentifiedModel& r) {
   return j;
 }
 
+// A model with a pole outside the unit circle (the inverted pendulum's) diverges in simulation:
+// its FIT is then a huge negative number that says no more than "below -999".
+std::string fit_cell(double fit_percent) {
+  return fit_percent < -999.0 ? std::string("   <-999") : fmt::format("{:8.2f}", fit_percent);
+}
+
 std::string table_text(const std::vector<IdentifiedModel>& models, std::size_t aic,
                        std::size_t fpe) {
-  std::string t =
-      fmt::format("{:<12} {:>11} {:>11} {:>9} {:>8} {:>8} {:>8} {:>8} {:>6}\n", "model", "loss V",
-                  "FPE", "nAIC", "FIT1 est", "FIT1 val", "FITs est", "FITs val", "white");
+  std::string t = fmt::format("{:<12} {:>11} {:>11} {:>9} {:>8} {:>8} {:>8} {:>8} {:>6} {:>6}\n",
+                              "model", "loss V", "FPE", "nAIC", "FIT1 est", "FIT1 val", "FITs est",
+                              "FITs val", "white", "stable");
   for (std::size_t i = 0; i < models.size(); ++i) {
     const auto& r = models[i];
-    const auto v = [&](auto f) {
-      return r.validation ? fmt::format("{:8.2f}", f(*r.validation)) : "       -";
+    const auto& judged = r.validation ? *r.validation : r.estimation;
+    const auto val = [&](double DataFit::*f) {
+      return r.validation ? fit_cell((*r.validation).*f) : std::string("       -");
     };
     t += fmt::format(
-        "{:<12} {:>11.4e} {:>11.4e} {:>9.3f} {:>8.2f} {} {:>8.2f} {} {:>6}{}\n",
+        "{:<12} {:>11.4e} {:>11.4e} {:>9.3f} {} {} {} {} {:>6} {:>6}{}\n",
         structure_name(r.model.orders), r.criteria.loss, r.criteria.fpe, r.criteria.naic,
-        r.estimation.fit_one_step_percent,
-        v([](const DataFit& f) { return f.fit_one_step_percent; }),
-        r.estimation.fit_simulation_percent,
-        v([](const DataFit& f) { return f.fit_simulation_percent; }),
-        (r.validation ? r.validation->whiteness : r.estimation.whiteness).passed ? "yes" : "no",
+        fit_cell(r.estimation.fit_one_step_percent), val(&DataFit::fit_one_step_percent),
+        fit_cell(r.estimation.fit_simulation_percent), val(&DataFit::fit_simulation_percent),
+        judged.whiteness.passed ? "yes" : "no", is_stable(r.model) ? "yes" : "no",
         std::string(i == aic ? "  <- AIC" : "") + (i == fpe ? "  <- FPE" : ""));
   }
   return t;

@@ -39,6 +39,8 @@ std::string_view to_string(FaultKind kind) noexcept {
       return "duty_delay";
     case FaultKind::kMotorDisconnected:
       return "motor_disconnected";
+    case FaultKind::kDutyPrbs:
+      return "duty_prbs";
     case FaultKind::kLinkDrop:
       return "link_drop";
     case FaultKind::kLinkDelay:
@@ -69,7 +71,7 @@ bool is_sensor_fault(FaultKind kind) noexcept {
   return kind <= FaultKind::kSensorBiasDrift;
 }
 bool is_actuator_fault(FaultKind kind) noexcept {
-  return kind >= FaultKind::kDutyClamp && kind <= FaultKind::kMotorDisconnected;
+  return kind >= FaultKind::kDutyClamp && kind <= FaultKind::kDutyPrbs;
 }
 bool is_link_fault(FaultKind kind) noexcept {
   return kind >= FaultKind::kLinkDrop && kind <= FaultKind::kLinkDown;
@@ -99,6 +101,11 @@ FaultTimeline::FaultTimeline(std::span<const FaultEvent> events, uint64_t seed) 
     if (e.kind == FaultKind::kDutyDelay && (e.count == 0 || e.count >= kMaxDelayCycles)) {
       throw std::invalid_argument("duty_delay cycles out of range");
     }
+    if (e.kind == FaultKind::kDutyPrbs && e.count == 0) {
+      throw std::invalid_argument("duty_prbs hold of 0 plant steps");
+    }
+    // Each PRBS event its own nonzero start, from the scenario's seed: reproducible per run.
+    prbs_[count_] = static_cast<uint16_t>(((seed + 0x9E37u * (count_ + 1)) & 0x7FFFu) | 1u);
     any_delay_ = any_delay_ || e.kind == FaultKind::kDutyDelay;
     any_load_ = any_load_ || is_load_event(e.kind);
     any_parameter_ = any_parameter_ || e.kind == FaultKind::kParameterChange;
@@ -197,6 +204,14 @@ void FaultTimeline::apply_actuators(int64_t step, std::span<double> duty) noexce
         }
         case FaultKind::kMotorDisconnected:
           d = 0.0;
+          break;
+        case FaultKind::kDutyPrbs:
+          // The LFSR advances once per held bit, on the first channel it touches this step.
+          if (c == (e.channel >= 0 ? static_cast<std::size_t>(e.channel) : 0) &&
+              (step - e.start_step) % e.count == 0) {
+            prbs_[i] = prbs15_next(prbs_[i]);
+          }
+          d += (prbs_[i] & 1u) != 0 ? e.value : -e.value;
           break;
         default:
           break;

@@ -16,6 +16,7 @@
 #include "hil/rig/rig_app.hpp"
 #include "hil/rig/rig_options.hpp"
 #include "hil/rig/rig_report.hpp"
+#include "hil/rig/run_trace.hpp"
 #include "hil/rig/scenario.hpp"
 #include "hil/rig/suite_runner.hpp"
 #include "hil/rig/verdict.hpp"
@@ -65,6 +66,7 @@ int run(const hil::rig::RigOptions& opt, std::optional<hil::rig::Scenario> scena
   // Outputs first: a bad path stops the rig before it starts (exit 2), not after the run.
   hil::rt::OutputFile report_json("--report-json", opt.report_json);
   hil::rt::OutputFile histogram("--histogram-file", opt.histogram_file);
+  hil::rt::OutputFile trace_csv("--trace-csv", opt.trace_csv);
   hil::rig::RigApp app(opt, stop, std::move(scenario));
   if (const std::string refused = app.start(); !refused.empty()) {
     spdlog::error("{}", refused);
@@ -90,6 +92,10 @@ int run(const hil::rig::RigOptions& opt, std::optional<hil::rig::Scenario> scena
   if (report_json.is_open()) {
     report_json.stream() << report.dump(2) << "\n";
     report_json.close();
+  }
+  if (trace_csv.is_open()) {
+    hil::rig::write_trace_csv(report["trace"], trace_csv.stream());
+    trace_csv.close();
   }
   if (const auto n = report["dut_plant"]["short_actuator_frames"].get<uint64_t>(); n > 0) {
     spdlog::warn(

@@ -94,6 +94,9 @@ void add_output_options(CLI::App& app, RigOptions& o) {
       ->check(CLI::ExistingFile);
   app.add_flag("--no-telemetry", o.no_telemetry, "do not publish telemetry over DDS");
   app.add_option("--report-json", o.report_json, "also write the report as JSON to this file");
+  app.add_option("--trace-csv", o.trace_csv,
+                 "write the run's trace (time, judged quantity, applied duties, state) as CSV; "
+                 "its period is the scenario's trace_period_s");
   app.add_option("--histogram-file", o.histogram_file,
                  "write the loop's wake-up latency histogram (1 us bins) in cyclictest's format");
   app.add_flag("--quiet", o.quiet, "no text report");

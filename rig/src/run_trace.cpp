@@ -1,7 +1,9 @@
 #include "hil/rig/run_trace.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <ostream>
 
 namespace hil::rig {
 
@@ -51,6 +53,35 @@ nlohmann::json RunTrace::to_json(const std::string& judged_name, const std::stri
           {"judged", {{"name", judged_name}, {"unit", judged_unit}, {"values", judged}}},
           {"duty", {{"names", names(duty_names, duty_count_)}, {"values", duty}}},
           {"state", {{"names", names(state_names, state_count_)}, {"values", state}}}};
+}
+
+void write_trace_csv(const nlohmann::json& trace, std::ostream& out) {
+  const auto& judged = trace.at("judged");
+  const auto& duty = trace.at("duty");
+  const auto& state = trace.at("state");
+  // A column name without spaces: "pendulum angle from upright" -> pendulum_angle_from_upright.
+  std::string judged_column =
+      judged.at("name").get<std::string>() + "_" + judged.at("unit").get<std::string>();
+  std::replace_if(
+      judged_column.begin(), judged_column.end(),
+      [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) == 0; }, '_');
+  out << "time_s," << judged_column;
+  for (const auto& n : duty.at("names")) out << "," << n.get<std::string>() << "_duty";
+  for (const auto& n : state.at("names")) out << "," << n.get<std::string>();
+  out << "\n";
+  const auto cell = [&out](const nlohmann::json& v) {
+    out << ",";
+    if (v.is_number()) out << v.get<double>();
+  };
+  const auto& t = trace.at("time_s");
+  out.precision(10);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    out << t[i].get<double>();
+    cell(judged.at("values")[i]);
+    for (const auto& column : duty.at("values")) cell(column[i]);
+    for (const auto& column : state.at("values")) cell(column[i]);
+    out << "\n";
+  }
 }
 
 }  // namespace hil::rig

@@ -53,6 +53,7 @@ constexpr std::array kEventKinds = {
     EventKindSpec{FaultKind::kDutyDelay, "delay_cycles",
                   Range::closed(1, FaultTimeline::kMaxDelayCycles - 1), true, "actuator"},
     EventKindSpec{FaultKind::kMotorDisconnected, "", {}, false, "actuator"},
+    EventKindSpec{FaultKind::kDutyPrbs, "amplitude_duty", Range::left_open(0, 1), true, "actuator"},
     EventKindSpec{FaultKind::kLinkDrop, "drop", Range::closed(1, 1e6), true, ""},
     EventKindSpec{FaultKind::kLinkDelay, "delay_ms", Range::left_open(0, 1000), true, ""},
     EventKindSpec{FaultKind::kLinkCorrupt, "every", Range::closed(1, 1e6), false, ""},
@@ -107,6 +108,7 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
   if (is_link_fault(spec.kind)) allowed.push_back("direction");
   if (spec.kind == FaultKind::kLinkDrop) allowed.push_back("of");
   if (spec.kind == FaultKind::kLinkDown) allowed.push_back("hang_up");
+  if (spec.kind == FaultKind::kDutyPrbs) allowed.push_back("hold_s");
   reject_unknown_keys(r, *table, e.key, allowed);
   const double end = duration_s > 0 ? duration_s : 1e6;
   e.at_s = *r.number(e.key + ".at_s", Range::closed(0, end), true);
@@ -145,6 +147,9 @@ ScenarioEvent read_event(const TomlReader& r, std::size_t index, double duration
   if (spec.kind == FaultKind::kLinkGarbage) e.count = static_cast<uint32_t>(*e.value);
   if (spec.kind == FaultKind::kDutyDelay) e.count = static_cast<uint32_t>(*e.value);
   if (spec.kind == FaultKind::kLinkDelay) e.delay_ms = *e.value;
+  if (spec.kind == FaultKind::kDutyPrbs) {
+    e.hold_s = r.number(e.key + ".hold_s", Range::left_open(0, 10)).value_or(0.01);
+  }
   e.description = r.string(e.key + ".description").value_or("");
   return e;
 }
@@ -226,6 +231,7 @@ void read_header(const TomlReader& r, Scenario& s) {
   s.duration_s = r.number("scenario.duration_s", Range::left_open(0, 1e6), true);
   s.plant_rate_hz = r.number("scenario.plant_rate_hz", Range::closed(10, 100000));
   s.initial_angle_deg = r.number("scenario.initial_angle_deg", Range::closed(-180, 180));
+  s.trace_period_s = r.number("scenario.trace_period_s", Range::left_open(0, 100));
   s.seed = static_cast<uint64_t>(r.integer("scenario.seed", Range::closed(0, 9.0e15)).value_or(1));
   s.dut_cmd = r.string("dut.cmd");
   s.link = r.string("dut.link");
@@ -247,9 +253,9 @@ Scenario load_scenario(const std::string& file) {
     if (key == "event" || key == "criterion") continue;
     r.fail(key, nullptr, "unknown section", "[scenario], [dut], [[event]], [[criterion]]");
   }
-  static constexpr std::array<std::string_view, 8> kScenarioKeys = {
-      "name",          "description",       "plant", "preset", "duration_s",
-      "plant_rate_hz", "initial_angle_deg", "seed"};
+  static constexpr std::array<std::string_view, 9> kScenarioKeys = {
+      "name",          "description",       "plant", "preset",        "duration_s",
+      "plant_rate_hz", "initial_angle_deg", "seed",  "trace_period_s"};
   static constexpr std::array<std::string_view, 4> kDutKeys = {"cmd", "link", "device",
                                                                "can_iface"};
   if (const auto* t = r.section("scenario"))
@@ -333,6 +339,9 @@ std::vector<FaultEvent> compile_events(const Scenario& s, const PlantPorts& port
     f.delay_ns = std::llround(e.delay_ms * 1e6);
     f.direction = e.direction;
     f.hang_up = e.hang_up;
+    if (e.kind == FaultKind::kDutyPrbs) {
+      f.count = static_cast<uint32_t>(std::max<int64_t>(1, std::llround(e.hold_s / plant_step_s)));
+    }
     const auto find = [&](const std::vector<std::string>& names, const char* what) {
       const auto it = std::find(names.begin(), names.end(), e.channel);
       if (it == names.end()) {

@@ -5,6 +5,11 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
+#include "hil/rt/config_error.hpp"
+#include "hil/rt/toml_config.hpp"
+
 namespace hil::rig {
 namespace {
 
@@ -27,11 +32,40 @@ std::string describe_event(const ScenarioEvent& e) {
   if (e.direction == LinkDirection::kToDut) s += " (to the DUT)";
   if (e.direction == LinkDirection::kFromDut) s += " (from the DUT)";
   if (e.hang_up) s += " (hang-up)";
+  if (e.kind == FaultKind::kDutyPrbs) s += fmt::format(", bits held {:g} s", e.hold_s);
   if (!e.description.empty()) s += " - " + e.description;
   return s;
 }
 
 }  // namespace
+
+uint32_t ScenarioRun::trace_every(uint64_t planned_steps) const {
+  if (!scenario_ || !scenario_->trace_period_s) return 1;
+  const double period_s = *scenario_->trace_period_s;
+  const double steps = period_s / plant_step_s_;
+  const auto every = std::llround(steps);
+  const auto fail = [&](const std::string& problem, const std::string& allowed) {
+    throw rt::ConfigError(rt::ConfigDiagnostic{.file = scenario_->file,
+                                               .key = "scenario.trace_period_s",
+                                               .value = rt::config::format_number(period_s),
+                                               .problem = problem,
+                                               .allowed = allowed,
+                                               .expected = "number",
+                                               .range = allowed});
+  };
+  if (every < 1 || std::abs(steps - static_cast<double>(every)) > 1e-6 * steps) {
+    fail(fmt::format("not a whole number of plant steps of {:g} s", plant_step_s_),
+         fmt::format("a multiple of {:g} s", plant_step_s_));
+  }
+  const uint64_t points = planned_steps / static_cast<uint64_t>(every);
+  if (points > RunTrace::kCapacity) {
+    fail(fmt::format("{} points over the run; the trace holds {}", points, RunTrace::kCapacity),
+         fmt::format(">= {:g} s (duration / {})",
+                     static_cast<double>(planned_steps) * plant_step_s_ / RunTrace::kCapacity,
+                     RunTrace::kCapacity));
+  }
+  return static_cast<uint32_t>(every);
+}
 
 ScenarioRun::ScenarioRun(std::optional<Scenario> scenario,
                          std::vector<CriterionSpec> default_criteria, const plant::Plant& plant,
@@ -62,7 +96,7 @@ ScenarioRun::ScenarioRun(std::optional<Scenario> scenario,
   for (const auto& e : compiled_) link_faults = link_faults || is_link_fault(e.kind);
   if (link_faults) faulty_ = std::make_unique<FaultyLink>(inner_, *timeline_);
   tracker_ = std::make_unique<CriteriaTracker>(criteria_, judged_scale_);
-  trace_ = std::make_unique<RunTrace>(planned_steps);
+  trace_ = std::make_unique<RunTrace>(planned_steps, trace_every(planned_steps));
 }
 
 ScenarioHooks ScenarioRun::hooks() noexcept {

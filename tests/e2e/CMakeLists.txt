@@ -57,6 +57,14 @@ set_tests_properties(Scenarios.LibraryPassesAgainstTheReferenceFirmware
                      Scenarios.MutantFirmwaresFailExactlyTheScenariosMeantToCatchThem
                      PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
 
+# Seed 001's identification experiment on the rig, identified and compared with the true
+# linearisation (issue 17; scripts/identify-seed001.sh).
+add_test(NAME Identification.Seed001ExperimentOnTheRigFindsTheTruePoles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_seed001_identification.sh
+                 $<TARGET_FILE_DIR:hil-rig> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts)
+set_tests_properties(Identification.Seed001ExperimentOnTheRigFindsTheTruePoles
+                     PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
 # hil-rig selftest against a loopback plug on a pty: echo, a corrupting plug, no plug, bad options.
 add_test(NAME Selftest.LoopbackPlugOnAPty
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_selftest.sh

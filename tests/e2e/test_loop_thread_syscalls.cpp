@@ -63,7 +63,15 @@ TEST(LoopThread, OnlyBoundedSyscallsAndNoFutexAfterStartUpWithEveryFeatureOn) {
   ASSERT_GT(tid, 0);
   ASSERT_GT(r["telemetry"]["published"].get<uint64_t>(), 0u) << "telemetry must be on";
   ASSERT_GT(r["dut_latency"]["actuator_frames"].get<uint64_t>(), 0u) << "the DUT must answer";
-  ASSERT_EQ(r["event_counts"]["fault_start"].get<uint64_t>(), 25u) << "every fault kind ran";
+  // Every [[event]] of the file started (one per fault kind; link_garbage twice).
+  const std::string events =
+      hil::test::read_file(HIL_SOURCE_DIR "/tests/e2e/data/every_fault_kind.toml");
+  uint64_t declared = 0;
+  for (auto at = events.find("[[event]]"); at != std::string::npos;
+       at = events.find("[[event]]", at + 1))
+    ++declared;
+  ASSERT_EQ(declared, 26u) << "every_fault_kind.toml: one event per fault kind";
+  ASSERT_EQ(r["event_counts"]["fault_start"].get<uint64_t>(), declared) << "every fault kind ran";
   ASSERT_GT(r["injected_link_faults"]["corrupted"].get<uint64_t>(), 0u);
 
   // strace -ff: one file per thread, named by TID.

@@ -80,3 +80,8 @@ add_test(NAME RunReport.HeadlessChromium
                  $<TARGET_FILE:write_example_report> ${CMAKE_BINARY_DIR}/test-artifacts)
 set_tests_properties(RunReport.JunitSchema PROPERTIES TIMEOUT 60)
 set_tests_properties(RunReport.HeadlessChromium PROPERTIES TIMEOUT 300)
+
+add_executable(test_run_trace test_run_trace.cpp)
+target_link_libraries(test_run_trace PRIVATE hil_rig_core hil_test_fakes GTest::gtest_main)
+hil_warnings(test_run_trace)
+gtest_discover_tests(test_run_trace DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

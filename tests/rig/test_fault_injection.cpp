@@ -2,6 +2,8 @@
 // docs/scenarios.md specifies: a sensor code, a duty, a frame, bit for bit, on a fake link.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <array>
 #include <cmath>
 #include <limits>
@@ -130,6 +132,51 @@ TEST(ActuatorFaults, ClampDeadZoneStuckInvertedDisconnected) {
   near(duty_run(inv, 6, duty_ramp), {-0.6, -0.4, 0.2, 0, 0.2, 0.4});
   FaultTimeline off(std::vector<FaultEvent>{event(FaultKind::kMotorDisconnected, 0, 2, 0)}, 1);
   near(duty_run(off, 3, duty_ramp), {0, 0, -0.2});
+}
+
+// The PRBS from its definition, written independently of prbs15_next: the bit sequence
+// b[n] = b[n-15] xor b[n-14] from the event's start state (the spec: (seed + 0x9E37 (i + 1)) &
+// 0x7FFF | 1 for the i-th event, oldest bit first), one new bit per hold.
+std::vector<int> prbs_bits(uint64_t seed, std::size_t event_index, std::size_t count) {
+  const auto state = static_cast<unsigned>(((seed + 0x9E37u * (event_index + 1)) & 0x7FFFu) | 1u);
+  std::vector<int> b;
+  for (int j = 14; j >= 0; --j) b.push_back(static_cast<int>((state >> j) & 1u));
+  std::vector<int> out;
+  for (std::size_t n = 0; n < count; ++n) {
+    b.push_back(b[b.size() - 15] ^ b[b.size() - 14]);
+    out.push_back(b.back());
+  }
+  return out;
+}
+
+TEST(ActuatorFaults, PrbsAddsAHeldMaximalLengthSequence) {
+  FaultEvent e = event(FaultKind::kDutyPrbs, 5, 5 + 3 * 40, 0.1);
+  e.count = 3;  // each bit held 3 plant steps
+  FaultTimeline t(std::vector<FaultEvent>{event(FaultKind::kDutyClamp, 0, 1, 1.0), e}, 42);
+  const auto got = duty_run(t, 5 + 3 * 40 + 4, duty_ramp);
+  const auto bits = prbs_bits(42, 1, 40);
+  for (int k = 0; k < static_cast<int>(got.size()); ++k) {
+    const bool on = k >= 5 && k < 5 + 3 * 40;
+    const double want =
+        std::clamp(duty_ramp(k), k < 1 ? -1.0 : -1e9, k < 1 ? 1.0 : 1e9) +
+        (on ? (bits[static_cast<std::size_t>((k - 5) / 3)] != 0 ? 0.1 : -0.1) : 0.0);
+    EXPECT_NEAR(got[static_cast<std::size_t>(k)], want, 1e-12) << "step " << k;
+  }
+  // Maximal length: the LFSR's period is 2^15 - 1 with one more 1 than 0s in a period.
+  uint16_t s = 1;
+  int ones = 0, period = 0;
+  do {
+    s = hil::rig::prbs15_next(s);
+    ones += s & 1u;
+    ++period;
+  } while (s != 1 && period < 70000);
+  EXPECT_EQ(period, 32767);
+  EXPECT_EQ(ones, 16384);
+  // Two runs with the same seed see the same excitation; another seed another.
+  FaultTimeline again(std::vector<FaultEvent>{event(FaultKind::kDutyClamp, 0, 1, 1.0), e}, 42);
+  EXPECT_EQ(duty_run(again, static_cast<int>(got.size()), duty_ramp), got);
+  FaultTimeline other(std::vector<FaultEvent>{event(FaultKind::kDutyClamp, 0, 1, 1.0), e}, 7);
+  EXPECT_NE(duty_run(other, static_cast<int>(got.size()), duty_ramp), got);
 }
 
 TEST(ActuatorFaults, ChannelSelectsOneActuatorAndMinusOneAll) {

@@ -30,6 +30,8 @@ enum class FaultKind : uint8_t {
   kDutyInverted,       // duty = -duty
   kDutyDelay,          // the duty of `cycles` plant steps ago
   kMotorDisconnected,  // duty 0 (the bridge output off: the motor brakes through its low side)
+  kDutyPrbs,  // duty + value * (+1 | -1): a maximal-length PRBS (15-bit LFSR x^15 + x^14 + 1),
+              // one bit held for `count` plant steps: the excitation of an identification run
   // Link faults: frames between the rig and the DUT (FaultyLink).
   kLinkDrop,       // in every block of `of` frames, the first `drop` are lost
   kLinkDelay,      // frames held for `delay_ns` (FIFO, order kept)
@@ -66,12 +68,19 @@ struct FaultEvent {
   int channel = -1;  // sensor, actuator, load or parameter; -1: every actuator channel
   bool has_value = false;
   double value = 0;
-  uint32_t count = 0;  // drop (of `of`), delay cycles, garbage bytes, corrupt every N
+  uint32_t count = 0;  // drop (of `of`), delay cycles, garbage bytes, corrupt every N, PRBS hold
   uint32_t of = 0;
   int64_t delay_ns = 0;
   LinkDirection direction = LinkDirection::kBoth;
   bool hang_up = false;  // link_down: the real link is cut too (FaultyLink's LinkCut)
 };
+
+// The PRBS of kDutyPrbs: a 15-bit Fibonacci LFSR with taps 15 and 14 (x^15 + x^14 + 1, period
+// 32767). Returns the new state; its lowest bit is the output bit (1: +amplitude, 0: -amplitude).
+constexpr uint16_t prbs15_next(uint16_t state) noexcept {
+  const auto bit = static_cast<uint16_t>(((state >> 14) ^ (state >> 13)) & 1u);
+  return static_cast<uint16_t>(((state << 1) | bit) & 0x7FFFu);
+}
 
 // A small deterministic generator (xoshiro128+-style splitmix64) for noise and garbage: the same
 // seed gives the same faults on every run and every host.
@@ -148,6 +157,8 @@ class FaultTimeline {
   std::array<double, kMaxEvents> captured_{};
   std::array<bool, kMaxEvents> captured_set_{};
   std::array<double, kMaxEvents> start_time_s_{};
+  // Per kDutyPrbs event: its LFSR (never 0), advanced at the start of each held bit.
+  std::array<uint16_t, kMaxEvents> prbs_{};
   // Duty history for kDutyDelay, per channel (a ring of kMaxDelayCycles steps).
   std::array<std::array<double, kMaxDelayCycles>, kMaxChannels> duty_history_{};
   uint64_t duty_history_pos_ = 0;

@@ -55,6 +55,7 @@ struct RigOptions {
   bool require_rt = false;
   rt::OverrunPolicy overrun_policy = rt::OverrunPolicy::kCatchUp;
   std::string report_json;
+  std::string trace_csv;       // the run's trace as CSV (for hil-model identify)
   std::string histogram_file;  // the loop's wake-up latency histogram in cyclictest's format
   bool quiet = false;
   double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)

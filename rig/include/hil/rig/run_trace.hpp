@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -43,5 +44,10 @@ class RunTrace {
   std::size_t size_ = 0, duty_count_ = 0, state_count_ = 0;
   uint32_t every_ = 1, countdown_ = 0;
 };
+
+// A report's "trace" (RunTrace::to_json) as CSV, the form hil-model identify reads: a header
+// "time_s,<judged>_<unit>,<duty names>,<state names>" (duty columns suffixed "_duty"), one row per
+// point, an empty cell for a non-finite value.
+void write_trace_csv(const nlohmann::json& trace, std::ostream& out);
 
 }  // namespace hil::rig

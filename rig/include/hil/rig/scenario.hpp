@@ -27,6 +27,7 @@ struct ScenarioEvent {
   double delay_ms = 0;
   LinkDirection direction = LinkDirection::kBoth;
   bool hang_up = false;     // link_down: the pty hung up too (PtyHangup)
+  double hold_s = 0.01;     // duty_prbs: how long each bit is held
   std::string description;  // for reports: "sensor_offset on pendulum_angle: +40 counts, 2-3 s"
 };
 
@@ -34,6 +35,9 @@ struct Scenario {
   std::string file, name, description;
   std::string plant = "rwp", preset;  // preset: a path (relative to the scenario file) or ""
   std::optional<double> initial_angle_deg, duration_s, plant_rate_hz;
+  // The trace (report, --trace-csv) every this many seconds exactly; unset: as many points as
+  // fit (RunTrace::kCapacity) over the run.
+  std::optional<double> trace_period_s;
   // The DUT: the same settings as hil-rig's options (the command line overrides them, so one
   // suite runs against hil-fw and against a board).
   std::optional<std::string> dut_cmd, link, device, can_iface;

@@ -49,6 +49,10 @@ class ScenarioRun {
   void add_to_report(nlohmann::json& report, const RigLoopResults& results) const;
 
  private:
+  // The trace's decimation for scenario.trace_period_s (1 without it); throws rt::ConfigError
+  // when the period is not a whole number of plant steps or the trace cannot hold the run.
+  uint32_t trace_every(uint64_t planned_steps) const;
+
   std::optional<Scenario> scenario_;
   std::vector<CriterionSpec> criteria_;
   std::vector<FaultEvent> compiled_;
