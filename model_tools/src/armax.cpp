@@ -23,15 +23,7 @@ Eigen::VectorXd hannan_rissanen(const IoData& data, const PolynomialOrders& o, s
           std::to_string(o.nk) + ")";
   const auto n0 = static_cast<Eigen::Index>(first_predicted_sample(high)) + o.nc;
   const Eigen::Index rows = data.y.size() - n0;
-  const auto d = static_cast<Eigen::Index>(o.parameter_count());
-  Eigen::MatrixXd Phi(rows, d);
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    const Eigen::Index t = n0 + r;
-    Eigen::Index k = 0;
-    for (int i = 1; i <= o.na; ++i) Phi(r, k++) = -data.y(t - i);
-    for (int j = 0; j < o.nb; ++j) Phi(r, k++) = data.u(t - o.nk - j);
-    for (int c = 1; c <= o.nc; ++c) Phi(r, k++) = noise(t - c);
-  }
+  const Eigen::MatrixXd Phi = regression_matrix(o, data, n0, &noise);
   PolynomialModel m;
   m.orders = o;
   least_squares(Phi, data.y.tail(rows), m, structure_name(o) + " start");
@@ -68,15 +60,10 @@ Linearisation linearise(const PolynomialModel& m, const IoData& data) {
   const auto& o = m.orders;
   const auto n0 = static_cast<Eigen::Index>(first_predicted_sample(o));
   const Eigen::Index rows = data.y.size() - n0;
-  const auto d = static_cast<Eigen::Index>(o.parameter_count());
   const Eigen::VectorXd e_all = prediction_errors(m, data);
-  Linearisation l{e_all.tail(rows), Eigen::MatrixXd::Zero(rows, d)};
+  // de/dtheta(t) = -phi(t) - sum c_k de/dtheta(t - k): the regressor filtered by 1/C.
+  Linearisation l{e_all.tail(rows), -regression_matrix(o, data, n0, &e_all)};
   for (Eigen::Index r = 0; r < rows; ++r) {
-    const Eigen::Index t = n0 + r;
-    Eigen::Index k = 0;
-    for (int i = 1; i <= o.na; ++i) l.J(r, k++) = data.y(t - i);
-    for (int j = 0; j < o.nb; ++j) l.J(r, k++) = -data.u(t - o.nk - j);
-    for (int c = 1; c <= o.nc; ++c) l.J(r, k++) = -e_all(t - c);
     for (int c = 1; c <= o.nc && r - c >= 0; ++c) {
       l.J.row(r) -= m.C[static_cast<std::size_t>(c)] * l.J.row(r - c);
     }
@@ -116,13 +103,7 @@ void fill_statistics(PolynomialModel& m, const IoData& data) {
   m.residual_count = static_cast<std::size_t>(l.J.rows());
   m.loss = l.e.squaredNorm() / rows;
   m.noise_variance = l.e.squaredNorm() / (rows - d);
-  const auto qr = l.J.colPivHouseholderQr();
-  const auto di = l.J.cols();
-  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(di, di).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd R_inv =
-      R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(di, di));
-  const Eigen::MatrixXd inv_perm = qr.colsPermutation() * R_inv;
-  m.covariance = m.noise_variance * inv_perm * inv_perm.transpose();
+  m.covariance = parameter_covariance(l.J.colPivHouseholderQr(), m.noise_variance);
 }
 
 }  // namespace

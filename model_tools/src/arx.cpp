@@ -22,12 +22,17 @@ void least_squares(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& target, Po
   m.residual_count = static_cast<std::size_t>(rows);
   m.loss = ssr / static_cast<double>(rows);
   m.noise_variance = ssr / static_cast<double>(rows - d);
-  // (Phi^T Phi)^-1 = P R^-1 R^-T P^T with Phi P = Q R.
+  m.covariance = parameter_covariance(qr, m.noise_variance);
+}
+
+Eigen::MatrixXd parameter_covariance(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr,
+                                     double noise_variance) {
+  const Eigen::Index d = qr.cols();
   const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(d, d).triangularView<Eigen::Upper>();
   const Eigen::MatrixXd R_inv =
       R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(d, d));
   const Eigen::MatrixXd inv_perm = qr.colsPermutation() * R_inv;
-  m.covariance = m.noise_variance * inv_perm * inv_perm.transpose();
+  return noise_variance * inv_perm * inv_perm.transpose();
 }
 
 PolynomialModel estimate_arx(const IoData& data, PolynomialOrders orders) {
@@ -42,13 +47,7 @@ PolynomialModel estimate_arx(const IoData& data, PolynomialOrders orders) {
     throw std::invalid_argument(what + ": " + std::to_string(data.y.size()) +
                                 " samples leave too few complete regressors");
   }
-  Eigen::MatrixXd Phi(rows, d);
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    const Eigen::Index t = n0 + r;
-    Eigen::Index k = 0;
-    for (int i = 1; i <= orders.na; ++i) Phi(r, k++) = -data.y(t - i);
-    for (int j = 0; j < orders.nb; ++j) Phi(r, k++) = data.u(t - orders.nk - j);
-  }
+  const Eigen::MatrixXd Phi = regression_matrix(orders, data, n0, nullptr);
   PolynomialModel m;
   m.orders = orders;
   m.sample_time_s = data.sample_time_s;

@@ -35,6 +35,20 @@ std::size_t first_predicted_sample(const PolynomialOrders& o) {
   return static_cast<std::size_t>(std::max(o.na, o.nk + o.nb - 1));
 }
 
+Eigen::MatrixXd regression_matrix(const PolynomialOrders& o, const IoData& data, Eigen::Index first,
+                                  const Eigen::VectorXd* noise) {
+  const Eigen::Index rows = data.y.size() - first;
+  Eigen::MatrixXd phi(rows, static_cast<Eigen::Index>(o.parameter_count()));
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const Eigen::Index t = first + r;
+    Eigen::Index k = 0;
+    for (int i = 1; i <= o.na; ++i) phi(r, k++) = -data.y(t - i);
+    for (int j = 0; j < o.nb; ++j) phi(r, k++) = data.u(t - o.nk - j);
+    for (int c = 1; c <= o.nc; ++c) phi(r, k++) = (*noise)(t - c);
+  }
+  return phi;
+}
+
 void set_polynomials(PolynomialModel& m) {
   const auto& o = m.orders;
   if (m.theta.size() != static_cast<Eigen::Index>(o.parameter_count())) {

@@ -3,6 +3,10 @@
 // Phi theta = y over the samples with a complete regressor, solved by a column-pivoting
 // Householder QR (never the normal equations, which square the condition number), with the
 // parameter covariance noise_variance * (Phi^T Phi)^-1 taken from R.
+#include <string>
+
+#include <Eigen/QR>
+
 #include "hil/model/io_data.hpp"
 #include "hil/model/polynomial_model.hpp"
 
@@ -18,5 +22,8 @@ PolynomialModel estimate_arx(const IoData& data, PolynomialOrders orders);
 // rank error.
 void least_squares(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& target, PolynomialModel& m,
                    const std::string& what);
+// noise_variance * (J^T J)^-1 from J's column-pivoting QR (J P = Q R): P R^-1 R^-T P^T.
+Eigen::MatrixXd parameter_covariance(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr,
+                                     double noise_variance);
 
 }  // namespace hil::model

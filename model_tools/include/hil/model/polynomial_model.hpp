@@ -44,6 +44,11 @@ struct PolynomialModel {
   double sample_time_s = 0.0;
 };
 
+// The rows phi(t) for t = first .. N-1 (the regressor above), with `noise` standing in for e in
+// the C columns (nullptr when nc = 0).
+Eigen::MatrixXd regression_matrix(const PolynomialOrders& o, const IoData& data, Eigen::Index first,
+                                  const Eigen::VectorXd* noise);
+
 // A, B, C from theta (and theta's size checked against the orders).
 void set_polynomials(PolynomialModel& m);
 // Standard deviations of A, B, C's entries (0 for the fixed leading 1 and the nk zeros).
