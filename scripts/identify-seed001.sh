@@ -5,8 +5,10 @@
 #   2. the tip position y = x + L sin(theta) (the paper's output) added to the trace;
 #   3. hil-model identify with the paper's choices: 1000 samples to estimate, the next 500 to
 #      validate, means removed; ARX221, ARMAX2211, ARMAX3311 (the paper's) and the ARX orders
-#      1..4 that AIC and FPE pick;
-#   4. the models against the emulator's true discrete linearisation (scripts/seed001_compare.py).
+#      1..4 that AIC picks; from the duty (the paper's input, the servo's command) and from the
+#      cart position x (the pendulum Gp alone) to y;
+#   4. the models against the emulator's true discrete linearisation (scripts/seed001_compare.py):
+#      DIR/duty-comparison.md and DIR/x_m-comparison.md, .json, -bode.svg.
 # With --trace FILE the run is skipped: FILE is a recording (from a real Bytronics rig too) with
 # the columns time_s, cart_position_reference_duty, x_m, theta_rad.
 set -euo pipefail
@@ -60,21 +62,33 @@ awk -F, -v l="$length_m" '
            $col["x_m"], $col["x_m"] + l * sin($col["theta_rad"])
   }' "$trace" >"$out/seed001.csv"
 identify() {
-  "$bin/hil-model" identify --data "$out/seed001.csv" --input duty --output y_tip_m \
+  local input=$1
+  shift
+  "$bin/hil-model" identify --data "$out/seed001.csv" --input "$input" --output y_tip_m \
     --time time_s --ts 0.01 --estimation 1000 --validation 500 --remove-mean "$@"
 }
-identify --na 2 --nb 2 --nk 1 --json >"$out/arx221.json"
-identify --model armax --na 2 --nb 2 --nc 1 --nk 1 --json >"$out/armax2211.json"
-identify --model armax --na 3 --nb 3 --nc 1 --nk 1 --json >"$out/armax3311.json"
-identify --na 1:4 --nb 1:4 --nk 1 | tee "$out/arx-sweep.txt"
-identify --na 1:4 --nb 1:4 --nk 1 --json >"$out/arx-sweep.json"
-best=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["best_by_aic"])' \
-  "$out/arx-sweep.json")
-na=${best:3:1} nb=${best:4:1}
-identify --na "$na" --nb "$nb" --nk 1 --json >"$out/best-aic.json"
-# The true model: the servo loop times the pendulum, 0.25 m per duty (the emulator's linearisation
-# is exactly this: TransferFunctionBytronics.ModelLinearisationIsServoTimesPendulum), ZOH at 10 ms.
+# The paper's input, the servo's command (the duty), and the pendulum's alone, the cart position.
+for input in duty x_m; do
+  identify $input --na 2 --nb 2 --nk 1 --json >"$out/$input-arx221.json"
+  identify $input --model armax --na 2 --nb 2 --nc 1 --nk 1 --json >"$out/$input-armax2211.json"
+  identify $input --model armax --na 3 --nb 3 --nc 1 --nk 1 --json >"$out/$input-armax3311.json"
+  identify $input --na 1:4 --nb 1:4 --nk 1 | tee "$out/$input-arx-sweep.txt"
+  identify $input --na 1:4 --nb 1:4 --nk 1 --json >"$out/$input-arx-sweep.json"
+  best=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["best_by_aic"])' \
+    "$out/$input-arx-sweep.json")
+  identify $input --na "${best:3:1}" --nb "${best:4:1}" --nk 1 --json >"$out/$input-best-aic.json"
+done
+# The true models, ZOH at 10 ms: the pendulum Gp(s) = 1/(1 - 0.0264 s^2) from x, and the servo
+# loop G(s) = 1/(0.00027 s^2 + 0.023 s + 1) times Gp, 0.25 m per duty, from the duty (the
+# emulator's linearisation is exactly this: TransferFunctionBytronics.ModelLinearisationIs...).
+"$bin/hil-model" c2d --num 1 --den "-0.0264,0,1" --ts 0.01 --json >"$out/x_m-true.json"
 "$bin/hil-model" c2d --num 0.25 --den "-7.128e-06,-0.0006072,-0.02613,0.023,1" --ts 0.01 --json \
-  >"$out/true.json"
-/usr/bin/python3 "$here/scripts/seed001_compare.py" "$out" "$out/true.json" "$out/arx221.json" \
-  "$out/armax2211.json" "$out/armax3311.json" "$out/best-aic.json"
+  >"$out/duty-true.json"
+compare() {
+  local input=$1 title=$2
+  /usr/bin/python3 "$here/scripts/seed001_compare.py" "$out" "$input-comparison" "$title" \
+    "$out/$input-true.json" "$out/$input-arx221.json" "$out/$input-armax2211.json" \
+    "$out/$input-armax3311.json" "$out/$input-best-aic.json"
+}
+compare duty "seed 001: duty to tip position, identified vs true (100 Hz)"
+compare x_m "seed 001: cart position to tip position (Gp), identified vs true (100 Hz)"

@@ -2,11 +2,12 @@
 """Seed 001's identified models against the emulator's true discrete linearisation.
 
 Reads the `hil-model identify --json` outputs given and the true model's `hil-model c2d --json`,
-prints (and writes to OUT/comparison.md, OUT/comparison.json) a table: %FIT on the validation data, the poles next to
-the true poles, the largest relative error of the frequency response over 0.1-10 Hz and of the
-step response over the first second; writes OUT/bode.dat and, with gnuplot, OUT/bode.svg.
+prints (and writes to OUT/NAME.md, OUT/NAME.json) a table: %FIT on the validation data, the poles next to
+the true poles (the error: for each true pole, its nearest identified one, relative), the largest relative error of the frequency response over 0.1-10 Hz and of the
+step response over the first second; writes OUT/NAME-bode.dat and, with gnuplot,
+OUT/NAME-bode.svg titled TITLE.
 
-Usage: seed001_compare.py OUT TRUE.json MODEL.json [MODEL.json ...]"""
+Usage: seed001_compare.py OUT NAME TITLE TRUE.json MODEL.json [MODEL.json ...]"""
 import json
 import os
 import shutil
@@ -49,7 +50,8 @@ def fmt_poles(poles):
 
 
 def main():
-    out_dir, true_path, model_paths = sys.argv[1], sys.argv[2], sys.argv[3:]
+    out_dir, name, title, true_path = sys.argv[1:5]
+    model_paths = sys.argv[5:]
     t = json.load(open(true_path))["tf"]
     true = poly_tf(t["num"], t["den"], t["sample_time_s"])
     true_poles = np.roots(true["den"])
@@ -66,8 +68,9 @@ def main():
             poles = np.roots(model["den"]) if len(model["den"]) > 1 else np.array([])
             g = freq(model, f_hz)
             y = step(model, 100)
-            pole_error = max(abs(p - nearest(p, true_poles)) / abs(nearest(p, true_poles))
-                             for p in poles) if len(poles) else float("nan")
+            # How well the model places the true poles: for each, its nearest identified pole.
+            pole_error = max(abs(q - nearest(q, poles)) / abs(q)
+                             for q in true_poles) if len(poles) else float("nan")
             rows.append({
                 "model": m["structure"],
                 "fit1": m["validation"]["fit_one_step_percent"],
@@ -83,7 +86,7 @@ def main():
             names.append(m["structure"])
     lines = [f"true discrete linearisation (ZOH at {true['ts']} s): poles {fmt_poles(true_poles)}",
              "",
-             "| model | FIT one-step (val) | FIT simulation (val) | nAIC | poles | nearest-pole error"
+             "| model | FIT one-step (val) | FIT simulation (val) | nAIC | poles | true-pole error"
              " | frequency response error 0.1-10 Hz | step response error, 1 s |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -93,23 +96,23 @@ def main():
                      f"{100 * r['freq_error']:.1f} % | {100 * r['step_error']:.1f} % |")
     text = "\n".join(lines) + "\n"
     print(text, end="")
-    with open(os.path.join(out_dir, "comparison.md"), "w") as f:
+    with open(os.path.join(out_dir, f"{name}.md"), "w") as f:
         f.write(text)
-    with open(os.path.join(out_dir, "comparison.json"), "w") as f:
+    with open(os.path.join(out_dir, f"{name}.json"), "w") as f:
         json.dump({"true_poles": [[p.real, p.imag] for p in true_poles], "models": rows}, f,
                   indent=2)
-    with open(os.path.join(out_dir, "bode.dat"), "w") as f:
+    with open(os.path.join(out_dir, f"{name}-bode.dat"), "w") as f:
         f.write("# f_hz " + " ".join(f"|G|_{n}" for n in names) + "\n")
         for row in np.array(bode).T:
             f.write(" ".join(f"{v:.6g}" for v in row) + "\n")
     if shutil.which("gnuplot"):
         plots = ", ".join(
-            f"'bode.dat' using 1:{i + 2} with lines lw {3 if i == 0 else 1.5} "
+            f"'{name}-bode.dat' using 1:{i + 2} with lines lw {3 if i == 0 else 1.5} "
             f"{'dt 2 ' if i else ''}title '{n}'" for i, n in enumerate(names))
         script = ("set terminal svg size 800,480 font 'DejaVu Sans,12' background '#ffffff'\n"
-                  "set output 'bode.svg'\nset logscale xy\nset grid\n"
-                  "set xlabel 'frequency, Hz'\nset ylabel '|G(e^{jωT})|, m per duty'\n"
-                  "set title 'seed 001: duty to tip position, identified vs true (100 Hz)'\n"
+                  f"set output '{name}-bode.svg'\nset logscale xy\nset grid\n"
+                  "set xlabel 'frequency, Hz'\nset ylabel '|G(e^{jωT})|'\n"
+                  f"set title '{title}'\n"
                   f"plot {plots}\n")
         subprocess.run(["gnuplot"], input=script, text=True, cwd=out_dir, check=True)
     for r in rows:

@@ -14,19 +14,22 @@ RunTrace::RunTrace(uint64_t planned_steps, uint32_t min_every) {
 
 void RunTrace::record(double t_s, double judged, const double* duty, std::size_t duty_count,
                       const double* state, std::size_t state_count) noexcept {
-  if (countdown_ > 0) {
-    --countdown_;
-    return;
-  }
-  countdown_ = every_ - 1;
   if (size_ >= kCapacity) return;
+  duty_count_ = std::min(duty_count, duty_sum_.size());
+  for (std::size_t c = 0; c < duty_count_; ++c) duty_sum_[c] += duty[c];
+  if (++summed_ < every_) return;
+  // The point at the end of its block: the state then, the duties' mean over the block (what
+  // the plant received over the period, wherever in it the DUT changed its duty).
   Point& p = (*points_)[size_++];
   p.t_s = t_s;
   p.judged = judged;
-  duty_count_ = std::min(duty_count, p.duty.size());
   state_count_ = std::min(state_count, p.state.size());
-  std::copy_n(duty, duty_count_, p.duty.begin());
+  for (std::size_t c = 0; c < duty_count_; ++c) {
+    p.duty[c] = duty_sum_[c] / static_cast<double>(summed_);
+    duty_sum_[c] = 0.0;
+  }
   std::copy_n(state, state_count_, p.state.begin());
+  summed_ = 0;
 }
 
 nlohmann::json RunTrace::to_json(const std::string& judged_name, const std::string& judged_unit,

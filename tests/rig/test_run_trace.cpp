@@ -18,10 +18,10 @@
 namespace {
 
 TEST(RunTrace, ItsCsvHasNamedColumnsWithUnitsAndEmptyCellsForNonFiniteValues) {
-  hil::rig::RunTrace trace(10, 2);  // every 2nd step
+  hil::rig::RunTrace trace(10, 2);  // a point every 2 steps
   for (int k = 0; k < 6; ++k) {
     const double duty[1] = {0.1 * k};
-    const double state[2] = {1.0 * k, k == 4 ? std::numeric_limits<double>::quiet_NaN() : -1.0};
+    const double state[2] = {1.0 * k, k == 5 ? std::numeric_limits<double>::quiet_NaN() : -1.0};
     trace.record(0.01 * (k + 1), 0.5 * k, duty, 1, state, 2);
   }
   const auto j = trace.to_json("pendulum angle from upright", "deg", 2.0, {"cart_reference"},
@@ -30,9 +30,9 @@ TEST(RunTrace, ItsCsvHasNamedColumnsWithUnitsAndEmptyCellsForNonFiniteValues) {
   hil::rig::write_trace_csv(j, csv);
   EXPECT_EQ(csv.str(),
             "time_s,pendulum_angle_from_upright_deg,cart_reference_duty,x_m,theta_rad\n"
-            "0.01,0,0,0,-1\n"
-            "0.03,2,0.2,2,-1\n"
-            "0.05,4,0.4,4,\n");
+            "0.02,1,0.05,1,-1\n"  // the state at the block's end, the duty's mean over it
+            "0.04,3,0.25,3,-1\n"
+            "0.06,5,0.45,5,\n");
 }
 
 hil::rig::Scenario traced_every(double period_s) {

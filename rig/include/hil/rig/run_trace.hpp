@@ -1,7 +1,8 @@
 #pragma once
-// The run's trace for the HTML report: the judged quantity, the duties the plant received and
-// the state, every `every`-th plant step, in storage fixed at setup (kCapacity points; the
-// decimation is chosen from the planned number of steps). RT-safe record().
+// The run's trace for the HTML report and --trace-csv: the judged quantity and the state at every
+// `every`-th plant step, and the duties the plant received averaged over those `every` steps, in
+// storage fixed at setup (kCapacity points; the decimation is chosen from the planned number of
+// steps, or given). RT-safe record().
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,7 +27,7 @@ class RunTrace {
   // planned_steps: the run's plant steps (0 = open-ended: the first kCapacity * every steps).
   explicit RunTrace(uint64_t planned_steps, uint32_t min_every = 1);
 
-  // RT-safe: keeps one point per `every` calls while there is room.
+  // RT-safe: keeps one point per `every` calls (at the last of them) while there is room.
   void record(double t_s, double judged, const double* duty, std::size_t duty_count,
               const double* state, std::size_t state_count) noexcept;
 
@@ -42,7 +43,8 @@ class RunTrace {
   std::unique_ptr<std::array<Point, kCapacity>> points_ =
       std::make_unique<std::array<Point, kCapacity>>();
   std::size_t size_ = 0, duty_count_ = 0, state_count_ = 0;
-  uint32_t every_ = 1, countdown_ = 0;
+  uint32_t every_ = 1, summed_ = 0;
+  std::array<double, monitor::kMaxActuators> duty_sum_{};
 };
 
 // A report's "trace" (RunTrace::to_json) as CSV, the form hil-model identify reads: a header
