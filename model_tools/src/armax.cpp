@@ -145,7 +145,7 @@ ArmaxResult estimate_armax(const IoData& data, PolynomialOrders orders,
     while (!accepted && mu <= 1e12) {
       step = lm_step(l, mu);
       next = with_theta(m, m.theta + step);
-      if (c_is_stable(next.C)) {
+      if (roots_inside_unit_circle(next.C)) {
         new_loss = loss_of(next, data);
         accepted = new_loss < loss;
       }

@@ -89,20 +89,25 @@ std::vector<IdentifiedModel> identify(const IoData& estimation, const IoData& va
   return out;
 }
 
+namespace {
+
+// The index of the model with the smallest criterion.
+std::size_t smallest(const std::vector<IdentifiedModel>& models,
+                     double InformationCriteria::*criterion) {
+  const auto it = std::min_element(models.begin(), models.end(), [&](const auto& a, const auto& b) {
+    return a.criteria.*criterion < b.criteria.*criterion;
+  });
+  return static_cast<std::size_t>(it - models.begin());
+}
+
+}  // namespace
+
 std::size_t best_by_aic(const std::vector<IdentifiedModel>& models) {
-  return static_cast<std::size_t>(std::min_element(models.begin(), models.end(),
-                                                   [](const auto& a, const auto& b) {
-                                                     return a.criteria.aic < b.criteria.aic;
-                                                   }) -
-                                  models.begin());
+  return smallest(models, &InformationCriteria::aic);
 }
 
 std::size_t best_by_fpe(const std::vector<IdentifiedModel>& models) {
-  return static_cast<std::size_t>(std::min_element(models.begin(), models.end(),
-                                                   [](const auto& a, const auto& b) {
-                                                     return a.criteria.fpe < b.criteria.fpe;
-                                                   }) -
-                                  models.begin());
+  return smallest(models, &InformationCriteria::fpe);
 }
 
 }  // namespace hil::model

@@ -73,10 +73,7 @@ json continuous_json(const TransferFunction& tf_in, double ts_s) {
 
 // Every pole of B/A strictly inside the unit circle.
 bool is_stable(const PolynomialModel& m) {
-  for (const auto& p : polynomial_roots(m.A)) {
-    if (std::abs(p) >= 1.0) return false;
-  }
-  return true;
+  return roots_inside_unit_circle(m.A);
 }
 
 json model_json(const IdentifiedModel& r) {

@@ -139,8 +139,8 @@ TransferFunction discrete_transfer_function(const PolynomialModel& m) {
   return minimal(tf, 1e-12);  // only the exact pairs at z = 0 of the padding
 }
 
-bool c_is_stable(const std::vector<double>& C) {
-  for (const auto& r : polynomial_roots(C)) {
+bool roots_inside_unit_circle(const std::vector<double>& polynomial) {
+  for (const auto& r : polynomial_roots(polynomial)) {
     if (std::abs(r) >= 1.0) return false;
   }
   return true;

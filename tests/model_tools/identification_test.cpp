@@ -179,7 +179,7 @@ TEST(Armax, ConvergesFromAPoorStartToTheSameMinimum) {
   EXPECT_NEAR(from_zero.report.final_loss, good.report.final_loss, 1e-6 * good.report.final_loss);
   for (Eigen::Index i = 0; i < 6; ++i)
     EXPECT_NEAR(from_zero.model.theta(i), good.model.theta(i), 1e-4);
-  EXPECT_TRUE(c_is_stable(from_zero.model.C));
+  EXPECT_TRUE(roots_inside_unit_circle(from_zero.model.C));
 }
 
 TEST(Armax, BeatsArxOnColouredNoiseAndItsResidualsAreWhite) {

@@ -64,7 +64,7 @@ Eigen::VectorXd simulate(const PolynomialModel& m, const IoData& data);
 
 // B(z)/A(z) in descending powers of z (common pole-zero pairs at z = 0 cancelled).
 TransferFunction discrete_transfer_function(const PolynomialModel& m);
-// All roots of C strictly inside the unit circle (true for ARX).
-bool c_is_stable(const std::vector<double>& C);
+// All roots of a polynomial (descending powers of z: A or C) strictly inside the unit circle.
+bool roots_inside_unit_circle(const std::vector<double>& polynomial);
 
 }  // namespace hil::model
