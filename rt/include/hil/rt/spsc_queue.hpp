@@ -58,7 +58,8 @@ class SpscQueue {
   std::size_t tail_cache_ = 0;  // producer's view of tail
   alignas(64) std::atomic<std::size_t> tail_{0};
   std::size_t head_cache_ = 0;  // consumer's view of head
-  alignas(64) std::atomic<uint64_t> drops_{0};
+  // size_t, not uint64_t: lock-free on a 32-bit microcontroller too (the firmware's UART rings).
+  alignas(64) std::atomic<std::size_t> drops_{0};
   std::array<T, Capacity> slots_{};
 };
 

@@ -24,6 +24,9 @@ struct CartPendulumControllerConfig {
   std::array<double, 4> gain_K{-4.4268, -0.367085, -0.75743, -0.112118};
   double velocity_filter_hz = 20.0;
   double max_output = 1.0;
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const CartPendulumControllerConfig&) const = default;
 };
 
 struct CartPendulumEstimate {
@@ -50,6 +53,9 @@ class CartPendulumController final : public SingleDutyController {
   const CartPendulumEstimate& estimate() const noexcept { return est_; }
   double tilt_rad() const noexcept override { return est_.theta_rad; }
   void reset() noexcept override;
+
+  // What it was built with (the MCU build generates its configuration from it).
+  const CartPendulumControllerConfig& config() const noexcept { return cfg_; }
 
  private:
   CartPendulumControllerConfig cfg_;

@@ -14,6 +14,9 @@ struct ComplementaryFilterConfig {
   // psi_dot = gyro_sign * gyro_y: the paper's psi is positive leaning towards -x, which is a
   // negative rotation about the sensor's y axis.
   double gyro_sign = -1.0;
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const ComplementaryFilterConfig&) const = default;
 };
 
 class ComplementaryFilter {

@@ -21,6 +21,9 @@ struct RobotBalanceControllerConfig {
   double battery_V_at_full = 10.0;      // divider calibration
   // Sensor ports read (the robot's port table: accel_x, accel_z, gyro_y, battery_voltage).
   std::size_t accel_x_port = 2, accel_z_port = 4, gyro_y_port = 6, battery_port = 8;
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const RobotBalanceControllerConfig&) const = default;
 };
 
 // One duty (both motors).
@@ -42,6 +45,9 @@ class RobotBalanceController final : public SingleDutyController {
   double tilt_rad() const noexcept override { return filter_.angle_rad(); }
   double voltage_command_V() const noexcept { return voltage_V_; }
   void reset() noexcept override;
+
+  // What it was built with (the MCU build generates its configuration from it).
+  const RobotBalanceControllerConfig& config() const noexcept { return cfg_; }
 
  private:
   RobotBalanceControllerConfig cfg_;

@@ -35,6 +35,9 @@ struct RobotLqrControllerConfig {
   double battery_V_at_full = 10.0;
   std::size_t left_wheel_port = 0, right_wheel_port = 1;
   std::size_t accel_x_port = 2, accel_z_port = 4, gyro_y_port = 6, battery_port = 8;
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const RobotLqrControllerConfig&) const = default;
 };
 
 class RobotLqrController final : public SingleDutyController {
@@ -53,6 +56,9 @@ class RobotLqrController final : public SingleDutyController {
   const std::array<double, 4>& state_estimate() const noexcept { return x_; }
   double tilt_rad() const noexcept override { return x_[1]; }  // psi
   double voltage_command_V() const noexcept { return voltage_V_; }
+
+  // What it was built with (the MCU build generates its configuration from it).
+  const RobotLqrControllerConfig& config() const noexcept { return cfg_; }
 
  private:
   RobotLqrControllerConfig cfg_;

@@ -26,6 +26,9 @@ struct RwpControllerConfig {
   // true: the wheel speed in the state is absolute (motor encoder speed / n + theta_dot), as the
   // paper's model assumes; false: the relative speed the motor encoder measures.
   bool wheel_speed_absolute = true;
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const RwpControllerConfig&) const = default;
 };
 
 struct RwpEstimate {
@@ -55,6 +58,9 @@ class RwpLqrController final : public SingleDutyController {
   const RwpEstimate& estimate() const noexcept { return est_; }
   double tilt_rad() const noexcept override { return est_.theta_rad; }
   void reset() noexcept override;
+
+  // What it was built with (the MCU build generates its configuration from it).
+  const RwpControllerConfig& config() const noexcept { return cfg_; }
 
  private:
   RwpControllerConfig cfg_;

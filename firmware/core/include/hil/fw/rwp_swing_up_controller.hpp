@@ -25,6 +25,9 @@ struct RwpSwingUpConfig {
   double pump_gain = 6.0;                         // duty per (energy missing / 2 M g d)
   double catch_angle_rad = 0.3490658503988659;    // 20 deg: the LQR takes over inside
   double release_angle_rad = 0.5235987755982988;  // 30 deg: and hands back outside
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const RwpSwingUpConfig&) const = default;
 };
 
 class RwpSwingUpController final : public SingleDutyController {
@@ -41,6 +44,9 @@ class RwpSwingUpController final : public SingleDutyController {
 
   bool balancing() const noexcept { return balancing_; }  // the LQR has the pendulum
   double energy_J() const noexcept { return energy_J_; }  // 0 upright at rest
+
+  // What it was built with (the MCU build generates its configuration from it).
+  const RwpSwingUpConfig& config() const noexcept { return cfg_; }
 
  private:
   RwpSwingUpConfig cfg_;

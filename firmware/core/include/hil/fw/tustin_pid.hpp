@@ -12,6 +12,9 @@ struct TustinPidConfig {
   double ki = 3600.0;
   double kd = 0.471;
   double sample_time_s = 0.01;
+
+  // The MCU build's generated configuration is checked against the registry's with it.
+  bool operator==(const TustinPidConfig&) const = default;
 };
 
 class TustinPid {
