@@ -49,7 +49,7 @@ ExternalProject_Add(hil_mcu_images
   BUILD_ALWAYS OFF
   INSTALL_COMMAND ""
   DEPENDS hil_mcu_config_headers
-  BUILD_BYPRODUCTS ${HIL_MCU_IMAGE_DIR}/rwp_lqr.elf)
+  BUILD_BYPRODUCTS ${HIL_MCU_IMAGE_DIR}/lm3s6965evb/rwp_lqr.elf)
 # Rebuild the images when a source of theirs changes (an external project does not track them).
 ExternalProject_Add_StepDependencies(hil_mcu_images build ${mcu_sources} ${mcu_headers})
 

@@ -16,54 +16,65 @@ set(HIL_MCU_OUTPUT_DIR "${CMAKE_BINARY_DIR}/images" CACHE PATH "where the .elf i
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 set(repo ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-set(cpu_flags -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
-add_compile_options(${cpu_flags} -ffunction-sections -fdata-sections -fno-exceptions
+add_compile_options(-ffunction-sections -fdata-sections -fno-exceptions
   $<$<COMPILE_LANGUAGE:CXX>:-fno-rtti> $<$<COMPILE_LANGUAGE:CXX>:-fno-threadsafe-statics>
   $<$<COMPILE_LANGUAGE:CXX>:-fno-use-cxa-atexit>
   -fstack-usage -fcallgraph-info=su
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-psabi -Werror)
-add_link_options(${cpu_flags} -nostartfiles --specs=nano.specs -Wl,--gc-sections
-  -Wl,--no-warn-rwx-segments)
-
-# The portable code, compiled for the target: the codec, the controllers, the protocol side.
+add_link_options(-nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,--no-warn-rwx-segments)
 file(GLOB core_sources ${repo}/firmware/core/src/*.cpp)
-add_library(mcu_portable STATIC
-  ${repo}/dut_link/codec/src/cobs.cpp ${repo}/dut_link/codec/src/frame_codec.cpp
-  ${repo}/dut_link/codec/src/frames.cpp ${core_sources})
-target_include_directories(mcu_portable PUBLIC ${repo}/dut_link/codec/include
-  ${repo}/firmware/core/include ${repo}/rt/include)
-# The board: start-up, SysTick, the UART driver.
-add_library(mcu_board STATIC board/startup.cpp board/systick.cpp board/cmsdk_uart.cpp)
-target_include_directories(mcu_board PUBLIC board)
-target_link_libraries(mcu_board PUBLIC mcu_portable)
 
-configure_file(board/mps2_an386.ld.in ${CMAKE_BINARY_DIR}/mps2_an386.ld @ONLY)
-
-function(add_image name config_name sensor_trigger)
-  add_executable(${name} app/main.cpp)
-  set_target_properties(${name} PROPERTIES SUFFIX ".elf"
-    RUNTIME_OUTPUT_DIRECTORY ${HIL_MCU_OUTPUT_DIR})
-  target_include_directories(${name} PRIVATE app ${HIL_MCU_CONFIG_DIR}/${config_name})
-  target_compile_definitions(${name} PRIVATE HIL_MCU_SENSOR_TRIGGER=${sensor_trigger})
+# One image: the firmware (app/main.cpp) with one image's generated configuration, for a board.
+function(add_image board name config_name sensor_trigger)
+  set(target ${board}_${name})
+  add_executable(${target} app/main.cpp)
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name} SUFFIX ".elf"
+    RUNTIME_OUTPUT_DIRECTORY ${HIL_MCU_OUTPUT_DIR}/${board})
+  target_include_directories(${target} PRIVATE app ${HIL_MCU_CONFIG_DIR}/${config_name})
+  target_compile_definitions(${target} PRIVATE HIL_MCU_SENSOR_TRIGGER=${sensor_trigger})
   # --whole-archive: startup.cpp's vector table is referenced by nobody but the hardware.
-  target_link_libraries(${name} PRIVATE -Wl,--whole-archive mcu_board -Wl,--no-whole-archive
-    mcu_portable m)
-  target_link_options(${name} PRIVATE -T${CMAKE_BINARY_DIR}/mps2_an386.ld
-    -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map)
-  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${CMAKE_BINARY_DIR}/mps2_an386.ld)
+  target_link_libraries(${target} PRIVATE -Wl,--whole-archive mcu_board_${board}
+    -Wl,--no-whole-archive mcu_portable_${board} m)
+  set(out ${HIL_MCU_OUTPUT_DIR}/${board}/${name})
+  target_link_options(${target} PRIVATE -L${CMAKE_BINARY_DIR}/${board}
+    -T${CMAKE_BINARY_DIR}/${board}/sections.ld -Wl,-Map=${out}.map)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS
+    ${CMAKE_BINARY_DIR}/${board}/sections.ld ${CMAKE_BINARY_DIR}/${board}/memory.ld)
   # Prints text/data/bss and the worst static stack; fails over the budget or if malloc linked.
-  add_custom_command(TARGET ${name} POST_BUILD
+  add_custom_command(TARGET ${target} POST_BUILD
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/image_budget.py
-      --elf $<TARGET_FILE:${name}> --map $<TARGET_FILE_DIR:${name}>/${name}.map
-      --callgraph-dir ${CMAKE_BINARY_DIR}/CMakeFiles/mcu_portable.dir
-        ${CMAKE_BINARY_DIR}/CMakeFiles/mcu_board.dir ${CMAKE_BINARY_DIR}/CMakeFiles/${name}.dir
-      --flash ${HIL_MCU_FLASH_BUDGET}
-      --ram ${HIL_MCU_RAM_BUDGET} --stack ${HIL_MCU_STACK_SIZE}
-      --report $<TARGET_FILE_DIR:${name}>/${name}.budget.txt
+      --elf ${out}.elf --map ${out}.map
+      --callgraph-dir ${CMAKE_BINARY_DIR}/CMakeFiles/mcu_portable_${board}.dir
+        ${CMAKE_BINARY_DIR}/CMakeFiles/mcu_board_${board}.dir
+        ${CMAKE_BINARY_DIR}/CMakeFiles/${target}.dir
+      --flash ${HIL_MCU_FLASH_BUDGET} --ram ${HIL_MCU_RAM_BUDGET} --stack ${HIL_MCU_STACK_SIZE}
+      --report ${out}.budget.txt
     VERBATIM)
 endfunction()
 
-foreach(image IN LISTS HIL_MCU_IMAGES)
-  add_image(${image} ${image} 0)
-  add_image(${image}_replay ${image} 1)
-endforeach()
+# One board: the portable code (codec, controllers, the protocol side) and the board's start-up,
+# SysTick and UART compiled with its CPU flags, and every image for it.
+function(add_board board)
+  set(cpu_flags ${ARGN})
+  add_library(mcu_portable_${board} STATIC
+    ${repo}/dut_link/codec/src/cobs.cpp ${repo}/dut_link/codec/src/frame_codec.cpp
+    ${repo}/dut_link/codec/src/frames.cpp ${core_sources})
+  target_include_directories(mcu_portable_${board} PUBLIC ${repo}/dut_link/codec/include
+    ${repo}/firmware/core/include ${repo}/rt/include)
+  add_library(mcu_board_${board} STATIC board/common/startup.cpp board/common/systick.cpp)
+  target_include_directories(mcu_board_${board} PUBLIC board/common board/${board})
+  target_link_libraries(mcu_board_${board} PUBLIC mcu_portable_${board})
+  foreach(lib mcu_portable_${board} mcu_board_${board})
+    target_compile_options(${lib} PUBLIC ${cpu_flags})
+    target_link_options(${lib} INTERFACE ${cpu_flags})
+  endforeach()
+  configure_file(board/${board}/memory.ld.in ${CMAKE_BINARY_DIR}/${board}/memory.ld @ONLY)
+  configure_file(board/common/sections.ld.in ${CMAKE_BINARY_DIR}/${board}/sections.ld @ONLY)
+  foreach(image IN LISTS HIL_MCU_IMAGES)
+    add_image(${board} ${image} ${image} 0)
+    add_image(${board} ${image}_sensor_trigger ${image} 1)
+  endforeach()
+endfunction()
+
+add_board(lm3s6965evb -mcpu=cortex-m3 -mthumb -mfloat-abi=soft)
+add_board(mps2_an386 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)

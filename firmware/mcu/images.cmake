@@ -1,7 +1,8 @@
 # The Cortex-M images: name, plant and reference controller. Read by the host build (which
 # generates each image's configuration header with hil-mcu-config) and by the cross build
-# (firmware/mcu/CMakeLists.txt). Each image also has a replay variant, <name>_replay, that runs
-# the controller on every sensor frame instead of on the control timer (tests/firmware replay).
+# (firmware/mcu/CMakeLists.txt), once per board. Each image also has a variant,
+# <name>_sensor_trigger, that runs the controller on every sensor frame instead of on the control
+# timer (the replay test, and a rig that paces the control loop itself).
 set(HIL_MCU_IMAGES rwp_lqr rwp_swing_up cart_state_feedback robot_lqr robot_paper)
 set(HIL_MCU_rwp_lqr plant rwp controller lqr)
 set(HIL_MCU_rwp_swing_up plant rwp controller swing_up)

@@ -18,6 +18,7 @@
 #include "hil/rig/junit_report.hpp"
 #include "hil/rig/scenario.hpp"
 #include "hil/rt/child_process.hpp"
+#include "hil/rt/cli_parse.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/config_error.hpp"
 #include "hil/rt/exit_codes.hpp"
@@ -62,6 +63,7 @@ std::vector<std::string> rig_argv(const SuiteOptions& o, const std::string& file
   pass("--can-iface", o.can_iface);
   pass("--dds-config", o.dds_config);
   if (o.cpu >= 0) pass("--cpu", std::to_string(o.cpu));
+  if (o.sensor_rate_hz > 0) pass("--sensor-rate-hz", fmt::format("{}", o.sensor_rate_hz));
   if (!o.telemetry) argv.emplace_back("--no-telemetry");
   return argv;
 }
@@ -206,6 +208,10 @@ CLI::App* add_suite_command(CLI::App& app, SuiteOptions& o) {
   cmd->add_flag("--telemetry", o.telemetry, "publish each run's telemetry over DDS");
   cmd->add_option("--cpu", o.cpu, "pin each run's loop thread to this CPU (-1 = no pinning)")
       ->check(CLI::Range(-1, 1023));
+  cmd->add_option("--sensor-rate-hz", o.sensor_rate_hz,
+                  "every run's sensor frame rate, Hz (0 = hil-rig's default; hil-mcu's emulated "
+                  "UART needs 200)")
+      ->check(hil::rt::finite_range(0, 1e6));
   return cmd;
 }
 

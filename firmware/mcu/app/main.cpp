@@ -1,17 +1,16 @@
 // The firmware of the Cortex-M image: the plant's reference controller (firmware/core) and the
-// DUT side of protocol v2 (FirmwareApp) on the MPS2 AN386 board's UART0, a text console on
-// UART1, and SysTick as the control timer. Which controller, and its configuration from the
+// DUT side of protocol v2 (FirmwareApp) on the board's link UART (board.hpp), a text console on
+// a second UART, and SysTick as the control timer. Which controller, and its configuration from the
 // plant's preset, come from the generated hil_mcu_image_config.hpp (hil-mcu-config, at build
 // time). No heap, no exceptions, no RTTI; every object is static.
 #include <array>
 #include <cmath>
 #include <cstdint>
 
-#include "cmsdk_uart.hpp"
+#include "board.hpp"
 #include "console_line.hpp"
 #include "hil/fw/firmware_app.hpp"
 #include "hil_mcu_image_config.hpp"
-#include "mps2_an386.hpp"
 #include "semihosting.hpp"
 #include "systick.hpp"
 
@@ -32,8 +31,8 @@ constexpr uint32_t kStartTimeoutMs = 30'000;
 constexpr uint32_t kRigGoneExitMs = 60'000;
 constexpr uint32_t kExitPeerMissing = 5;  // hil/rt/exit_codes.hpp
 
-board::CmsdkUart g_link;
-board::CmsdkUart g_console;
+board::Uart g_link;
+board::Uart g_console;
 image::Controller g_controller(image::kControllerConfig);
 
 class LinkSink final : public hil::fw::ByteSink {
@@ -67,6 +66,7 @@ void print_boot_line(uint32_t period_us) {
   hil::mcu::ConsoleLine line;
   line.text("hil-mcu: boot")
       .field("image", image::kImageName)
+      .field("board", board::kBoardName)
       .field("controller", g_controller.name())
       .field("plant_id", static_cast<uint32_t>(image::kPlantId))
       .field_hex("port_table_hash", image::kPortTableHash)
@@ -123,14 +123,13 @@ void timed(const hil::fw::FirmwareApp& app, ControlTiming& timing, Call&& call) 
 
 }  // namespace
 
-extern "C" void uart0_rx_handler() { g_link.on_rx_interrupt(); }
-extern "C" void uart0_tx_handler() { g_link.on_tx_interrupt(); }
-extern "C" void uart1_rx_handler() { g_console.on_rx_interrupt(); }
-extern "C" void uart1_tx_handler() { g_console.on_tx_interrupt(); }
+extern "C" void link_uart_handler() { g_link.on_interrupt(); }
+extern "C" void console_uart_handler() { g_console.on_interrupt(); }
 
 extern "C" int firmware_main() {
-  g_console.start(board::kUart1, board::kCpuClockHz, kConsoleBaud);
-  g_link.start(board::kUart0, board::kCpuClockHz, kLinkBaud);
+  board::start_clock();
+  g_console.start(board::kConsoleUart, board::kCpuClockHz, kConsoleBaud);
+  g_link.start(board::kLinkUart, board::kCpuClockHz, kLinkBaud);
   const double period_s = g_controller.control_period_s();
   const auto period_ms = static_cast<uint32_t>(std::lround(period_s * 1e3));
   print_boot_line(static_cast<uint32_t>(std::lround(period_s * 1e6)));
@@ -153,7 +152,7 @@ extern "C" int firmware_main() {
     const uint32_t now_ms = ticks * period_ms;
     std::array<uint8_t, 64> rx{};
     // Bounded: the ring holds at most kRingSize bytes more than were there at the start.
-    for (std::size_t i = 0; i < 2 * board::CmsdkUart::kRingSize / rx.size(); ++i) {
+    for (std::size_t i = 0; i < 2 * board::Uart::kRingSize / rx.size(); ++i) {
       const std::size_t n = g_link.read(rx);
       if (n == 0) break;
       timed(app, timing, [&] { app.on_bytes(std::span<const uint8_t>(rx.data(), n), now_ms); });

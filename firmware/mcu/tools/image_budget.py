@@ -19,7 +19,7 @@ ENTRIES = ["reset_handler"]
 # Interrupt priority levels, highest first: a handler can be preempted by one of a higher level,
 # so the worst case stacks the deepest handler of every level.
 INTERRUPT_LEVELS = [["systick_handler", "fault_handler"],
-                    ["uart0_rx_handler", "uart0_tx_handler", "uart1_rx_handler", "uart1_tx_handler"]]
+                    ["link_uart_handler", "console_uart_handler"]]
 
 
 def read_graph(dirs):

@@ -20,6 +20,9 @@ struct SuiteOptions {
   std::string dds_config;
   bool telemetry = false;  // DDS telemetry off by default: a suite's runs need no monitor
   int cpu = -1;
+  // > 0: every run's sensor frame rate (an emulated board's UART is slower than the wire); 0: the
+  // rig's default.
+  double sensor_rate_hz = 0;
 };
 
 CLI::App* add_suite_command(CLI::App& app, SuiteOptions& options);

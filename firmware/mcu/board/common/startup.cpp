@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "mps2_an386.hpp"
+#include "board.hpp"
 
 extern "C" {
 // From the linker script.
@@ -19,12 +19,10 @@ int firmware_main();
 void reset_handler();
 void fault_handler();
 void default_handler();
-// The handlers the application defines (main.cpp); the rest fall to default_handler.
+// The handlers the firmware defines (systick.cpp, main.cpp); the rest fall to default_handler.
 void systick_handler();
-void uart0_rx_handler();
-void uart0_tx_handler();
-void uart1_rx_handler() __attribute__((weak, alias("default_handler")));
-void uart1_tx_handler() __attribute__((weak, alias("default_handler")));
+void link_uart_handler();
+void console_uart_handler();
 }
 
 namespace {
@@ -37,24 +35,40 @@ struct VectorTable {
 };
 }  // namespace
 
+namespace {
+// The board's interrupt lines (board.hpp) routed to the UART handlers, the rest to the default.
+constexpr VectorTable make_vectors() {
+  namespace board = hil::mcu::board;
+  VectorTable v{&__stack_top,
+                {reset_handler, fault_handler /*NMI*/, fault_handler /*HardFault*/,
+                 fault_handler /*MemManage*/, fault_handler /*BusFault*/,
+                 fault_handler /*UsageFault*/, nullptr, nullptr, nullptr, nullptr,
+                 default_handler /*SVCall*/, default_handler /*DebugMon*/, nullptr,
+                 default_handler /*PendSV*/, systick_handler},
+                {}};
+  for (auto& h : v.irq) h = default_handler;
+  const auto route = [&v](const board::UartPort& port, Handler handler) {
+    v.irq[port.irq] = handler;
+    if (port.second_irq >= 0) v.irq[port.second_irq] = handler;
+  };
+  route(board::kLinkUart, link_uart_handler);
+  route(board::kConsoleUart, console_uart_handler);
+  return v;
+}
+}  // namespace
+
 // The hardware reads it at address 0 (the linker script keeps .vectors first).
-__attribute__((section(".vectors"), used)) const VectorTable g_vectors = {
-    &__stack_top,
-    {reset_handler, fault_handler /*NMI*/, fault_handler /*HardFault*/, fault_handler /*MemManage*/,
-     fault_handler /*BusFault*/, fault_handler /*UsageFault*/, nullptr, nullptr, nullptr, nullptr,
-     default_handler /*SVCall*/, default_handler /*DebugMon*/, nullptr,
-     default_handler /*PendSV*/, systick_handler},
-    {uart0_rx_handler, uart0_tx_handler, uart1_rx_handler, uart1_tx_handler},
-};
+__attribute__((section(".vectors"), used)) const VectorTable g_vectors = make_vectors();
 
 // What the stack is painted with: the high-water mark is the lowest word that changed.
 extern "C" const uint32_t hil_stack_paint = 0x5AC4C0DEu;
 
 extern "C" void reset_handler() {
-  using hil::mcu::board::reg;
+#if defined(__ARM_FP)
   // CP10 and CP11 (the FPU) full access before any floating-point instruction.
-  reg(hil::mcu::board::kScbCpacr) |= 0xFu << 20;
+  hil::mcu::board::reg(hil::mcu::board::kScbCpacr) |= 0xFu << 20;
   asm volatile("dsb\n isb" ::: "memory");
+#endif
   for (uint32_t *src = &__data_load, *dst = &__data_start; dst < &__data_end;) *dst++ = *src++;
   for (uint32_t* p = &__bss_start; p < &__bss_end; ++p) *p = 0;
   // Paint the stack below this function's own frame (256 bytes of margin).

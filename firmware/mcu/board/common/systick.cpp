@@ -1,6 +1,6 @@
 #include "systick.hpp"
 
-#include "mps2_an386.hpp"
+#include "cortex_m.hpp"
 
 namespace hil::mcu::board {
 namespace {

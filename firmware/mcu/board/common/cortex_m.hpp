@@ -1,24 +1,10 @@
 #pragma once
-// The MPS2 AN386 FPGA image (Cortex-M4F) as qemu-system-arm emulates it: the addresses and
-// interrupt numbers the firmware uses. Porting to another board replaces this file, the UART
-// driver and the linker script (docs/firmware.md "Porting the HAL").
+// Cortex-M system registers every board has (ARMv7-M Architecture Reference Manual, B3): SysTick,
+// the NVIC, CPACR; and the interrupt mask and sleep instructions.
 #include <cstdint>
 
 namespace hil::mcu::board {
 
-// SYSCLK of the AN386 image: fixed at 25 MHz (no PLL to set up); SysTick counts it.
-inline constexpr uint32_t kCpuClockHz = 25'000'000;
-// CMSDK APB UARTs (base address, RX and TX interrupt numbers): UART0 carries the rig's protocol
-// link, UART1 the text console. startup.cpp's vector table routes interrupts 0-3 to them.
-struct UartPort {
-  uintptr_t base;
-  int rx_irq, tx_irq;
-};
-inline constexpr UartPort kUart0{0x40004000, 0, 1};
-inline constexpr UartPort kUart1{0x40005000, 2, 3};
-inline constexpr int kIrqCount = 32;
-
-// Cortex-M system registers (ARMv7-M Architecture Reference Manual, B3).
 inline volatile uint32_t& reg(uintptr_t address) noexcept {
   return *reinterpret_cast<volatile uint32_t*>(address);  // NOLINT(performance-no-int-to-ptr)
 }
@@ -28,6 +14,14 @@ inline constexpr uintptr_t kSysTickVal = 0xE000E018;
 inline constexpr uintptr_t kNvicIser0 = 0xE000E100;
 inline constexpr uintptr_t kNvicIpr0 = 0xE000E400;  // 8-bit priority fields, one per IRQ
 inline constexpr uintptr_t kScbCpacr = 0xE000ED88;
+
+// A UART: its registers and the one NVIC line the firmware takes its interrupts on (a board whose
+// UART has separate RX and TX lines routes both to the same handler).
+struct UartPort {
+  uintptr_t base;
+  int irq;
+  int second_irq = -1;  // the TX line of a UART with two; -1: none
+};
 
 inline void enable_irq(int irq, uint8_t priority) noexcept {
   reinterpret_cast<volatile uint8_t*>(kNvicIpr0)[irq] = priority;  // NOLINT
