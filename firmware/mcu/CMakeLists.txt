@@ -55,7 +55,8 @@ endfunction()
 # One board: the portable code (codec, controllers, the protocol side) and the board's start-up,
 # SysTick and UART compiled with its CPU flags, and every image for it.
 function(add_board board)
-  set(cpu_flags ${ARGN})
+  cmake_parse_arguments(arg "" "" "CPU_FLAGS;IMAGES" ${ARGN})
+  set(cpu_flags ${arg_CPU_FLAGS})
   add_library(mcu_portable_${board} STATIC
     ${repo}/dut_link/codec/src/cobs.cpp ${repo}/dut_link/codec/src/frame_codec.cpp
     ${repo}/dut_link/codec/src/frames.cpp ${core_sources})
@@ -70,11 +71,15 @@ function(add_board board)
   endforeach()
   configure_file(board/${board}/memory.ld.in ${CMAKE_BINARY_DIR}/${board}/memory.ld @ONLY)
   configure_file(board/common/sections.ld.in ${CMAKE_BINARY_DIR}/${board}/sections.ld @ONLY)
-  foreach(image IN LISTS HIL_MCU_IMAGES)
+  foreach(image IN LISTS arg_IMAGES)
     add_image(${board} ${image} ${image} 0)
     add_image(${board} ${image}_sensor_trigger ${image} 1)
   endforeach()
 endfunction()
 
-add_board(lm3s6965evb -mcpu=cortex-m3 -mthumb -mfloat-abi=soft)
-add_board(mps2_an386 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
+# The rig's board: every image. The Cortex-M4F board: the RWP LQR image, the port's second target
+# (its CMSDK UART is too slow under qemu for the rig's default sensor rate; docs/firmware.md).
+add_board(lm3s6965evb CPU_FLAGS -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+  IMAGES ${HIL_MCU_IMAGES})
+add_board(mps2_an386 CPU_FLAGS -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+  IMAGES rwp_lqr)
