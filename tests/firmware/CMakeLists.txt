@@ -23,3 +23,32 @@ gtest_discover_tests(test_firmware DISCOVERY_TIMEOUT 30)
 add_executable(replay_dut replay_dut.cpp)
 target_link_libraries(replay_dut PRIVATE hil_link hil_plant_registry hil_rt)
 hil_warnings(replay_dut)
+
+# The Cortex-M images (firmware/mcu, issue 16): the replay of the core on both builds, the images
+# in the loop under qemu (real processes: hil-rig, hil-mcu, qemu-system-arm), and the budget
+# check failing over a budget. Serial: each closed-loop run is real time on a 2-core machine.
+add_test(NAME Mcu.ReplayGivesHilFwsActuatorsBitForBit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_mcu_replay.sh
+                 $<TARGET_FILE_DIR:hil-rig> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts)
+foreach(case rwp_lqr_5deg rwp_swing_up cart robot_paper_falls rwp_m4f link_faults rig_silent)
+  add_test(NAME Mcu.InTheLoop.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_mcu_in_the_loop.sh
+                   $<TARGET_FILE_DIR:hil-rig> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-artifacts
+                   ${case})
+  set_tests_properties(Mcu.InTheLoop.${case} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                       LABELS "process;qemu")
+endforeach()
+set_tests_properties(Mcu.ReplayGivesHilFwsActuatorsBitForBit PROPERTIES TIMEOUT 300
+                     RUN_SERIAL TRUE LABELS "process;qemu")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(budget_args --elf ${CMAKE_BINARY_DIR}/share/hil-rig/mcu/lm3s6965evb/rwp_lqr.elf
+  --map ${CMAKE_BINARY_DIR}/share/hil-rig/mcu/lm3s6965evb/rwp_lqr.map
+  --callgraph-dir ${CMAKE_BINARY_DIR}/firmware/mcu_build/CMakeFiles --ram 16384 --stack 4096)
+add_test(NAME Mcu.ImageBudgetPassesAtItsBudget
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/firmware/mcu/tools/image_budget.py
+                 ${budget_args} --flash 65536 --report ${CMAKE_CURRENT_BINARY_DIR}/budget-ok.txt)
+add_test(NAME Mcu.ImageBudgetFailsOverAFlashBudget
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/firmware/mcu/tools/image_budget.py
+                 ${budget_args} --flash 8192 --report ${CMAKE_CURRENT_BINARY_DIR}/budget-over.txt)
+set_tests_properties(Mcu.ImageBudgetFailsOverAFlashBudget PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ERROR: flash [0-9]+ bytes over the budget of 8192")

@@ -2,8 +2,9 @@
 // one sensor frame and then its answer, so that two builds of the controller core can be compared
 // on the same sensor frames (tests/firmware/check_mcu_replay.sh). The DUT must answer every sensor
 // frame (hil-fw --trigger sensor --sensor-frames-per-control 1, or a *_sensor_trigger image).
-//   replay_dut record PLANT INITIAL_ANGLE_DEG PERIODS OUT.csv DUT-COMMAND
-//       the plant emulator in lock step with the DUT (one control period per frame), recorded
+//   replay_dut record PLANT PRESET INITIAL_ANGLE_DEG PERIODS OUT.csv DUT-COMMAND
+//       the plant emulator (PRESET a plant TOML, or - for the plant's default) in lock step with
+//       the DUT (one control period per frame), recorded
 //   replay_dut replay FRAMES.csv OUT.csv DUT-COMMAND
 //       the recorded sensor frames sent again; the answers written in the same format
 // {tty} in DUT-COMMAND becomes the pty's path. The CSV has seq, the sensor codes and the duties
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <numbers>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -119,10 +121,11 @@ std::vector<Row> read_rows(const std::string& path) {
   return rows;
 }
 
-std::vector<Row> record(const std::string& plant_name, double angle_deg, int periods,
-                        const std::string& cmd) {
+std::vector<Row> record(const std::string& plant_name, const std::string& preset,
+                        double angle_deg, int periods, const std::string& cmd) {
   const auto& entry = hil::plant::find_plant(plant_name);
-  auto plant = entry.make(hil::plant::find_default_preset(entry));
+  auto plant = entry.make(preset == "-" ? hil::plant::find_default_preset(entry)
+                                        : std::filesystem::path(preset));
   const auto controller = entry.controllers.front().make(*plant, 0.0);
   std::vector<double> x0(plant->state().begin(), plant->state().end());
   x0[entry.initial_angle_state] = angle_deg * std::numbers::pi / 180.0;
@@ -159,8 +162,8 @@ std::vector<Row> replay(const std::string& frames, const std::string& cmd) {
 int main(int argc, char** argv) {
   const std::vector<std::string> a(argv + 1, argv + argc);
   try {
-    if (a.size() == 6 && a[0] == "record") {
-      write_rows(a[4], record(a[1], std::stod(a[2]), std::stoi(a[3]), a[5]));
+    if (a.size() == 7 && a[0] == "record") {
+      write_rows(a[5], record(a[1], a[2], std::stod(a[3]), std::stoi(a[4]), a[6]));
       return 0;
     }
     if (a.size() == 4 && a[0] == "replay") {
@@ -174,7 +177,7 @@ int main(int argc, char** argv) {
     std::cerr << "replay_dut: " << e.what() << "\n";
     return 6;
   }
-  std::cerr << "usage: replay_dut record PLANT INITIAL_ANGLE_DEG PERIODS OUT.csv DUT-COMMAND\n"
+  std::cerr << "usage: replay_dut record PLANT PRESET INITIAL_ANGLE_DEG PERIODS OUT.csv DUT-COMMAND\n"
                "       replay_dut replay FRAMES.csv OUT.csv DUT-COMMAND\n";
   return 2;
 }
