@@ -15,6 +15,8 @@ packages=(
   libxml2-utils chromium fonts-dejavu-core
   # the identification cross-check (tests/model_tools): an independent least squares
   python3-numpy
+  # the Cortex-M firmware images (firmware/mcu) and their emulated boards (tests/firmware)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 missing=()
 for p in "${packages[@]}"; do

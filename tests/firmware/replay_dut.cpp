@@ -12,11 +12,11 @@
 // usage, 5 the DUT did not answer within 10 s, 6 a rig-side error.
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -56,7 +56,12 @@ class PtyRig {
       hil::rt::sleep_until_ns(hil::rt::monotonic_ns() + 1'000'000);
     }
   }
-  ~PtyRig() { (void)dut_.stop(std::chrono::milliseconds(500)); }
+  // The DUT runs 1.2 s more before it is stopped: a firmware image prints its counters on its
+  // console once a second.
+  ~PtyRig() {
+    hil::rt::sleep_until_ns(hil::rt::monotonic_ns() + 1'200'000'000);
+    (void)dut_.stop(std::chrono::milliseconds(500));
+  }
   PtyRig(const PtyRig&) = delete;
   PtyRig& operator=(const PtyRig&) = delete;
 
@@ -121,8 +126,8 @@ std::vector<Row> read_rows(const std::string& path) {
   return rows;
 }
 
-std::vector<Row> record(const std::string& plant_name, const std::string& preset,
-                        double angle_deg, int periods, const std::string& cmd) {
+std::vector<Row> record(const std::string& plant_name, const std::string& preset, double angle_deg,
+                        int periods, const std::string& cmd) {
   const auto& entry = hil::plant::find_plant(plant_name);
   auto plant = entry.make(preset == "-" ? hil::plant::find_default_preset(entry)
                                         : std::filesystem::path(preset));
@@ -177,7 +182,8 @@ int main(int argc, char** argv) {
     std::cerr << "replay_dut: " << e.what() << "\n";
     return 6;
   }
-  std::cerr << "usage: replay_dut record PLANT PRESET INITIAL_ANGLE_DEG PERIODS OUT.csv DUT-COMMAND\n"
-               "       replay_dut replay FRAMES.csv OUT.csv DUT-COMMAND\n";
+  std::cerr
+      << "usage: replay_dut record PLANT PRESET INITIAL_ANGLE_DEG PERIODS OUT.csv DUT-COMMAND\n"
+         "       replay_dut replay FRAMES.csv OUT.csv DUT-COMMAND\n";
   return 2;
 }

@@ -123,8 +123,12 @@ void timed(const hil::fw::FirmwareApp& app, ControlTiming& timing, Call&& call) 
 
 }  // namespace
 
-extern "C" void link_uart_handler() { g_link.on_interrupt(); }
-extern "C" void console_uart_handler() { g_console.on_interrupt(); }
+extern "C" void link_uart_handler() {
+  g_link.on_interrupt();
+}
+extern "C" void console_uart_handler() {
+  g_console.on_interrupt();
+}
 
 extern "C" int firmware_main() {
   board::start_clock();

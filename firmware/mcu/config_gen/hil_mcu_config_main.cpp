@@ -197,14 +197,15 @@ std::string header_text(const Options& opt) {
     << "// images' headers into one program.\n"
     << "namespace hil::mcu::image {\n"
     << "constexpr const char* kImageName = \"" << opt.image << "\";\n"
-    << "constexpr auto kPlantId = static_cast<hil::link::PlantId>("
-    << static_cast<int>(entry.id) << ");\n"
+    << "constexpr auto kPlantId = static_cast<hil::link::PlantId>(" << static_cast<int>(entry.id)
+    << ");\n"
     << "constexpr uint32_t kPortTableHash = " << hash.data() << ";\n"
-    << "// 1: control on every sensor frame (the *_sensor_trigger images); 0: on the control timer.\n"
+    << "// 1: control on every sensor frame (the *_sensor_trigger images); 0: on the control "
+       "timer.\n"
     << "constexpr bool kSensorTrigger = HIL_MCU_SENSOR_TRIGGER != 0;\n"
     << "using Controller = hil::fw::" << src.type << ";\n"
-    << "constexpr hil::fw::" << src.config_type << " kControllerConfig = "
-    << src.initialiser << ";\n"
+    << "constexpr hil::fw::" << src.config_type << " kControllerConfig = " << src.initialiser
+    << ";\n"
     << "}  // namespace hil::mcu::image\n";
   return h.str();
 }

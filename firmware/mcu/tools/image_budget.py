@@ -100,7 +100,7 @@ def main():
     except RecursionError as e:
         stack, path = -1, ["recursion through " + str(e)]
     malloc = re.search(r"^\s*\.text\.(_?malloc|_malloc_r)\s", open(a.map).read(), re.M)
-    name = os.path.basename(a.elf)
+    name = os.path.join(os.path.basename(os.path.dirname(a.elf)), os.path.basename(a.elf))
     lines = [
         f"{name}: flash {text + data} of {a.flash} bytes (text {text}, data {data}); "
         f"RAM {data + bss + a.stack} of {a.ram} bytes (data {data}, bss {bss}, stack {a.stack})",

@@ -28,11 +28,17 @@ inline void enable_irq(int irq, uint8_t priority) noexcept {
   reg(kNvicIser0 + 4 * (irq / 32)) = 1u << (irq % 32);
 }
 
-inline void disable_interrupts() noexcept { asm volatile("cpsid i" ::: "memory"); }
-inline void enable_interrupts() noexcept { asm volatile("cpsie i" ::: "memory"); }
+inline void disable_interrupts() noexcept {
+  asm volatile("cpsid i" ::: "memory");
+}
+inline void enable_interrupts() noexcept {
+  asm volatile("cpsie i" ::: "memory");
+}
 // Sleeps until an interrupt is pending; called with interrupts disabled, so that one arriving
 // between the caller's last check and the sleep still wakes it (WFI wakes on a pending interrupt
 // even while PRIMASK masks it; it is taken at enable_interrupts()).
-inline void wait_for_interrupt() noexcept { asm volatile("dsb\n wfi" ::: "memory"); }
+inline void wait_for_interrupt() noexcept {
+  asm volatile("dsb\n wfi" ::: "memory");
+}
 
 }  // namespace hil::mcu::board

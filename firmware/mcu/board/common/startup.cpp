@@ -39,13 +39,13 @@ namespace {
 // The board's interrupt lines (board.hpp) routed to the UART handlers, the rest to the default.
 constexpr VectorTable make_vectors() {
   namespace board = hil::mcu::board;
-  VectorTable v{&__stack_top,
-                {reset_handler, fault_handler /*NMI*/, fault_handler /*HardFault*/,
-                 fault_handler /*MemManage*/, fault_handler /*BusFault*/,
-                 fault_handler /*UsageFault*/, nullptr, nullptr, nullptr, nullptr,
-                 default_handler /*SVCall*/, default_handler /*DebugMon*/, nullptr,
-                 default_handler /*PendSV*/, systick_handler},
-                {}};
+  VectorTable v{
+      &__stack_top,
+      {reset_handler, fault_handler /*NMI*/, fault_handler /*HardFault*/,
+       fault_handler /*MemManage*/, fault_handler /*BusFault*/, fault_handler /*UsageFault*/,
+       nullptr, nullptr, nullptr, nullptr, default_handler /*SVCall*/, default_handler /*DebugMon*/,
+       nullptr, default_handler /*PendSV*/, systick_handler},
+      {}};
   for (auto& h : v.irq) h = default_handler;
   const auto route = [&v](const board::UartPort& port, Handler handler) {
     v.irq[port.irq] = handler;
@@ -96,11 +96,23 @@ extern "C" void* _sbrk(ptrdiff_t) {
   errno = ENOMEM;
   return reinterpret_cast<void*>(-1);  // NOLINT(performance-no-int-to-ptr)
 }
-extern "C" void _exit(int) { fault_handler(); }
-extern "C" int _kill(int, int) { return -1; }
-extern "C" int _getpid() { return 1; }
-extern "C" void __cxa_pure_virtual() { fault_handler(); }
+extern "C" void _exit(int) {
+  fault_handler();
+}
+extern "C" int _kill(int, int) {
+  return -1;
+}
+extern "C" int _getpid() {
+  return 1;
+}
+extern "C" void __cxa_pure_virtual() {
+  fault_handler();
+}
 // Virtual destructors name the deleting destructor, which names operator delete; nothing is ever
 // deleted (every object is static), so these are never called.
-void operator delete(void*) noexcept { fault_handler(); }
-void operator delete(void*, std::size_t) noexcept { fault_handler(); }
+void operator delete(void*) noexcept {
+  fault_handler();
+}
+void operator delete(void*, std::size_t) noexcept {
+  fault_handler();
+}

@@ -32,14 +32,12 @@ class Pl011UartRegisters {
   void tx_write(uint8_t byte) noexcept { r(kDr) = byte; }
 
  private:
-  static constexpr uintptr_t kDr = 0x000, kRsr = 0x004, kFr = 0x018, kIbrd = 0x024,
-                             kFbrd = 0x028, kLcrh = 0x02C, kCtl = 0x030, kImsc = 0x038,
-                             kIcr = 0x044;
+  static constexpr uintptr_t kDr = 0x000, kRsr = 0x004, kFr = 0x018, kIbrd = 0x024, kFbrd = 0x028,
+                             kLcrh = 0x02C, kCtl = 0x030, kImsc = 0x038, kIcr = 0x044;
   static constexpr uint32_t kRsrOverrun = 1u << 3;
   static constexpr uint32_t kFrRxEmpty = 1u << 4, kFrTxFull = 1u << 5;
   static constexpr uint32_t kLcrhFifoEnable = 1u << 4, kLcrhWlen8 = 3u << 5;
-  static constexpr uint32_t kCtlEnable = 1u << 0, kCtlTxEnable = 1u << 8,
-                            kCtlRxEnable = 1u << 9;
+  static constexpr uint32_t kCtlEnable = 1u << 0, kCtlTxEnable = 1u << 8, kCtlRxEnable = 1u << 9;
   static constexpr uint32_t kIntRx = 1u << 4, kIntTx = 1u << 5, kIntRxTimeout = 1u << 6;
   volatile uint32_t& r(uintptr_t offset) noexcept { return reg(base_ + offset); }
   uintptr_t base_ = 0;

@@ -41,15 +41,15 @@ struct FirmwareAppConfig {
 };
 
 struct FirmwareCounters {
-  uint32_t actuator_frames = 0;   // sent (or offered to a full sink: see sink_full)
-  uint32_t heartbeats = 0;        // sent
-  uint32_t sink_full = 0;         // frames the sink refused (TX ring full)
-  uint32_t superseded = 0;        // sensor frames a newer one replaced before a control period
-  uint32_t stale_sensor = 0;      // times the sensor frames stopped (estimator restarted)
-  uint32_t rig_lost = 0;          // times the rig went silent for rig_timeout_ms
-  uint32_t rig_back = 0;          // times frames came again after that
-  uint32_t rig_restarts = 0;      // the rig's uptime went backwards
-  uint32_t looped_back = 0;       // heartbeats with the DUT role (a loopback or another DUT)
+  uint32_t actuator_frames = 0;  // sent (or offered to a full sink: see sink_full)
+  uint32_t heartbeats = 0;       // sent
+  uint32_t sink_full = 0;        // frames the sink refused (TX ring full)
+  uint32_t superseded = 0;       // sensor frames a newer one replaced before a control period
+  uint32_t stale_sensor = 0;     // times the sensor frames stopped (estimator restarted)
+  uint32_t rig_lost = 0;         // times the rig went silent for rig_timeout_ms
+  uint32_t rig_back = 0;         // times frames came again after that
+  uint32_t rig_restarts = 0;     // the rig's uptime went backwards
+  uint32_t looped_back = 0;      // heartbeats with the DUT role (a loopback or another DUT)
 };
 
 class FirmwareApp {
@@ -88,7 +88,7 @@ class FirmwareApp {
   uint32_t last_rig_frame_ms_ = 0;
   bool rig_present_ = false;  // a frame came within rig_timeout_ms
   bool ever_heard_rig_ = false;
-  bool unused_sensor_ = false;      // a sensor frame no output used yet
+  bool unused_sensor_ = false;  // a sensor frame no output used yet
   uint32_t periods_without_sensor_ = 0;
   bool have_rig_uptime_ = false;
   uint32_t rig_uptime_ms_ = 0;
