@@ -26,6 +26,12 @@ foreach(program hil-rig hil-fw hil-monitor hil-soak)
   endif()
 endforeach()
 
+# The Cortex-M images and their qemu launcher (firmware/CMakeLists.txt; docs/firmware.md): hil-mcu
+# finds them in <bindir>/../share/hil-rig/mcu/<board>.
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/firmware/mcu/hil-mcu DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_BINARY_DIR}/share/hil-rig/mcu/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hil-rig/mcu
+  FILES_MATCHING PATTERN "*.elf" PATTERN "*.budget.txt")
+
 # Shipped configurations: plant presets (hil-rig finds <bindir>/../share/hil-rig/plants) and DDS.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/plants/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hil-rig/plants
         FILES_MATCHING PATTERN "*.toml")

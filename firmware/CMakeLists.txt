@@ -54,8 +54,5 @@ ExternalProject_Add(hil_mcu_images
 ExternalProject_Add_StepDependencies(hil_mcu_images build ${mcu_sources} ${mcu_headers})
 
 # hil-mcu, the qemu launcher, beside the other programs (hil-rig puts its folder first on a DUT
-# command's PATH), and installed with the images.
+# command's PATH); cmake/HilInstall.cmake installs it with the images.
 configure_file(mcu/hil-mcu ${CMAKE_BINARY_DIR}/bin/hil-mcu COPYONLY)
-install(PROGRAMS mcu/hil-mcu DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${HIL_MCU_IMAGE_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hil-rig/mcu
-  FILES_MATCHING PATTERN "*.elf" PATTERN "*.budget.txt")

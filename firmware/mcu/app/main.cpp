@@ -112,6 +112,13 @@ void print_status(const char* what, uint32_t now_ms, const hil::fw::FirmwareApp&
   (void)g_console.write(line.finish());
 }
 
+// The last console line out before the emulation ends (bounded: the ring drains in a few ms).
+[[noreturn]] void exit_emulation(uint32_t code) {
+  for (uint32_t i = 0; i < 10'000'000 && !g_console.tx_empty(); ++i) {
+  }
+  board::semihosting_exit(code);
+}
+
 // One call into the app, timed when it produced an actuator frame.
 template <class Call>
 void timed(const hil::fw::FirmwareApp& app, ControlTiming& timing, Call&& call) {
@@ -174,12 +181,12 @@ extern "C" int firmware_main() {
     }
     if (!app.heard_rig() && now_ms > kStartTimeoutMs) {
       print_status("no_rig_within_start_timeout_exiting", now_ms, app, timing);
-      board::semihosting_exit(kExitPeerMissing);
+      exit_emulation(kExitPeerMissing);
     }
     if (!app.rig_present() && app.counters().rig_lost > 0 &&
         now_ms - rig_lost_ms > kRigGoneExitMs) {
       print_status("rig_gone_exiting", now_ms, app, timing);
-      board::semihosting_exit(kExitPeerMissing);
+      exit_emulation(kExitPeerMissing);
     }
     if (static_cast<int32_t>(now_ms - next_status_ms) >= 0) {
       print_status("status", now_ms, app, timing);

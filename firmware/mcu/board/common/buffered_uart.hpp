@@ -58,6 +58,7 @@ class BufferedUart {
     return true;
   }
   bool rx_pending() const noexcept { return rx_.size() > 0; }
+  bool tx_empty() const noexcept { return tx_.size() == 0; }
 
   // Bytes lost: the RX ring was full (the main loop fell behind), the hardware overran before
   // the handler read it, or a write found no room.
