@@ -21,7 +21,7 @@ gtest_discover_tests(test_firmware DISCOVERY_TIMEOUT 30)
 
 # The replay test of the controller core on both builds (hil-fw and the Cortex-M images).
 add_executable(replay_dut replay_dut.cpp)
-target_link_libraries(replay_dut PRIVATE hil_link hil_plant_registry hil_rt)
+target_link_libraries(replay_dut PRIVATE hil_rig_core hil_link hil_plant_registry hil_rt)
 hil_warnings(replay_dut)
 
 # The Cortex-M images (firmware/mcu, issue 16): the replay of the core on both builds, the images

@@ -10,7 +10,6 @@
 // {tty} in DUT-COMMAND becomes the pty's path. The CSV has seq, the sensor codes and the duties
 // (Q15, as on the wire): equal files are bit-for-bit equal actuator sequences. Exit 0 done, 2
 // usage, 5 the DUT did not answer within 10 s, 6 a rig-side error.
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,7 +26,7 @@
 #include "hil/link/framed_link.hpp"
 #include "hil/link/serial_port.hpp"
 #include "hil/plant/registry.hpp"
-#include "hil/rt/child_process.hpp"
+#include "hil/rig/dut_process.hpp"
 #include "hil/rt/clock.hpp"
 
 namespace {
@@ -44,11 +43,7 @@ class PtyRig {
  public:
   explicit PtyRig(const std::string& command_template)
       : link_(hil::link::SerialPort::create_pty_master(921600)) {
-    std::string cmd = command_template;
-    const std::string path = link_.port().path();
-    for (auto at = cmd.find("{tty}"); at != std::string::npos; at = cmd.find("{tty}"))
-      cmd.replace(at, 5, path);
-    dut_ = hil::rt::ChildProcess(hil::rt::ChildSpec::shell(cmd));
+    dut_.start(command_template, link_.port().path());  // as the rig starts its DUT
     // The DUT's first heartbeat: before it opened the tty, the bytes would be flushed.
     const int64_t deadline = hil::rt::monotonic_ns() + kAnswerTimeoutNs;
     while (link_.poll([](const hil::link::Frame&) {}) == 0) {
@@ -60,7 +55,7 @@ class PtyRig {
   // console once a second.
   ~PtyRig() {
     hil::rt::sleep_until_ns(hil::rt::monotonic_ns() + 1'200'000'000);
-    (void)dut_.stop(std::chrono::milliseconds(500));
+    (void)dut_.stop(500);
   }
   PtyRig(const PtyRig&) = delete;
   PtyRig& operator=(const PtyRig&) = delete;
@@ -94,7 +89,7 @@ class PtyRig {
 
  private:
   hil::link::FramedLink link_;
-  hil::rt::ChildProcess dut_;
+  hil::rig::DutProcess dut_;
 };
 
 void write_rows(const std::string& path, const std::vector<Row>& rows) {
