@@ -209,8 +209,8 @@ CLI::App* add_suite_command(CLI::App& app, SuiteOptions& o) {
   cmd->add_option("--cpu", o.cpu, "pin each run's loop thread to this CPU (-1 = no pinning)")
       ->check(CLI::Range(-1, 1023));
   cmd->add_option("--sensor-rate-hz", o.sensor_rate_hz,
-                  "every run's sensor frame rate, Hz (0 = hil-rig's default; hil-mcu's emulated "
-                  "UART needs 200)")
+                  "every run's sensor frame rate, Hz (0 = hil-rig's default; hil-mcu --board "
+                  "mps2-an386 needs 200 or less, its emulated UART is slow)")
       ->check(hil::rt::finite_range(0, 1e6));
   return cmd;
 }

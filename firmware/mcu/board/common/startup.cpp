@@ -33,9 +33,7 @@ struct VectorTable {
   Handler system[kSystemVectors - 1];
   Handler irq[hil::mcu::board::kIrqCount];
 };
-}  // namespace
 
-namespace {
 // The board's interrupt lines (board.hpp) routed to the UART handlers, the rest to the default.
 constexpr VectorTable make_vectors() {
   namespace board = hil::mcu::board;
