@@ -60,7 +60,7 @@ link::Heartbeat rig_heartbeat(uint32_t uptime_ms) {
   return h;
 }
 
-struct Fixture : ::testing::Test {
+struct FirmwareAppTest : ::testing::Test {
   RwpLqrController controller{RwpControllerConfig{}};
   CapturingSink sink;
   FirmwareAppConfig cfg = [] {
@@ -82,7 +82,7 @@ struct Fixture : ::testing::Test {
   }
 };
 
-TEST_F(Fixture, AnswersTheNewestSensorFrameOncePerControlPeriodWithTheControllersDuty) {
+TEST_F(FirmwareAppTest, AnswersTheNewestSensorFrameOncePerControlPeriodWithTheControllersDuty) {
   feed(wire(sensor(7, 100, 0)));
   feed(wire(sensor(8, 100, 0)));  // supersedes 7 before the tick
   app.on_control_tick(5);
@@ -97,7 +97,7 @@ TEST_F(Fixture, AnswersTheNewestSensorFrameOncePerControlPeriodWithTheController
   EXPECT_EQ(sink.actuators.size(), 2u);
 }
 
-TEST_F(Fixture, SendsTheHeartbeatEvery100msWithThePlantAndPortTable) {
+TEST_F(FirmwareAppTest, SendsTheHeartbeatEvery100msWithThePlantAndPortTable) {
   for (now_ms = 0; now_ms <= 1000; now_ms += 5) app.poll(now_ms);
   ASSERT_EQ(sink.heartbeats.size(), 11u);
   EXPECT_EQ(sink.heartbeats[3].role, link::Role::kDut);
@@ -107,7 +107,7 @@ TEST_F(Fixture, SendsTheHeartbeatEvery100msWithThePlantAndPortTable) {
   EXPECT_EQ(sink.heartbeats[3].port_table_hash, 0x51aafa14u);
 }
 
-TEST_F(Fixture, GarbageAndACrcErrorAreCountedAndTheNextFrameIsAnswered) {
+TEST_F(FirmwareAppTest, GarbageAndACrcErrorAreCountedAndTheNextFrameIsAnswered) {
   feed({0x00, 0x13, 0x37, 0xff, 0x42, 0x00, 0x00});  // garbage between delimiters
   std::vector<uint8_t> bad = wire(sensor(1, 100, 0));
   bad[5] ^= 0x10;  // inside the frame, never a delimiter
@@ -121,7 +121,7 @@ TEST_F(Fixture, GarbageAndACrcErrorAreCountedAndTheNextFrameIsAnswered) {
   EXPECT_EQ(sink.actuators[0].sensor_seq, 2u);
 }
 
-TEST_F(Fixture, StaleSensorFramesStopTheAnswersAndRestartTheEstimator) {
+TEST_F(FirmwareAppTest, StaleSensorFramesStopTheAnswersAndRestartTheEstimator) {
   period_with_frame(1);
   for (int i = 0; i < 20; ++i) {
     now_ms += 5;
@@ -135,7 +135,7 @@ TEST_F(Fixture, StaleSensorFramesStopTheAnswersAndRestartTheEstimator) {
   EXPECT_EQ(sink.actuators.back().sensor_seq, 2u);
 }
 
-TEST_F(Fixture, ASilentRigIsCountedOnceAndItsReturnToo) {
+TEST_F(FirmwareAppTest, ASilentRigIsCountedOnceAndItsReturnToo) {
   period_with_frame(1);
   for (int i = 0; i < 500; ++i) {  // 2.5 s without a frame
     now_ms += 5;
@@ -154,7 +154,7 @@ TEST_F(Fixture, ASilentRigIsCountedOnceAndItsReturnToo) {
   EXPECT_GT(sink.heartbeats.size(), 20u);  // the heartbeat went on while the rig was silent
 }
 
-TEST_F(Fixture, ARigRestartAndALoopbackAreCounted) {
+TEST_F(FirmwareAppTest, ARigRestartAndALoopbackAreCounted) {
   feed(wire(rig_heartbeat(5000)));
   feed(wire(rig_heartbeat(5100)));
   feed(wire(rig_heartbeat(40)));  // uptime went back: a new rig
@@ -165,7 +165,7 @@ TEST_F(Fixture, ARigRestartAndALoopbackAreCounted) {
   EXPECT_EQ(app.counters().looped_back, 1u);
 }
 
-TEST_F(Fixture, AFullTxRingIsCountedNotBlocked) {
+TEST_F(FirmwareAppTest, AFullTxRingIsCountedNotBlocked) {
   sink.full = true;
   period_with_frame(1);
   EXPECT_GE(app.counters().sink_full, 1u);
