@@ -5,6 +5,17 @@
 # See docs/deployment.md.
 include(GNUInstallDirs)
 
+# The units and example configurations carry the paths of the configured prefix (ExecStart=,
+# the config folder), so `cmake --install --prefix OTHER` would install programs under OTHER and
+# units pointing at the old prefix. Refused: configure with -DCMAKE_INSTALL_PREFIX=OTHER instead
+# (DESTDIR= for a staging root is fine: it keeps the paths).
+install(CODE "
+  if(NOT CMAKE_INSTALL_PREFIX STREQUAL \"${CMAKE_INSTALL_PREFIX}\")
+    message(FATAL_ERROR \"this build was configured for prefix ${CMAKE_INSTALL_PREFIX}; its units \"
+      \"and configurations name that prefix, so it cannot be installed to \${CMAKE_INSTALL_PREFIX}. \"
+      \"Configure with -DCMAKE_INSTALL_PREFIX=\${CMAKE_INSTALL_PREFIX} (or use DESTDIR= to stage).\")
+  endif()")
+
 set(HIL_BINDIR ${CMAKE_INSTALL_FULL_BINDIR})
 set(HIL_DATADIR ${CMAKE_INSTALL_FULL_DATADIR}/hil-rig)
 set(HIL_DOCDIR ${CMAKE_INSTALL_FULL_DATADIR}/doc/hil-rig)

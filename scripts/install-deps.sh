@@ -17,6 +17,8 @@ packages=(
   python3-numpy
   # the Cortex-M firmware images (firmware/mcu) and their emulated boards (tests/firmware)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+  # the systemd guest (tests/systemd_qemu): a Debian 12 root file system as an ext4 image
+  mmdebstrap e2fsprogs
 )
 missing=()
 for p in "${packages[@]}"; do

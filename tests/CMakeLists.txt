@@ -20,7 +20,8 @@ endif()
 # them); sanitizer builds leave them out.
 # On by default, so the README's test command (and CI) runs them; about 2.5 minutes, plus the
 # kernel packages' download the first time. -DHIL_QEMU_TESTS=OFF leaves them out.
-option(HIL_QEMU_TESTS "run the SocketCAN tests inside qemu guests" ON)
+option(HIL_QEMU_TESTS "run the SocketCAN and systemd tests inside qemu guests" ON)
 if(HIL_SANITIZE STREQUAL "" AND HIL_QEMU_TESTS)
   add_subdirectory(can_qemu)
+  add_subdirectory(systemd_qemu)
 endif()

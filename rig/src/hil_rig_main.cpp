@@ -68,9 +68,9 @@ int run(const hil::rig::RigOptions& opt, std::optional<hil::rig::Scenario> scena
   hil::rt::OutputFile histogram("--histogram-file", opt.histogram_file);
   hil::rt::OutputFile trace_csv("--trace-csv", opt.trace_csv);
   hil::rig::RigApp app(opt, stop, std::move(scenario));
-  if (const std::string refused = app.start(); !refused.empty()) {
-    spdlog::error("{}", refused);
-    return hil::rt::kExitRtRefused;
+  if (const auto refused = app.start()) {
+    spdlog::error("{}", refused->message);
+    return refused->exit_code;
   }
   const hil::rig::RunEnd end = app.wait();
   nlohmann::json report = app.stop(end);

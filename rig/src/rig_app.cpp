@@ -22,6 +22,7 @@
 #include "hil/rig/rig_report.hpp"
 #include "hil/rt/clock.hpp"
 #include "hil/rt/cyclictest_format.hpp"
+#include "hil/rt/exit_codes.hpp"
 #include "hil/rt/heap_reserve.hpp"
 
 namespace fs = std::filesystem;
@@ -176,14 +177,14 @@ void RigApp::configure_loop() {
   lc.thread.cpu = opt_.cpu;
   if (opt_.cpu_dma_latency_us >= 0)
     spdlog::info("rt: {}", dma_latency_.hold(opt_.cpu_dma_latency_us));
-  counted_ = std::make_unique<CycleCounterTask>(
-      wiring_->task(),
-      opt_.debug_stall_after_s < 0 ? -1 : static_cast<int64_t>(opt_.debug_stall_after_s * 1e9));
+  const auto to_ns = [](double s) { return s < 0 ? int64_t{-1} : static_cast<int64_t>(s * 1e9); };
+  counted_ = std::make_unique<CycleCounterTask>(wiring_->task(), to_ns(opt_.debug_stall_after_s),
+                                                to_ns(opt_.debug_stall_for_s));
   notifier_ = std::make_unique<SystemdNotifier>([c = counted_.get()] { return c->cycles(); });
   wiring_->make_loop(lc, *counted_);
 }
 
-std::string RigApp::start() {
+std::optional<RigApp::StartRefusal> RigApp::start() {
   pump_->set_fifo_priority(opt_.publisher_priority);
   const std::string pump_grant = pump_->start();
   if (opt_.publisher_priority > 0) {
@@ -205,7 +206,9 @@ std::string RigApp::start() {
       loop.stop();
       pump_->stop();
       stopped_ = true;
-      return "--require-rt: real-time configuration not fully granted (see above); refusing to run";
+      return StartRefusal{
+          rt::kExitRtRefused,
+          "--require-rt: real-time configuration not fully granted (see above); refusing to run"};
     }
     spdlog::warn(
         "real-time configuration not fully granted: timing figures of this run are not real-time");
@@ -224,15 +227,21 @@ std::string RigApp::start() {
     const std::string status = fmt::format("rig '{}' cycling at {:.0f} Hz, link {}", opt_.rig_name,
                                            loop_rate_hz_, link_path_);
     if (notifier_->notify_ready_when_cycling(std::chrono::seconds(5), status)) {
-      spdlog::info("systemd: READY=1 sent; watchdog ping every {} us",
-                   notifier_->watchdog_ping_period().count());
+      spdlog::info("systemd: READY=1 sent; watchdog checked every {} us (timeout {} us)",
+                   notifier_->watchdog_ping_period().count(),
+                   notifier_->watchdog_timeout().count());
     } else {
-      spdlog::error("systemd: the loop did not cycle within 5 s; READY=1 not sent");
+      // Exit rather than sit in "activating" until TimeoutStartSec=: systemd then restarts the
+      // unit (Restart=on-failure) and its start limit ends a rig that can never run.
+      stop(RunEnd::kInterrupted);
+      return StartRefusal{rt::kExitRuntimeError,
+                          "systemd: the loop did not cycle within 5 s of its start; READY=1 not "
+                          "sent, the rig exits"};
     }
   }
   // Again after start-up: the reserve must be free on top of what start-up took from it.
   reserve_heap(opt_.heap_reserve_mib, "after start-up: ");
-  return "";
+  return std::nullopt;
 }
 
 RunEnd RigApp::wait() {

@@ -100,10 +100,14 @@ void add_output_options(CLI::App& app, RigOptions& o) {
   app.add_option("--histogram-file", o.histogram_file,
                  "write the loop's wake-up latency histogram (1 us bins) in cyclictest's format");
   app.add_flag("--quiet", o.quiet, "no text report");
-  // Test hooks (hidden): the loop thread stalls S seconds after its first cycle, until shutdown,
-  // so that tests can check that the systemd watchdog pings stop; and a leak at a steady rate,
-  // so that tests can check that a soak fails on it. Never set these in a service.
+  // Test hooks (hidden): the loop thread stalls S seconds after its first cycle, for
+  // --debug-stall-for seconds or until shutdown, so that tests can check the systemd watchdog;
+  // and a leak at a steady rate, so that tests can check that a soak fails on it. Never set
+  // these in a service.
   app.add_option("--debug-stall-after", o.debug_stall_after_s)
+      ->group("")
+      ->check(finite_range(0.0, 1e7));
+  app.add_option("--debug-stall-for", o.debug_stall_for_s)
       ->group("")
       ->check(finite_range(0.0, 1e7));
   app.add_option("--debug-leak-kib-per-s", o.debug_leak_kib_per_s)

@@ -79,6 +79,7 @@ nlohmann::json run_one(const SuiteOptions& o, const Scenario& s, std::size_t ind
   rt::ChildSpec spec;
   spec.argv = rig_argv(o, s.file, report.string(), index);
   spec.output_path = log.string();
+  spec.keep_ambient_capabilities = true;  // it is the rig; it drops them for its DUT
   const int64_t t0 = rt::monotonic_ns();
   rt::ChildProcess child(spec);
   const auto limit = std::chrono::seconds(static_cast<int64_t>(s.duration_s.value_or(10) * 3 + 60));

@@ -6,6 +6,12 @@
 #include <cstdlib>
 
 namespace hil::rig {
+namespace {
+
+// Counter checks (and pings, while the loop cycles) per WATCHDOG_USEC; see the header.
+constexpr uint64_t kChecksPerTimeout = 10;
+
+}  // namespace
 
 SystemdNotifier::SystemdNotifier(std::function<uint64_t()> cycle_count)
     : cycle_count_(std::move(cycle_count)) {
@@ -14,7 +20,8 @@ SystemdNotifier::SystemdNotifier(std::function<uint64_t()> cycle_count)
   uint64_t usec = 0;
   // > 0 only when WATCHDOG_USEC is set (and WATCHDOG_PID, if set, names this process).
   if (enabled_ && sd_watchdog_enabled(0, &usec) > 0 && usec > 0) {
-    ping_period_ = std::chrono::microseconds(static_cast<int64_t>(usec / 2));
+    timeout_ = std::chrono::microseconds(static_cast<int64_t>(usec));
+    ping_period_ = std::chrono::microseconds(static_cast<int64_t>(usec / kChecksPerTimeout));
   }
 }
 
@@ -63,22 +70,34 @@ void SystemdNotifier::stop_watchdog() {
 
 void SystemdNotifier::watchdog_main() {
   // Ping only when the loop completed at least one cycle since the previous check: a hung loop
-  // thread then stops the pings, and systemd's WatchdogSec= kills and restarts the service.
+  // thread then stops the pings, and systemd's WatchdogSec= kills and restarts the service. A
+  // stall is logged once it lasts a quarter of the timeout (shorter hiccups are normal on a
+  // loaded host and cost nothing), and again with its length when the loop cycles again.
+  using Clock = std::chrono::steady_clock;
   uint64_t last = cycle_count_();
+  Clock::time_point last_advance = Clock::now();
   bool reported_stall = false;
   std::unique_lock<std::mutex> lock(mutex_);
   while (!wake_.wait_for(lock, ping_period_, [this] { return stop_; })) {
     const uint64_t now = cycle_count_();
+    const Clock::time_point at = Clock::now();
     if (now != last) {
       send("WATCHDOG=1");
       if (reported_stall) {
-        spdlog::warn("loop cycling again: watchdog pings resumed");
-        send("STATUS=loop cycling again");
+        const auto stalled_ms =
+            std::chrono::duration_cast<std::chrono::milliseconds>(at - last_advance).count();
+        spdlog::warn("loop cycling again after a stall of about {} ms (watchdog timeout {} ms)",
+                     stalled_ms, timeout_.count() / 1000);
+        send(fmt::format("STATUS=loop cycling again after a {} ms stall", stalled_ms));
       }
       reported_stall = false;
-    } else if (!reported_stall) {
-      spdlog::error("loop stalled (no cycle in {} us): withholding the systemd watchdog ping",
-                    ping_period_.count());
+      last_advance = at;
+    } else if (!reported_stall && at - last_advance >= timeout_ / 4) {
+      spdlog::error(
+          "loop stalled (no cycle for {} ms): withholding the systemd watchdog ping; systemd "
+          "restarts the rig if the stall reaches {} ms",
+          std::chrono::duration_cast<std::chrono::milliseconds>(at - last_advance).count(),
+          timeout_.count() / 1000);
       send("STATUS=loop stalled: watchdog pings withheld");
       reported_stall = true;
     }

@@ -1,16 +1,20 @@
 #include "hil/rt/child_process.hpp"
 
 #include <fcntl.h>
+#include <linux/capability.h>
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 #include <utility>
 
@@ -82,6 +86,42 @@ void configure(SpawnSetup& s, int output_fd, const std::string& working_dir) {
   if (!working_dir.empty()) posix_spawn_file_actions_addchdir_np(&s.actions, working_dir.c_str());
 }
 
+// The environment minus what systemd tells only the service's main process: a child that saw
+// NOTIFY_SOCKET could send READY or WATCHDOG for the service (NotifyAccess=all) or be confused
+// by a WATCHDOG_PID that is not its own.
+std::vector<char*> child_environment() {
+  std::vector<char*> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view entry(*e);
+    if (entry.starts_with("NOTIFY_SOCKET=") || entry.starts_with("WATCHDOG_PID=") ||
+        entry.starts_with("WATCHDOG_USEC=")) {
+      continue;
+    }
+    env.push_back(*e);
+  }
+  env.push_back(nullptr);
+  return env;
+}
+
+bool has_ambient_capabilities() {
+  for (int cap = 0; cap <= CAP_LAST_CAP; ++cap) {
+    if (::prctl(PR_CAP_AMBIENT, PR_CAP_AMBIENT_IS_SET, cap, 0, 0) == 1) return true;
+  }
+  return false;
+}
+
+// Capabilities belong to a thread, and posix_spawn's child starts as a copy of the calling one.
+// Clearing the ambient set of the caller would take it from every later child of that thread, so
+// a child without them is spawned from a short-lived thread that clears its own set first.
+int spawn_without_ambient_capabilities(const std::function<int()>& spawn) {
+  int rc = 0;
+  std::thread spawner([&] {
+    rc = ::prctl(PR_CAP_AMBIENT, PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0) == 0 ? spawn() : errno;
+  });
+  spawner.join();
+  return rc;
+}
+
 // Whether a process other than a zombie is in group `pgid`. Orphans that died stay zombies until
 // init reaps them, which in a container may be never; they must not hold stop() for its grace.
 bool live_member_in_group(pid_t pgid) {
@@ -124,14 +164,21 @@ ChildProcess::ChildProcess(const ChildSpec& spec) : command_(command_text(spec))
   std::vector<char*> args;
   for (const auto& a : spec.argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  std::vector<char*> env = child_environment();
   int rc = 0;
   {
     SpawnSetup setup;
     configure(setup, output_fd, spec.working_dir);
     // glibc reports a failed exec (or chdir) of the child as posix_spawn's result.
-    rc = spec.search_path
-             ? posix_spawnp(&pid_, args[0], &setup.actions, &setup.attr, args.data(), environ)
-             : posix_spawn(&pid_, args[0], &setup.actions, &setup.attr, args.data(), environ);
+    const auto spawn = [&] {
+      return spec.search_path ? posix_spawnp(&pid_, args[0], &setup.actions, &setup.attr,
+                                             args.data(), env.data())
+                              : posix_spawn(&pid_, args[0], &setup.actions, &setup.attr,
+                                            args.data(), env.data());
+    };
+    rc = !spec.keep_ambient_capabilities && has_ambient_capabilities()
+             ? spawn_without_ambient_capabilities(spawn)
+             : spawn();
   }
   if (output_fd >= 0) ::close(output_fd);
   if (rc != 0) {

@@ -51,11 +51,16 @@ std::string utc_now() {
   return buf;
 }
 
-// argv with stdout and stderr to `log`; signals unblocked (the parent blocks them).
-hil::rt::ChildProcess spawn(const std::vector<std::string>& argv, const fs::path& log) {
+// argv with stdout and stderr to `log`; signals unblocked (the parent blocks them). The rig keeps
+// the service's ambient capabilities (a --policy deadline drop-in gives it CAP_SYS_NICE); the
+// monitor needs none.
+enum class Capabilities { kNone, kKeepAmbient };
+hil::rt::ChildProcess spawn(const std::vector<std::string>& argv, const fs::path& log,
+                            Capabilities caps) {
   hil::rt::ChildSpec spec;
   spec.argv = argv;
   spec.output_path = log.string();
+  spec.keep_ambient_capabilities = caps == Capabilities::kKeepAmbient;
   return hil::rt::ChildProcess(spec);
 }
 
@@ -254,8 +259,8 @@ SoakRunResult run_soak(const SoakConfig& cfg, const SoakRunOptions& opt) {
   info["cpus"] = sysconf(_SC_NPROCESSORS_ONLN);
 
   SoakRunResult result;
-  hil::rt::ChildProcess mon_child = spawn(mon_argv, out / "monitor.txt");
-  hil::rt::ChildProcess rig_child = spawn(rig_argv, out / "rig.txt");
+  hil::rt::ChildProcess mon_child = spawn(mon_argv, out / "monitor.txt", Capabilities::kNone);
+  hil::rt::ChildProcess rig_child = spawn(rig_argv, out / "rig.txt", Capabilities::kKeepAmbient);
   const pid_t mon = mon_child.pid();
   const pid_t rig = rig_child.pid();
   const double start = now_s();

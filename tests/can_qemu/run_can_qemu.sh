@@ -47,50 +47,8 @@ mkdir -p "$work/debs"
 work="$(cd "$work" && pwd)"
 
 # --- kernels: resolve the current package names and take them with apt-get download ------------
-kernel_pkg() {  # generic -> linux-image-amd64's dependency, rt -> linux-image-rt-amd64's
-  local meta=linux-image-amd64
-  [ "$1" = rt ] && meta=linux-image-rt-amd64
-  apt-cache depends "$meta" 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}'
-}
-
-prepare_kernel() {  # $1 flavour -> sets kdir, kver, kimage
-  local flavour=$1 pkg deb
-  pkg="$(kernel_pkg "$flavour")"
-  if [ -z "$pkg" ]; then
-    apt-get update -qq || true
-    pkg="$(kernel_pkg "$flavour")"
-  fi
-  [ -n "$pkg" ] || die "cannot resolve the $flavour kernel package (apt-cache depends linux-image-${flavour/generic/}amd64)"
-  deb="$(ls "$work/debs/${pkg}_"*.deb 2>/dev/null | head -1 || true)"
-  if [ -z "$deb" ]; then
-    log "downloading $pkg"
-    (cd "$work/debs" && apt-get download "$pkg" >/dev/null 2>&1) || die "apt-get download $pkg failed"
-    deb="$(ls "$work/debs/${pkg}_"*.deb | head -1)"
-  fi
-  kdir="$work/kernel-$flavour"
-  if [ ! -f "$kdir/.extracted-$(basename "$deb")" ]; then
-    rm -rf "$kdir" && mkdir -p "$kdir"
-    dpkg-deb -x "$deb" "$kdir" || die "dpkg-deb -x $deb failed"
-    touch "$kdir/.extracted-$(basename "$deb")"
-  fi
-  kver="$(ls "$kdir/lib/modules" | head -1)"
-  [ -n "$kver" ] || die "no modules in $deb"
-  local vmlinuz="$kdir/boot/vmlinuz-$kver"
-  [ -f "$vmlinuz" ] || die "no $vmlinuz in $deb"
-  # The uncompressed ELF vmlinux boots through PVH and saves the in-emulator decompression.
-  kimage="$kdir/vmlinux-$kver"
-  if [ ! -s "$kimage" ]; then
-    local off
-    off="$(LC_ALL=C grep -obUaP '\xfd7zXZ\x00' "$vmlinuz" | head -1 | cut -d: -f1 || true)"
-    if [ -n "$off" ]; then
-      tail -c +"$((off + 1))" "$vmlinuz" | xz -dc --single-stream > "$kimage" 2>/dev/null || true
-    fi
-    if ! head -c 4 "$kimage" 2>/dev/null | grep -q ELF; then
-      log "no xz-compressed ELF in $vmlinuz: booting the bzImage"
-      cp "$vmlinuz" "$kimage"
-    fi
-  fi
-}
+# shellcheck source=../support/qemu_guest.sh
+. "$here/../support/qemu_guest.sh"
 
 # --- initramfs ---------------------------------------------------------------------------------
 copy_with_libs() {  # copies binaries and every library ldd names (and the loader) into $root
@@ -109,11 +67,8 @@ copy_with_libs() {  # copies binaries and every library ldd names (and the loade
 build_initramfs() {  # $1 flavour (uses kdir, kver) -> sets initrd
   local flavour=$1 root="$work/initramfs-$flavour"
   initrd="$work/initramfs-$flavour.cpio"
-  rm -rf "$root" && mkdir -p "$root"/{bin,sbin,etc,proc,sys,dev,tmp,share,lib,usr/bin,run}
-  cp /bin/busybox "$root/bin/busybox"
-  for a in $("$root/bin/busybox" --list); do
-    [ -e "$root/bin/$a" ] || ln -s busybox "$root/bin/$a"
-  done
+  rm -rf "$root" && mkdir -p "$root/share"
+  qemu_guest_install_busybox "$root"
   rm -f "$root/bin/ip"  # iproute2's ip sets CAN bitrates, busybox's cannot
   copy_with_libs "$root" "$(command -v ip)" "$(command -v candump)" "$(command -v cangen)" \
     "$(command -v cansend)" "$(command -v canplayer)" "$bin_dir/hil-rig" "$bin_dir/hil-fw"
@@ -121,25 +76,9 @@ build_initramfs() {  # $1 flavour (uses kdir, kver) -> sets initrd
   # hil-rig and hil-fw run from the shared folder; their libraries (ldd) are in the initramfs.
   rm -f "$root/usr/bin/hil-rig" "$root/usr/bin/hil-fw"
   # Kernel modules: the CAN stack, the SJA1000 / Kvaser PCI driver, 9p over virtio, and what
-  # they depend on (closure from the full tree's modules.dep).
-  local mods="$kdir/lib/modules/$kver"
-  [ -f "$mods/modules.dep" ] || depmod -b "$kdir" "$kver" || die "depmod on $kdir failed"
-  local want="can can-raw can-bcm can-gw can-dev vcan sja1000 kvaser_pci 9p 9pnet_virtio virtio_pci"
-  local m path list=()
-  for m in $want; do
-    path="$(modinfo -b "$kdir" -k "$kver" -n "$m" 2>/dev/null || true)"
-    if [ -z "$path" ] || [ "$path" = "(builtin)" ]; then continue; fi
-    list+=("${path#$kdir}")
-  done
-  local closure
-  closure="$( (for p in "${list[@]}"; do
-      rel="${p#/lib/modules/$kver/}"
-      echo "$rel"
-      grep "^$rel:" "$mods/modules.dep" | cut -d: -f2 | tr ' ' '\n'
-    done) | sort -u | grep . )"
-  for rel in $closure; do install -D -m 0644 "$mods/$rel" "$root/lib/modules/$kver/$rel"; done
-  cp "$mods"/modules.{order,builtin,builtin.modinfo} "$root/lib/modules/$kver/" 2>/dev/null || true
-  depmod -b "$root" "$kver" || die "depmod for the initramfs failed"
+  # they depend on.
+  qemu_guest_install_modules "$root" can can-raw can-bcm can-gw can-dev vcan sja1000 kvaser_pci \
+    9p 9pnet_virtio virtio_pci
   install -m 0755 "$here/guest_init.sh" "$root/init"
   (cd "$root" && find . | cpio -o -H newc --quiet > "$initrd") || die "cpio failed"
 }
@@ -201,7 +140,7 @@ fi
 # --- boot each kernel --------------------------------------------------------------------------
 overall=0
 for flavour in $kernels; do
-  prepare_kernel "$flavour"
+  qemu_guest_prepare_kernel "$flavour"
   build_initramfs "$flavour"
   out="$share/out-$flavour"
   mkdir -p "$out"

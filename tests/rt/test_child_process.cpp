@@ -1,13 +1,19 @@
-// hil::rt::ChildProcess: group stop, time-outs, exec failures, status decoding, fd hygiene.
+// hil::rt::ChildProcess: group stop, time-outs, exec failures, status decoding, fd hygiene, what
+// a child of a systemd service inherits (environment, ambient capabilities).
 #include "hil/rt/child_process.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <linux/capability.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -179,6 +185,59 @@ TEST(ChildProcess, MovedFromOwnsNothing) {
   EXPECT_TRUE(b.running());
   b = ChildProcess();  // stops the old child
   EXPECT_TRUE(gone_within(pid, 2s));
+}
+
+// systemd gives the service's main process NOTIFY_SOCKET and, with WatchdogSec=, WATCHDOG_PID and
+// WATCHDOG_USEC. A DUT command that inherited them could ping the watchdog for the rig.
+TEST(ChildProcess, ChildDoesNotGetTheServicesNotifyVariables) {
+  const std::string dir = make_temp_dir();
+  setenv("NOTIFY_SOCKET", "/run/systemd/notify", 1);
+  setenv("WATCHDOG_PID", std::to_string(getpid()).c_str(), 1);
+  setenv("WATCHDOG_USEC", "2000000", 1);
+  setenv("HIL_TEST_KEPT", "yes", 1);
+  ChildSpec spec = ChildSpec::shell("env");
+  spec.output_path = dir + "/env.txt";
+  ChildProcess child(spec);
+  EXPECT_EQ(child.wait(5s), 0);
+  for (const char* name : {"NOTIFY_SOCKET", "WATCHDOG_PID", "WATCHDOG_USEC", "HIL_TEST_KEPT"})
+    unsetenv(name);
+  const std::string env = read_file(dir + "/env.txt");
+  EXPECT_EQ(env.find("NOTIFY_SOCKET="), std::string::npos) << env;
+  EXPECT_EQ(env.find("WATCHDOG_PID="), std::string::npos) << env;
+  EXPECT_EQ(env.find("WATCHDOG_USEC="), std::string::npos) << env;
+  EXPECT_NE(env.find("HIL_TEST_KEPT=yes"), std::string::npos) << "the rest of the environment";
+}
+
+// The child's CapAmb line of /proc/self/status, as a number.
+uint64_t child_ambient_capabilities(bool keep, const std::string& dir) {
+  ChildSpec spec = ChildSpec::shell("sed -n 's/^CapAmb:\\t*//p' /proc/self/status");
+  spec.output_path = dir + "/cap.txt";
+  spec.keep_ambient_capabilities = keep;
+  ChildProcess child(spec);
+  EXPECT_EQ(child.wait(5s), 0);
+  return std::stoull(read_file(dir + "/cap.txt"), nullptr, 16);
+}
+
+// hil-rig@.service's AmbientCapabilities= (CAP_SYS_NICE, for a --policy deadline drop-in) must
+// not reach the DUT command. Raises CAP_SYS_NICE into this thread's ambient set, which needs it
+// in the permitted set: run as root (CI and the development VM are).
+TEST(ChildProcess, AmbientCapabilitiesAreDroppedUnlessKept) {
+  ASSERT_EQ(geteuid(), 0u) << "this test raises an ambient capability and needs root";
+  __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
+  __user_cap_data_struct data[2]{};
+  ASSERT_EQ(syscall(SYS_capget, &header, data), 0) << std::strerror(errno);
+  data[CAP_SYS_NICE / 32].inheritable |= 1u << (CAP_SYS_NICE % 32);
+  ASSERT_EQ(syscall(SYS_capset, &header, data), 0) << std::strerror(errno);
+  ASSERT_EQ(prctl(PR_CAP_AMBIENT, PR_CAP_AMBIENT_RAISE, CAP_SYS_NICE, 0, 0), 0)
+      << std::strerror(errno);
+  const std::string dir = make_temp_dir();
+  const uint64_t nice_bit = uint64_t{1} << CAP_SYS_NICE;
+  EXPECT_EQ(child_ambient_capabilities(false, dir), 0u);
+  EXPECT_EQ(child_ambient_capabilities(true, dir), nice_bit);
+  // Dropping them for one child took nothing from the parent's thread.
+  EXPECT_EQ(prctl(PR_CAP_AMBIENT, PR_CAP_AMBIENT_IS_SET, CAP_SYS_NICE, 0, 0), 1);
+  EXPECT_EQ(child_ambient_capabilities(true, dir), nice_bit);
+  prctl(PR_CAP_AMBIENT, PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0);
 }
 
 }  // namespace

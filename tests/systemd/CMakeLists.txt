@@ -3,12 +3,15 @@ find_program(SYSTEMD_ANALYZE systemd-analyze)
 if(SYSTEMD_ANALYZE)
   add_test(NAME systemd_units_verify
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh ${CMAKE_BINARY_DIR})
+  # systemd-analyze security's exposure, offline on the installed units (docs/deployment.md).
   add_test(NAME systemd_rig_security_exposure
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 3.0 hil-rig@test.service)
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 1.8 hil-rig@test.service)
   add_test(NAME systemd_monitor_security_exposure
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 3.0 hil-monitor@test.service)
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 1.0 hil-monitor@test.service)
+  add_test(NAME systemd_soak_security_exposure
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 1.8 hil-soak@test.service)
   set_tests_properties(systemd_units_verify systemd_rig_security_exposure systemd_monitor_security_exposure
-                       PROPERTIES TIMEOUT 120)
+                       systemd_soak_security_exposure PROPERTIES TIMEOUT 120)
 else()
   message(WARNING "systemd-analyze not found: unit tests skipped (apt-get install systemd)")
 endif()

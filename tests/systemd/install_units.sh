@@ -4,7 +4,9 @@
 set -euo pipefail
 build=$1
 root=$(mktemp -d /tmp/hil-units.XXXXXX)
-DESTDIR=$root cmake --install "$build" >/dev/null
+# One install at a time: cmake --install rewrites BUILD/install_manifest.txt, and ctest runs the
+# systemd tests side by side.
+DESTDIR=$root flock "$build/.install-units.lock" cmake --install "$build" >/dev/null
 # systemd-analyze --root resolves every unit inside the root: give it the host's own units
 # (sysinit.target, the journald namespace sockets, ...) next to ours.
 mkdir -p "$root/usr/lib/systemd"

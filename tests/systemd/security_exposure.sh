@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Prints systemd-analyze security for hil-rig@test.service (offline, on the installed unit) and
-# fails when the overall exposure is above the limit (default 3.0).
+# Prints systemd-analyze security for a unit (default hil-rig@test.service; offline, on the
+# installed unit) and fails when the overall exposure is above the limit (default 1.8).
 set -euo pipefail
 build=$1
-limit=${2:-3.0}
+limit=${2:-1.8}
 unit=${3:-hil-rig@test.service}
 prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
 root=$("$(dirname "$0")/install_units.sh" "$build")

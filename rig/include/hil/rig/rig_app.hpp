@@ -49,10 +49,15 @@ class RigApp {
   RigApp(const RigApp&) = delete;
   RigApp& operator=(const RigApp&) = delete;
 
-  // Starts the publisher thread, then the loop, then the DUT, then tells systemd. Returns "" or
-  // why the run must not go on (--require-rt and the real-time configuration was not granted; the
-  // threads are stopped again).
-  std::string start();
+  // Starts the publisher thread, then the loop, then the DUT, then tells systemd. Returns nothing,
+  // or why the run must not go on and its exit code (--require-rt and the real-time configuration
+  // was not granted; under systemd, the loop did not cycle within 5 s). Everything started is
+  // stopped again.
+  struct StartRefusal {
+    int exit_code;
+    std::string message;
+  };
+  std::optional<StartRefusal> start();
   // Until the loop finishes the run, a stop is requested (SIGINT/SIGTERM), or the run takes far
   // longer than it should.
   RunEnd wait();

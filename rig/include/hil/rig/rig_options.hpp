@@ -59,6 +59,7 @@ struct RigOptions {
   std::string histogram_file;  // the loop's wake-up latency histogram in cyclictest's format
   bool quiet = false;
   double debug_stall_after_s = -1;  // test hook for the systemd watchdog (hidden option)
+  double debug_stall_for_s = -1;    // its length; < 0: until shutdown (hidden option)
   double debug_leak_kib_per_s = 0;  // test hook for the soak's leak check (hidden option)
   int heap_reserve_mib = kDefaultHeapReserveMib;
 };

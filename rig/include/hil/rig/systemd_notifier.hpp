@@ -1,8 +1,13 @@
 #pragma once
 // Talks to systemd through libsystemd's sd_notify: READY=1 once the real-time loop cycles,
-// WATCHDOG=1 at half of WATCHDOG_USEC but only while the loop's cycle counter keeps advancing,
+// WATCHDOG=1 whenever the loop's cycle counter advanced (checked every WATCHDOG_USEC / 10),
 // STOPPING=1 on shutdown. Without NOTIFY_SOCKET (not started by systemd) every call is a no-op.
 // Nothing here runs on the loop thread: the watchdog has its own (non-RT) thread.
+//
+// Why a tenth: systemd kills the service when no ping arrived for WATCHDOG_USEC. The gap between
+// two pings is at most the loop's stall plus one check period, so a stall of up to 90 % of
+// WatchdogSec= is survived (1.8 s of the units' 2 s) and only a longer one is a restart. With the
+// check at half of WATCHDOG_USEC, one withheld ping already made a gap of a whole WatchdogSec=.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -23,8 +28,11 @@ class SystemdNotifier {
 
   // True when NOTIFY_SOCKET is set.
   bool enabled() const noexcept { return enabled_; }
-  // Half of WATCHDOG_USEC (the ping period), or zero when systemd asked for no watchdog.
+  // A tenth of WATCHDOG_USEC (how often the cycle counter is checked and, if it advanced, a
+  // ping sent), or zero when systemd asked for no watchdog.
   std::chrono::microseconds watchdog_ping_period() const noexcept { return ping_period_; }
+  // WATCHDOG_USEC, or zero.
+  std::chrono::microseconds watchdog_timeout() const noexcept { return timeout_; }
 
   // Waits up to `timeout` for the cycle count to advance, then sends READY=1 with STATUS=status
   // and starts the watchdog thread. Returns false (and sends nothing) if the loop never cycled.
@@ -41,6 +49,7 @@ class SystemdNotifier {
   std::function<uint64_t()> cycle_count_;
   bool enabled_ = false;
   std::chrono::microseconds ping_period_{0};
+  std::chrono::microseconds timeout_{0};
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;

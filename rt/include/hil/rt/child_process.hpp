@@ -5,7 +5,9 @@
 // The child runs in a process group of its own, so stop() reaches whatever it forked (a shell
 // that runs a compound command forks instead of exec'ing). It inherits only stdin/stdout/stderr
 // (never the rig's pty master, sockets or log files), an empty signal mask, default signal
-// dispositions and SCHED_OTHER.
+// dispositions and SCHED_OTHER. It does not inherit the service's conversation with systemd
+// (NOTIFY_SOCKET, WATCHDOG_PID, WATCHDOG_USEC: they belong to the service's main process) nor,
+// unless asked, its ambient capabilities (a DUT command or firmware needs none).
 #include <sys/types.h>
 
 #include <chrono>
@@ -23,6 +25,9 @@ struct ChildSpec {
   std::string output_path;
   // The child's working directory when set; a relative output_path is relative to it.
   std::string working_dir;
+  // Keep the ambient capabilities across the exec (hil-soak's rig, which may need them for
+  // SCHED_DEADLINE); by default the child starts with none.
+  bool keep_ambient_capabilities = false;
 
   // `/bin/sh -c command`.
   static ChildSpec shell(const std::string& command);
