@@ -118,11 +118,13 @@ fi
 # --- 5. The sandbox: writes outside ReadWritePaths=, devices outside DeviceAllow= --------------
 runuser -u hil -- sh -c 'echo control > /srv/hil-open/control' && control_write=ok || control_write=refused
 systemctl start hil-rig@badwrite.service 2>/dev/null
-if [ "$control_write" = ok ] && [ "$(prop hil-rig@badwrite ActiveState)" != active ] &&
+# A configuration error (exit 2) is not restarted (RestartPreventExitStatus=).
+if [ "$control_write" = ok ] && [ "$(prop hil-rig@badwrite ActiveState)" = failed ] &&
+  [ "$(prop hil-rig@badwrite ExecMainStatus)" = 2 ] && [ "$(prop hil-rig@badwrite NRestarts)" = 0 ] &&
   journal hil-rig@badwrite | grep -q "Read-only file system"; then
-  pass sandbox_write "user hil can write /srv/hil-open, the rig cannot: $(journal hil-rig@badwrite | grep -m1 'Read-only')"
+  pass sandbox_write "user hil can write /srv/hil-open, the rig cannot (exit 2, not restarted): $(journal hil-rig@badwrite | grep -m1 'Read-only')"
 else
-  fail sandbox_write "control write $control_write; state $(prop hil-rig@badwrite ActiveState); $(journal hil-rig@badwrite | tail -3)"
+  fail sandbox_write "control write $control_write; state $(prop hil-rig@badwrite ActiveState), exit $(prop hil-rig@badwrite ExecMainStatus), NRestarts $(prop hil-rig@badwrite NRestarts); $(journal hil-rig@badwrite | tail -3)"
 fi
 runuser -u hil -- sh -c 'exec 3< /dev/hil-test-rtc' && control_open=ok || control_open=refused
 systemctl start hil-rig@baddev.service 2>/dev/null
@@ -132,6 +134,7 @@ if [ "$control_open" = ok ] && [ "$(prop hil-rig@baddev ActiveState)" != active 
 else
   fail sandbox_device "control open $control_open; state $(prop hil-rig@baddev ActiveState); $(journal hil-rig@baddev | tail -3)"
 fi
+systemctl stop hil-rig@baddev.service 2>/dev/null
 systemctl reset-failed hil-rig@badwrite.service hil-rig@baddev.service 2>/dev/null
 
 # --- 6. Two rigs on two CPUs for a minute: no restart; the soak guard while they run -----------
@@ -155,6 +158,15 @@ if [ "$ra2" = "$ra" ] && [ "$rb2" = "$rb" ] && [ "$(prop hil-rig@a ActiveState)"
 else
   fail two_rigs "NRestarts a $ra -> $ra2, b $rb -> $rb2; stall reports: $(echo $stalls)"
 fi
+
+# --- measured, not judged: a rig whose loop shares a CPU with one that stalls 1.5 s and then
+# catches up (the restarts seen in an earlier guest run). c: 10 kHz plant, loop on CPU 1 like a.
+ra=$(prop hil-rig@a NRestarts)
+systemctl start hil-rig@c.service
+sleep 12
+say "MEASURE same_cpu_catch_up: a's NRestarts $ra -> $(prop hil-rig@a NRestarts) while c (same CPU) stalled 1.5 s and caught up; a logged: $(journal hil-rig@a --since=-13s | grep -E 'stall|cycling again' | tr '\n' ' ')"
+journal hil-rig@c | grep -E 'stall|cycling again|overrun|late' | head -5 > "$out/same-cpu-c.txt"
+systemctl stop hil-rig@c.service
 
 # --- 7. SIGTERM: STOPPING, the final report in the journal, a clean exit ------------------------
 systemctl stop hil-rig@b.service

@@ -90,6 +90,7 @@ confdir="$root$prefix/etc/hil-rig"
 # its loop on CPU 0. caps: a with the --policy deadline drop-in (CAP_SYS_NICE), its DUT recording
 # its capabilities. stall15 / stall3: the loop stalls 1.5 s / 3 s one second after it starts.
 # badwrite: a report outside ReadWritePaths=. baddev: a serial device outside DeviceAllow=.
+# c: a 10 kHz rig with its loop on a's CPU that stalls 1.5 s after 5 s (a measurement).
 rig_config() {  # $1 instance, $2 cpu, $3 DUT command prefix, then extra lines
   local name=$1 cpu=$2 pre=$3; shift 3
   {
@@ -109,6 +110,8 @@ rig_config b 0 ""
 rig_config caps 1 "grep ^Cap /proc/self/status > /var/lib/hil-rig/caps-dut-caps.txt;"
 rig_config stall15 1 "" 'debug-stall-after = 1.0' 'debug-stall-for = 1.5'
 rig_config stall3 1 "" 'debug-stall-after = 1.0' 'debug-stall-for = 3.0'
+rig_config c 1 "" 'debug-stall-after = 5.0' 'debug-stall-for = 1.5'
+sed -i 's|^plant-rate-hz = .*|plant-rate-hz = 10000.0|' "$confdir/c.toml"
 rig_config badwrite 1 ""
 sed -i 's|^report-json = .*|report-json = "/srv/hil-open/badwrite.json"|' "$confdir/badwrite.toml"
 rig_config baddev 1 "" 'link = "serial"' 'device = "/dev/hil-test-rtc"' 'baud = 921600'
