@@ -20,23 +20,24 @@ main_pid() { prop "$1" MainPID; }
 journal() { journalctl --namespace=hil --no-pager -o cat -u "$1" "${@:2}"; }
 
 # Waits up to $3 s until property $2 of unit $1 matches the regular expression $4.
+# (A deadline, not a count: systemctl itself takes a good part of a second on an emulated CPU.)
 wait_prop() {
-  local unit=$1 name=$2 limit=$3 want=$4 i
-  for ((i = 0; i < limit * 10; i++)); do
+  local unit=$1 name=$2 limit=$3 want=$4 end=$((SECONDS + $3))
+  while ((SECONDS < end)); do
     [[ "$(prop "$unit" "$name")" =~ $want ]] && return 0
     sleep 0.1
   done
-  return 1
+  [[ "$(prop "$unit" "$name")" =~ $want ]]
 }
 
 # Waits up to $2 s until the unit's journal contains the fixed string $3.
 wait_journal() {
-  local unit=$1 limit=$2 text=$3 i
-  for ((i = 0; i < limit; i++)); do
+  local unit=$1 text=$3 end=$((SECONDS + $2))
+  while ((SECONDS < end)); do
     journal "$unit" | grep -qF -- "$text" && return 0
     sleep 1
   done
-  return 1
+  journal "$unit" | grep -qF -- "$text"
 }
 
 # The decimal number of a hexadecimal Cap* line of /proc/PID/status.
@@ -142,11 +143,14 @@ systemctl start hil-rig@b.service || fail two_rigs "hil-rig@b did not start"
 ra=$(prop hil-rig@a NRestarts)
 rb=$(prop hil-rig@b NRestarts)
 systemctl start hil-soak@example.service 2>/dev/null
-if [ "$(prop hil-soak@example Result)" = exec-condition ] &&
-  [ "$(prop hil-soak@example ActiveState)" != active ]; then
-  pass soak_guard_blocks "hil-soak@example skipped (Result=exec-condition) while hil-rig@a/b run"
+# systemd logs the skip as "Skipped due to 'exec-condition'"; ExecStart= never ran (no main PID
+# was ever recorded) and no run folder was made.
+skip_line=$(journalctl --no-pager -o cat -u hil-soak@example.service | grep -m1 "exec-condition")
+if [ -n "$skip_line" ] && [ "$(prop hil-soak@example ExecMainStartTimestampMonotonic)" = 0 ] &&
+  [ "$(prop hil-soak@example ActiveState)" != active ] && [ ! -d /var/lib/hil-rig/soak/example ]; then
+  pass soak_guard_blocks "hil-soak@example not run while hil-rig@a/b run: '$skip_line' (Result=$(prop hil-soak@example Result))"
 else
-  fail soak_guard_blocks "Result=$(prop hil-soak@example Result) ActiveState=$(prop hil-soak@example ActiveState)"
+  fail soak_guard_blocks "Result=$(prop hil-soak@example Result) ActiveState=$(prop hil-soak@example ActiveState) ExecMainStart=$(prop hil-soak@example ExecMainStartTimestampMonotonic); $(journalctl --no-pager -o cat -u hil-soak@example.service | tail -4 | tr '\n' ' '); $(journal hil-soak@example | tail -3 | tr '\n' ' ')"
 fi
 sleep 60
 ra2=$(prop hil-rig@a NRestarts)
@@ -201,11 +205,21 @@ systemctl stop hil-rig@stall15.service
 # --- 10. A 3 s stall: killed by the watchdog and restarted, until the start limit ---------------
 t0=$(date +%s)
 systemctl start hil-rig@stall3.service
-if wait_prop hil-rig@stall3 Result 150 '^start-limit-hit$'; then
-  n=$(journalctl --no-pager -u hil-rig@stall3 | grep -c "Watchdog timeout")
-  pass stall_3s "$n watchdog kills, then start-limit-hit after $(($(date +%s) - t0)) s (NRestarts=$(prop hil-rig@stall3 NRestarts))"
+# After the 5th automatic restart systemd refuses the next start ("Start request repeated too
+# quickly") and the unit stays failed; its Result stays that of the last failure ('watchdog').
+limit_line=""
+end=$((SECONDS + 150))
+while ((SECONDS < end)); do
+  limit_line=$(journalctl --no-pager -o cat -u hil-rig@stall3.service | grep -m1 "repeated too quickly")
+  [ -n "$limit_line" ] && [ "$(prop hil-rig@stall3 ActiveState)" = failed ] && break
+  sleep 1
+done
+n=$(journalctl --no-pager -u hil-rig@stall3 | grep -c "Watchdog timeout")
+if [ -n "$limit_line" ] && [ "$(prop hil-rig@stall3 ActiveState)" = failed ] && [ "$n" -ge 5 ] &&
+  [ "$(prop hil-rig@stall3 NRestarts)" = 5 ]; then
+  pass stall_3s "$n watchdog kills, 5 restarts, then '$limit_line' after $(($(date +%s) - t0)) s (Result=$(prop hil-rig@stall3 Result))"
 else
-  fail stall_3s "Result=$(prop hil-rig@stall3 Result) NRestarts=$(prop hil-rig@stall3 NRestarts)"
+  fail stall_3s "state=$(prop hil-rig@stall3 ActiveState) Result=$(prop hil-rig@stall3 Result) NRestarts=$(prop hil-rig@stall3 NRestarts) watchdog kills $n; start limit: '${limit_line}'"
 fi
 
 # --- the record --------------------------------------------------------------------------------

@@ -160,7 +160,7 @@ qemu_guest_prepare_kernel generic
 initramfs="$work/initramfs"
 rm -rf "$initramfs" && mkdir -p "$initramfs"
 qemu_guest_install_busybox "$initramfs"
-qemu_guest_install_modules "$initramfs" virtio_pci virtio_blk ext4 9pnet_virtio 9p
+qemu_guest_install_modules "$initramfs" virtio_pci virtio_blk crc32c_generic ext4 9pnet_virtio 9p
 install -m 0755 "$here/guest_init.sh" "$initramfs/init"
 initrd="$work/initramfs.cpio"
 (cd "$initramfs" && find . | cpio -o -H newc --quiet > "$initrd") || die "cpio failed"
