@@ -10,8 +10,11 @@ if(SYSTEMD_ANALYZE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 1.0 hil-monitor@test.service)
   add_test(NAME systemd_soak_security_exposure
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.sh ${CMAKE_BINARY_DIR} 1.8 hil-soak@test.service)
+  # cmake --install --prefix other than the configured one is refused before anything is installed.
+  add_test(NAME systemd_install_prefix_guard
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_prefix_guard.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(systemd_units_verify systemd_rig_security_exposure systemd_monitor_security_exposure
-                       systemd_soak_security_exposure PROPERTIES TIMEOUT 120)
+                       systemd_soak_security_exposure systemd_install_prefix_guard PROPERTIES TIMEOUT 120)
 else()
   message(WARNING "systemd-analyze not found: unit tests skipped (apt-get install systemd)")
 endif()

@@ -11,4 +11,6 @@ DESTDIR=$root flock "$build/.install-units.lock" cmake --install "$build" >/dev/
 # (sysinit.target, the journald namespace sockets, ...) next to ours.
 mkdir -p "$root/usr/lib/systemd"
 cp -a /usr/lib/systemd/system "$root/usr/lib/systemd/"
+# ... and the shell hil-soak@'s ExecCondition= names (verify checks that it is executable).
+install -D -m 0755 "$(readlink -f /bin/sh)" "$root/bin/sh"
 echo "$root"
