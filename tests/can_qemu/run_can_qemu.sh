@@ -31,24 +31,15 @@ log() { echo "run_can_qemu.sh: $*"; }
 t_start=$(date +%s)
 
 # --- host packages -----------------------------------------------------------------------------
-need_pkgs=()
-for p in qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
-done
-if ((${#need_pkgs[@]})); then
-  [ "$(id -u)" -eq 0 ] || die "missing packages ${need_pkgs[*]} (run scripts/install-deps.sh as root)"
-  log "installing ${need_pkgs[*]}"
-  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_pkgs[@]}" \
-    || die "apt-get install ${need_pkgs[*]} failed"
-fi
+# shellcheck source=../support/qemu_guest.sh
+. "$here/../support/qemu_guest.sh"
+qemu_guest_need_packages qemu-system-x86 busybox-static can-utils iproute2 python3-can kmod xz-utils cpio
 for b in hil-rig hil-fw hil-can-check; do [ -x "$bin_dir/$b" ] || die "$bin_dir/$b not built"; done
 
 mkdir -p "$work/debs"
 work="$(cd "$work" && pwd)"
 
 # --- kernels: resolve the current package names and take them with apt-get download ------------
-# shellcheck source=../support/qemu_guest.sh
-. "$here/../support/qemu_guest.sh"
 
 # --- initramfs ---------------------------------------------------------------------------------
 copy_with_libs() {  # copies binaries and every library ldd names (and the loader) into $root

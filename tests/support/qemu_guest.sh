@@ -4,6 +4,19 @@
 # vmlinux for a faster PVH boot, and a busybox initramfs with a closure of kernel modules.
 # The caller defines die() and log() and sets $work.
 
+# $@ Debian packages the harness needs on the host: installs the missing ones (as root) or fails.
+qemu_guest_need_packages() {
+  local p missing=()
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  ((${#missing[@]})) || return 0
+  [ "$(id -u)" -eq 0 ] || die "missing packages ${missing[*]} (run scripts/install-deps.sh as root)"
+  log "installing ${missing[*]}"
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+    || die "apt-get install ${missing[*]} failed"
+}
+
 # The versioned package behind a meta package: generic -> linux-image-amd64's dependency, rt ->
 # linux-image-rt-amd64's.
 qemu_guest_kernel_pkg() {

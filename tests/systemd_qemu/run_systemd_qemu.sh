@@ -31,24 +31,15 @@ mkdir -p "$work"
 work="$(cd "$work" && pwd)"
 
 # --- host packages -----------------------------------------------------------------------------
-need_pkgs=()
-for p in qemu-system-x86 busybox-static mmdebstrap e2fsprogs kmod xz-utils cpio; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
-done
-if ((${#need_pkgs[@]})); then
-  [ "$(id -u)" -eq 0 ] || die "missing packages ${need_pkgs[*]} (run scripts/install-deps.sh as root)"
-  log "installing ${need_pkgs[*]}"
-  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_pkgs[@]}" \
-    || die "apt-get install ${need_pkgs[*]} failed"
-fi
+# shellcheck source=../support/qemu_guest.sh
+. "$here/../support/qemu_guest.sh"
+qemu_guest_need_packages qemu-system-x86 busybox-static mmdebstrap e2fsprogs kmod xz-utils cpio
 [ "$(id -u)" -eq 0 ] || die "mmdebstrap and the image's file ownership need root"
 programs=(hil-rig hil-fw hil-monitor hil-soak)
 for b in "${programs[@]}"; do [ -x "$build/bin/$b" ] || die "$build/bin/$b not built"; done
 prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
 [ -n "$prefix" ] || die "no CMAKE_INSTALL_PREFIX in $build/CMakeCache.txt"
 
-# shellcheck source=../support/qemu_guest.sh
-. "$here/../support/qemu_guest.sh"
 
 # --- the root file system ----------------------------------------------------------------------
 # The Debian packages that own the libraries the programs load (ldd), plus systemd and dbus.
