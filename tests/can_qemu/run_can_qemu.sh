@@ -39,8 +39,6 @@ for b in hil-rig hil-fw hil-can-check; do [ -x "$bin_dir/$b" ] || die "$bin_dir/
 mkdir -p "$work/debs"
 work="$(cd "$work" && pwd)"
 
-# --- kernels: resolve the current package names and take them with apt-get download ------------
-
 # --- initramfs ---------------------------------------------------------------------------------
 copy_with_libs() {  # copies binaries and every library ldd names (and the loader) into $root
   local root=$1; shift

@@ -19,26 +19,23 @@ prop() { systemctl show -P "$2" "$1"; }  # unit property
 main_pid() { prop "$1" MainPID; }
 journal() { journalctl --namespace=hil --no-pager -o cat -u "$1" "${@:2}"; }
 
+# Runs the command $2.. every half second until it succeeds or $1 seconds have passed (a deadline,
+# not a count: systemctl itself takes a good part of a second on an emulated CPU).
+wait_for() {
+  local end=$((SECONDS + $1))
+  shift
+  while ((SECONDS < end)); do
+    "$@" && return 0
+    sleep 0.5
+  done
+  "$@"
+}
+prop_matches() { [[ "$(prop "$1" "$2")" =~ $3 ]]; }
+journal_has() { journal "$1" | grep -qF -- "$2"; }
 # Waits up to $3 s until property $2 of unit $1 matches the regular expression $4.
-# (A deadline, not a count: systemctl itself takes a good part of a second on an emulated CPU.)
-wait_prop() {
-  local unit=$1 name=$2 limit=$3 want=$4 end=$((SECONDS + $3))
-  while ((SECONDS < end)); do
-    [[ "$(prop "$unit" "$name")" =~ $want ]] && return 0
-    sleep 0.1
-  done
-  [[ "$(prop "$unit" "$name")" =~ $want ]]
-}
-
+wait_prop() { wait_for "$3" prop_matches "$1" "$2" "$4"; }
 # Waits up to $2 s until the unit's journal contains the fixed string $3.
-wait_journal() {
-  local unit=$1 text=$3 end=$((SECONDS + $2))
-  while ((SECONDS < end)); do
-    journal "$unit" | grep -qF -- "$text" && return 0
-    sleep 1
-  done
-  journal "$unit" | grep -qF -- "$text"
-}
+wait_journal() { wait_for "$2" journal_has "$1" "$3"; }
 
 # The decimal number of a hexadecimal Cap* line of /proc/PID/status.
 cap_of() { printf '%d' "0x$(sed -n "s/^$2:\t*//p" "/proc/$1/status")"; }
@@ -207,13 +204,10 @@ t0=$(date +%s)
 systemctl start hil-rig@stall3.service
 # After the 5th automatic restart systemd refuses the next start ("Start request repeated too
 # quickly") and the unit stays failed; its Result stays that of the last failure ('watchdog').
-limit_line=""
-end=$((SECONDS + 150))
-while ((SECONDS < end)); do
-  limit_line=$(journalctl --no-pager -o cat -u hil-rig@stall3.service | grep -m1 "repeated too quickly")
-  [ -n "$limit_line" ] && [ "$(prop hil-rig@stall3 ActiveState)" = failed ] && break
-  sleep 1
-done
+start_limit_line() { journalctl --no-pager -o cat -u hil-rig@stall3.service | grep -m1 "repeated too quickly"; }
+stall3_gave_up() { start_limit_line >/dev/null && prop_matches hil-rig@stall3 ActiveState '^failed$'; }
+wait_for 150 stall3_gave_up
+limit_line=$(start_limit_line)
 n=$(journalctl --no-pager -u hil-rig@stall3 | grep -c "Watchdog timeout")
 if [ -n "$limit_line" ] && [ "$(prop hil-rig@stall3 ActiveState)" = failed ] && [ "$n" -ge 5 ] &&
   [ "$(prop hil-rig@stall3 NRestarts)" = 5 ]; then

@@ -40,7 +40,6 @@ for b in "${programs[@]}"; do [ -x "$build/bin/$b" ] || die "$build/bin/$b not b
 prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
 [ -n "$prefix" ] || die "no CMAKE_INSTALL_PREFIX in $build/CMakeCache.txt"
 
-
 # --- the root file system ----------------------------------------------------------------------
 # The Debian packages that own the libraries the programs load (ldd), plus systemd and dbus.
 runtime_packages() {
