@@ -227,9 +227,11 @@ std::optional<RigApp::StartRefusal> RigApp::start() {
     const std::string status = fmt::format("rig '{}' cycling at {:.0f} Hz, link {}", opt_.rig_name,
                                            loop_rate_hz_, link_path_);
     if (notifier_->notify_ready_when_cycling(std::chrono::seconds(5), status)) {
-      spdlog::info("systemd: READY=1 sent; watchdog checked every {} us (timeout {} us)",
-                   notifier_->watchdog_ping_period().count(),
-                   notifier_->watchdog_timeout().count());
+      spdlog::info(
+          "systemd: READY=1 sent; watchdog checked every {} us (timeout {} us), ping "
+          "thread {}",
+          notifier_->watchdog_ping_period().count(), notifier_->watchdog_timeout().count(),
+          notifier_->watchdog_thread_note());
     } else {
       // Exit rather than sit in "activating" until TimeoutStartSec=: systemd then restarts the
       // unit (Restart=on-failure) and its start limit ends a rig that can never run.

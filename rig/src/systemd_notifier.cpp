@@ -2,14 +2,25 @@
 
 #include <systemd/sd-daemon.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
+
 #include <cstdlib>
+#include <cstring>
 
 namespace hil::rig {
 namespace {
 
 // Counter checks (and pings, while the loop cycles) per WATCHDOG_USEC; see the header.
 constexpr uint64_t kChecksPerTimeout = 10;
+
+// The ping thread's SCHED_FIFO priority. A rig's threads other than its loop and its publisher
+// are SCHED_OTHER (CPUSchedulingResetOnFork=), and another rig starting on the same CPU runs its
+// start-up (mlockall, the heap reserve: seconds on a slow machine) at SCHED_FIFO 10. A
+// SCHED_OTHER ping thread was starved by that for over WatchdogSec= and a healthy rig was killed
+// (seen in the systemd guest). Above 10, far below the loops' 80; it runs for microseconds.
+constexpr int kWatchdogThreadFifoPriority = 20;
 
 }  // namespace
 
@@ -46,6 +57,13 @@ bool SystemdNotifier::notify_ready_when_cycling(std::chrono::milliseconds timeou
   send("READY=1\nSTATUS=" + status);
   if (enabled_ && ping_period_.count() > 0 && !watchdog_.joinable()) {
     watchdog_ = std::thread([this] { watchdog_main(); });
+    sched_param sp{};
+    sp.sched_priority = kWatchdogThreadFifoPriority;
+    const int rc = pthread_setschedparam(watchdog_.native_handle(), SCHED_FIFO, &sp);
+    watchdog_thread_note_ =
+        rc == 0 ? fmt::format("SCHED_FIFO {}", kWatchdogThreadFifoPriority)
+                : fmt::format("SCHED_OTHER (SCHED_FIFO {} refused: {}; LimitRTPRIO= too low?)",
+                              kWatchdogThreadFifoPriority, std::strerror(rc));
   }
   return true;
 }

@@ -69,12 +69,13 @@ pid=$(main_pid hil-rig@a)
 if [ "$pid" -gt 0 ]; then
   ps -L -o tid,cls,rtprio,psr,comm -p "$pid" > "$out/threads-a.txt"
   fifo=$(awk '$2 == "FF" && $3 == 80' "$out/threads-a.txt" | wc -l)
+  ping=$(awk '$2 == "FF" && $3 == 20' "$out/threads-a.txt" | wc -l)  # the watchdog ping thread
   locked=$(sed -n 's/^VmLck:\s*\([0-9]*\) kB/\1/p' "/proc/$pid/status")
   eff=$(cap_of "$pid" CapEff)
-  if [ "$eff" -eq 0 ] && [ "$fifo" -ge 1 ] && [ "$locked" -gt 10000 ]; then
-    pass rt_without_capabilities "CapEff=0, $fifo thread(s) SCHED_FIFO 80, VmLck=$locked kB"
+  if [ "$eff" -eq 0 ] && [ "$fifo" -ge 1 ] && [ "$ping" -eq 1 ] && [ "$locked" -gt 10000 ]; then
+    pass rt_without_capabilities "CapEff=0, $fifo thread(s) SCHED_FIFO 80, the ping thread SCHED_FIFO 20, VmLck=$locked kB"
   else
-    fail rt_without_capabilities "CapEff=$eff, SCHED_FIFO-80 threads=$fifo, VmLck=$locked kB (see threads-a.txt)"
+    fail rt_without_capabilities "CapEff=$eff, SCHED_FIFO-80 threads=$fifo, SCHED_FIFO-20 threads=$ping, VmLck=$locked kB (see threads-a.txt)"
   fi
 fi
 

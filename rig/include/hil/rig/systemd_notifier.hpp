@@ -2,7 +2,8 @@
 // Talks to systemd through libsystemd's sd_notify: READY=1 once the real-time loop cycles,
 // WATCHDOG=1 whenever the loop's cycle counter advanced (checked every WATCHDOG_USEC / 10),
 // STOPPING=1 on shutdown. Without NOTIFY_SOCKET (not started by systemd) every call is a no-op.
-// Nothing here runs on the loop thread: the watchdog has its own (non-RT) thread.
+// Nothing here runs on the loop thread: the watchdog has its own thread, at SCHED_FIFO 20 where
+// the rlimit allows it (systemd_notifier.cpp says why).
 //
 // Why a tenth: systemd kills the service when no ping arrived for WATCHDOG_USEC. The gap between
 // two pings is at most the loop's stall plus one check period, so a stall of up to 90 % of
@@ -33,6 +34,8 @@ class SystemdNotifier {
   std::chrono::microseconds watchdog_ping_period() const noexcept { return ping_period_; }
   // WATCHDOG_USEC, or zero.
   std::chrono::microseconds watchdog_timeout() const noexcept { return timeout_; }
+  // The ping thread's scheduling once started ("SCHED_FIFO 20", or why not).
+  const std::string& watchdog_thread_note() const noexcept { return watchdog_thread_note_; }
 
   // Waits up to `timeout` for the cycle count to advance, then sends READY=1 with STATUS=status
   // and starts the watchdog thread. Returns false (and sends nothing) if the loop never cycled.
@@ -54,6 +57,7 @@ class SystemdNotifier {
   std::condition_variable wake_;
   bool stop_ = false;
   std::thread watchdog_;
+  std::string watchdog_thread_note_ = "none (no watchdog)";
 };
 
 }  // namespace hil::rig
